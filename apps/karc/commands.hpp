@@ -1,0 +1,14 @@
+// The `karc` subcommands. Each add*Command registers its options on `app` and, when
+// chosen, stores in `run` the action main() executes; an action returns the exit code.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace karc::cli {
+
+using Runner = std::function<int()>;
+
+void addCheckCommand(CLI::App &app, Runner &run);
+
+} // namespace karc::cli

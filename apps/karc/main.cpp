@@ -1,0 +1,27 @@
+// karc: multi-robot kinodynamic planning from the command line (docs/cli.md).
+#include "commands.hpp"
+#include "karc/io/error.hpp"
+
+#include <iostream>
+
+int main(int argc, char **argv) {
+  CLI::App app{"karc: multi-robot kinodynamic planning (K-ARC and baselines)"};
+  app.require_subcommand(1);
+  karc::cli::Runner run;
+  karc::cli::addCheckCommand(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError &e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  try {
+    return run ? run() : 2;
+  } catch (const karc::InputError &e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception &e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 3;
+  }
+}

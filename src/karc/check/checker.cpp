@@ -1,0 +1,159 @@
+#include "karc/check/checker.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace karc {
+
+namespace {
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+Violation make(std::string kind, int robot, int step, double time, std::string msg) {
+  Violation v;
+  v.kind = std::move(kind);
+  v.robot = robot;
+  v.step = step;
+  v.time = time;
+  v.message = std::move(msg);
+  return v;
+}
+
+} // namespace
+
+RobotQuery queryOf(const Instance &inst, int robot) {
+  const auto &r = inst.robots[static_cast<size_t>(robot)];
+  return {r.model.get(), r.radius, r.start, r.goal, inst.goalTolerance};
+}
+
+std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery &q, const Trajectory &traj, int robot,
+                                       double t0) {
+  std::vector<Violation> out;
+  const Model &m = *q.model;
+  if (traj.states.empty() || traj.actions.size() + 1 != traj.states.size() ||
+      traj.durations.size() != traj.actions.size()) {
+    out.push_back(make("length", robot, -1, t0, "needs T+1 states, T actions and T durations"));
+    return out;
+  }
+  for (const auto &x : traj.states)
+    if (x.size() != m.stateDim()) {
+      out.push_back(make("length", robot, -1, t0, "state of wrong dimension"));
+      return out;
+    }
+  for (const auto &u : traj.actions)
+    if (u.size() != m.controlDim()) {
+      out.push_back(make("length", robot, -1, t0, "control of wrong dimension"));
+      return out;
+    }
+  if (m.distance(traj.states.front(), q.start) > 1e-9)
+    out.push_back(make("start", robot, 0, t0, "first state is not the start"));
+  double t = t0;
+  for (size_t k = 0; k < traj.states.size(); ++k) {
+    const Vec &x = traj.states[k];
+    const int ki = static_cast<int>(k);
+    if (!x.allFinite()) {
+      out.push_back(make("state", robot, ki, t, "state is not finite"));
+      return out;
+    }
+    for (Eigen::Index i = 0; i < x.size(); ++i)
+      if (x[i] < m.stateLower()[i] - 1e-9 || x[i] > m.stateUpper()[i] + 1e-9)
+        out.push_back(make("state", robot, ki, t, "component " + std::to_string(i) + " = " + fmt(x[i]) + " out of bounds"));
+    const Eigen::Vector3d p = m.position(x);
+    if (!env.inside(p))
+      out.push_back(make("workspace", robot, ki, t, "footprint centre outside the workspace"));
+    if (k + 1 == traj.states.size()) {
+      if (k == 0)
+        if (int o = env.collidingObstacle(p, q.radius); o >= 0) {
+          out.push_back(make("obstacle", robot, ki, t, "footprint overlaps obstacle " + std::to_string(o)));
+          out.back().other = o;
+        }
+      break;
+    }
+    const Vec &u = traj.actions[k];
+    const double dt = traj.durations[k];
+    if (!(dt > 0.0 && dt <= kMaxStepDuration + 1e-12))
+      out.push_back(make("duration", robot, ki, t, "duration " + fmt(dt) + " outside (0, 0.1]"));
+    if (!u.allFinite()) {
+      out.push_back(make("control", robot, ki, t, "control is not finite"));
+      return out;
+    }
+    for (Eigen::Index i = 0; i < u.size(); ++i)
+      if (u[i] < m.controlLower()[i] - 1e-9 || u[i] > m.controlUpper()[i] + 1e-9)
+        out.push_back(make("control", robot, ki, t, "component " + std::to_string(i) + " = " + fmt(u[i]) + " out of bounds"));
+    const double err = m.difference(traj.states[k + 1], m.step(x, u, dt)).lpNorm<Eigen::Infinity>();
+    if (!(err <= kDynamicsTolerance))
+      out.push_back(make("dynamics", robot, ki, t, "Euler step off by " + fmt(err)));
+    const Eigen::Vector3d pn = m.position(traj.states[k + 1]);
+    if (int o = env.collidingObstacle(p, pn, q.radius); o >= 0) {
+      out.push_back(make("obstacle", robot, ki, t, "footprint overlaps obstacle " + std::to_string(o)));
+      out.back().other = o;
+    }
+    t += dt;
+  }
+  const double gd = m.distance(traj.states.back(), q.goal);
+  if (!(gd <= q.goalTolerance))
+    out.push_back(make("goal", robot, static_cast<int>(traj.states.size()) - 1, t,
+                       "last state is " + fmt(gd) + " from the goal (tolerance " + fmt(q.goalTolerance) + ")"));
+  return out;
+}
+
+std::vector<Violation> checkKeepOuts(const Motion &motion, const std::vector<Motion> &others, int robot) {
+  std::vector<Violation> out;
+  for (size_t j = 0; j < others.size(); ++j)
+    if (auto c = firstConflict(motion, others[j])) {
+      out.push_back(make("collision", robot, -1, c->time, "closer than " + fmt(motion.radius + others[j].radius) +
+                                                              " to keep-out " + std::to_string(j)));
+      out.back().other = static_cast<int>(j);
+    }
+  return out;
+}
+
+CheckReport checkSolution(const Instance &inst, const Solution &sol) {
+  CheckReport rep;
+  if (sol.result.size() != inst.robots.size()) {
+    rep.violations.push_back(make("length", -1, -1, 0, "solution has " + std::to_string(sol.result.size()) +
+                                                            " trajectories for " + std::to_string(inst.robots.size()) +
+                                                            " robots"));
+    return rep;
+  }
+  std::vector<Motion> motions;
+  bool wellFormed = true;
+  for (size_t i = 0; i < inst.robots.size(); ++i) {
+    auto v = checkTrajectory(inst.env, queryOf(inst, static_cast<int>(i)), sol.result[i], static_cast<int>(i));
+    for (const auto &x : v)
+      wellFormed &= x.kind != "length" && !(x.kind == "state" && x.message == "state is not finite");
+    rep.violations.insert(rep.violations.end(), v.begin(), v.end());
+    rep.cost += sol.result[i].duration();
+    rep.makespan = std::max(rep.makespan, sol.result[i].duration());
+  }
+  if (!wellFormed)
+    return rep;
+  for (size_t i = 0; i < inst.robots.size(); ++i)
+    motions.push_back(motionOf(*inst.robots[i].model, sol.result[i], inst.robots[i].radius));
+  for (size_t i = 0; i < motions.size(); ++i)
+    for (size_t j = i + 1; j < motions.size(); ++j)
+      if (auto c = firstConflict(motions[i], motions[j], 0.0, rep.makespan)) {
+        Violation v = make("collision", static_cast<int>(i), -1, c->time,
+                           "closer than " + fmt(motions[i].radius + motions[j].radius) + " to robot " +
+                               std::to_string(j) + " (min distance " + fmt(c->distance) + ")");
+        v.other = static_cast<int>(j);
+        rep.violations.push_back(v);
+      }
+  return rep;
+}
+
+std::string describe(const Violation &v) {
+  std::string s;
+  if (v.robot >= 0)
+    s += "robot " + std::to_string(v.robot);
+  if (v.step >= 0)
+    s += " step " + std::to_string(v.step);
+  s += " t=" + fmt(v.time) + ": " + v.kind + ": " + v.message;
+  return s;
+}
+
+} // namespace karc

@@ -1,0 +1,57 @@
+// The solution checker: the one judge of every planner, test and benchmark
+// (issue "Foundation", section 5). It is exact: obstacle clearance is tested along each
+// straight Euler motion, and robot-robot clearance in continuous time (check/motion.hpp).
+#pragma once
+
+#include "karc/check/motion.hpp"
+#include "karc/io/instance.hpp"
+#include "karc/io/solution.hpp"
+
+#include <string>
+#include <vector>
+
+namespace karc {
+
+/// Tolerance on the Euler equation x[k+1] = x[k] + f(x[k], u[k]) dt (max norm).
+inline constexpr double kDynamicsTolerance = 1e-3;
+
+struct Violation {
+  std::string kind; ///< start, goal, length, duration, dynamics, control, state, workspace, obstacle, collision
+  int robot = -1;
+  int other = -1;    ///< the other robot (collision) or obstacle index (obstacle)
+  int step = -1;     ///< step index k (motion from state k to k+1), or state index
+  double time = 0.0; ///< seconds from the start
+  std::string message;
+};
+
+/// One robot's query: what its trajectory must satisfy on its own.
+struct RobotQuery {
+  const Model *model = nullptr;
+  double radius = 0.0;
+  Vec start, goal;
+  double goalTolerance = 0.2;
+};
+
+RobotQuery queryOf(const Instance &inst, int robot);
+
+/// Everything about one trajectory that does not involve other robots: start, goal
+/// region, step durations, Euler dynamics, bounds, workspace, obstacles along the motion.
+std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery &q, const Trajectory &traj,
+                                       int robot = 0, double t0 = 0.0);
+
+/// Clearance of `motion` from fixed `others` (keep-outs) in continuous time.
+std::vector<Violation> checkKeepOuts(const Motion &motion, const std::vector<Motion> &others, int robot = 0);
+
+struct CheckReport {
+  std::vector<Violation> violations;
+  double cost = 0.0, makespan = 0.0;
+  bool valid() const { return violations.empty(); }
+};
+
+/// The whole solution: every robot alone, then every pair over [0, makespan].
+CheckReport checkSolution(const Instance &inst, const Solution &sol);
+
+/// "robot 2 step 14 t=1.400: kind: message"
+std::string describe(const Violation &v);
+
+} // namespace karc

@@ -1,0 +1,135 @@
+#include "karc/check/motion.hpp"
+
+#include "karc/geometry/environment.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace karc {
+
+Eigen::Vector3d Motion::at(double t) const {
+  if (t <= times.front())
+    return pos.front();
+  if (t >= times.back())
+    return pos.back();
+  const auto it = std::upper_bound(times.begin(), times.end(), t);
+  const size_t k = static_cast<size_t>(it - times.begin());
+  const double t0 = times[k - 1], t1 = times[k];
+  const double s = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
+  return pos[k - 1] + s * (pos[k] - pos[k - 1]);
+}
+
+Eigen::AlignedBox3d Motion::bounds() const {
+  Eigen::AlignedBox3d b;
+  for (const auto &p : pos)
+    b.extend(p);
+  return b;
+}
+
+Motion motionOf(const Model &model, const Trajectory &traj, double radius, double t0) {
+  Motion m;
+  m.radius = radius;
+  m.pos.reserve(traj.states.size());
+  m.times.reserve(traj.states.size());
+  double t = t0;
+  for (size_t k = 0; k < traj.states.size(); ++k) {
+    m.pos.push_back(model.position(traj.states[k]));
+    m.times.push_back(t);
+    if (k < traj.durations.size())
+      t += traj.durations[k];
+  }
+  return m;
+}
+
+namespace {
+
+/// Walk the merged knots of a and b over [from, to]; visit(t0, t1, d0, d1) gets the
+/// relative position b - a at both ends of each interval. Stops when visit returns true.
+template <class Visit> void forEachInterval(const Motion &a, const Motion &b, double from, double to, Visit visit) {
+  const double lo = std::max(from, std::min(a.start(), b.start()));
+  const double hi = std::min(to, std::max(a.end(), b.end()));
+  if (hi < lo) {
+    const double t = std::clamp(lo, from, to);
+    visit(t, t, b.at(t) - a.at(t), b.at(t) - a.at(t));
+    return;
+  }
+  size_t i = static_cast<size_t>(std::upper_bound(a.times.begin(), a.times.end(), lo) - a.times.begin());
+  size_t j = static_cast<size_t>(std::upper_bound(b.times.begin(), b.times.end(), lo) - b.times.begin());
+  double t = lo;
+  Eigen::Vector3d d = b.at(t) - a.at(t);
+  if (lo == hi) {
+    visit(t, t, d, d);
+    return;
+  }
+  while (t < hi) {
+    double next = hi;
+    if (i < a.times.size())
+      next = std::min(next, a.times[i]);
+    if (j < b.times.size())
+      next = std::min(next, b.times[j]);
+    if (next <= t) { // repeated knot times (zero-length steps)
+      if (i < a.times.size() && a.times[i] <= t)
+        ++i;
+      if (j < b.times.size() && b.times[j] <= t)
+        ++j;
+      continue;
+    }
+    const Eigen::Vector3d dn = b.at(next) - a.at(next);
+    if (visit(t, next, d, dn))
+      return;
+    t = next;
+    d = dn;
+  }
+}
+
+bool boundsApart(const Motion &a, const Motion &b, double limit) {
+  const Eigen::AlignedBox3d ba = a.bounds(), bb = b.bounds();
+  return ba.exteriorDistance(bb) > limit;
+}
+
+} // namespace
+
+std::optional<Conflict> firstConflict(const Motion &a, const Motion &b, double from, double to, double slack) {
+  const double limit = a.radius + b.radius - slack;
+  if (boundsApart(a, b, limit))
+    return std::nullopt;
+  std::optional<Conflict> out;
+  forEachInterval(a, b, from, to, [&](double t0, double t1, const Eigen::Vector3d &d0, const Eigen::Vector3d &d1) {
+    const Approach ap = closestApproach(d0, d1, limit);
+    if (ap.firstBelow < 0)
+      return false;
+    Conflict c;
+    c.time = t0 + ap.firstBelow * (t1 - t0);
+    c.distance = ap.minDistance;
+    c.pa = a.at(c.time);
+    c.pb = b.at(c.time);
+    out = c;
+    return true;
+  });
+  return out;
+}
+
+std::optional<Conflict> firstConflict(const std::vector<Motion> &motions, double from, double to) {
+  std::optional<Conflict> best;
+  for (size_t i = 0; i < motions.size(); ++i)
+    for (size_t j = i + 1; j < motions.size(); ++j) {
+      const double until = best ? std::min(to, best->time) : to;
+      if (auto c = firstConflict(motions[i], motions[j], from, until); c && (!best || c->time < best->time)) {
+        c->a = static_cast<int>(i);
+        c->b = static_cast<int>(j);
+        best = c;
+      }
+    }
+  return best;
+}
+
+double minClearance(const Motion &a, const Motion &b, double from, double to) {
+  double best = std::numeric_limits<double>::infinity();
+  forEachInterval(a, b, from, to, [&](double, double, const Eigen::Vector3d &d0, const Eigen::Vector3d &d1) {
+    best = std::min(best, closestApproach(d0, d1, 0.0).minDistance);
+    return false;
+  });
+  return best - a.radius - b.radius;
+}
+
+} // namespace karc

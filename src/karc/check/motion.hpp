@@ -1,0 +1,46 @@
+// Continuous-time positions of robots, as the checker sees them: inside an Euler step
+// the footprint centre moves linearly in time; before its first knot and after its last
+// a robot stays where it is. Inter-robot conflicts are found exactly from the closed-form
+// closest approach of two linear motions on every interval between merged knots.
+#pragma once
+
+#include "karc/io/solution.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace karc {
+
+struct Motion {
+  std::vector<Eigen::Vector3d> pos; ///< footprint centre at each knot
+  std::vector<double> times;        ///< knot times, non-decreasing
+  double radius = 0.0;
+
+  double start() const { return times.front(); }
+  double end() const { return times.back(); }
+  /// Position at time t (clamped to the first/last knot outside [start, end]).
+  Eigen::Vector3d at(double t) const;
+  /// Axis-aligned bounds of the whole motion.
+  Eigen::AlignedBox3d bounds() const;
+};
+
+/// The motion of a trajectory whose first state is at time t0.
+Motion motionOf(const Model &model, const Trajectory &traj, double radius, double t0 = 0.0);
+
+struct Conflict {
+  int a = -1, b = -1;   ///< robot indices, a < b
+  double time = 0.0;    ///< first instant their footprints overlap
+  double distance = 0.0; ///< closest distance of the centres around that instant
+  Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = Eigen::Vector3d::Zero();
+};
+
+/// First instant in [from, to] at which the two footprints are closer than
+/// ra + rb - slack, if any.
+std::optional<Conflict> firstConflict(const Motion &a, const Motion &b, double from = -1e300, double to = 1e300,
+                                      double slack = 1e-9);
+/// The earliest conflict among all pairs (ties broken by the lowest pair), if any.
+std::optional<Conflict> firstConflict(const std::vector<Motion> &motions, double from = -1e300, double to = 1e300);
+/// Smallest distance between the two footprints' boundaries over [from, to] (negative when overlapping).
+double minClearance(const Motion &a, const Motion &b, double from = -1e300, double to = 1e300);
+
+} // namespace karc

@@ -1,0 +1,229 @@
+// The built-in robot models (issue "Foundation", section 3), with db-CBS names as aliases.
+#include "karc/model/model.hpp"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+
+namespace karc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Vec vec(std::initializer_list<double> v) {
+  Vec r(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double d : v)
+    r[i++] = d;
+  return r;
+}
+
+/// First-order unicycle: x = [x, y, theta], u = [v, omega].
+class Unicycle1 final : public Model {
+public:
+  Unicycle1(std::string name, double wmax, double radius) : name_(std::move(name)) {
+    xlo_ = vec({-kInf, -kInf, -kInf});
+    xhi_ = vec({kInf, kInf, kInf});
+    ulo_ = vec({-0.5, -wmax});
+    uhi_ = vec({0.5, wmax});
+    angles_ = {2};
+    radius_ = radius;
+  }
+  std::string name() const override { return name_; }
+  int stateDim() const override { return 3; }
+  int controlDim() const override { return 2; }
+  int workspaceDim() const override { return 2; }
+  Vec dynamics(const Vec &x, const Vec &u) const override {
+    return vec({u[0] * std::cos(x[2]), u[0] * std::sin(x[2]), u[1]});
+  }
+  void jacobians(const Vec &x, const Vec &u, Mat &fx, Mat &fu) const override {
+    fx = Mat::Zero(3, 3);
+    fu = Mat::Zero(3, 2);
+    const double c = std::cos(x[2]), s = std::sin(x[2]);
+    fx(0, 2) = -u[0] * s;
+    fx(1, 2) = u[0] * c;
+    fu(0, 0) = c;
+    fu(1, 0) = s;
+    fu(2, 1) = 1.0;
+  }
+  double maxSpeed() const override { return uhi_[0]; }
+  std::optional<Vec> holdControl(const Vec &) const override { return Vec::Zero(2); }
+  Vec restState(const Eigen::Vector3d &p, double yaw) const override { return vec({p.x(), p.y(), yaw}); }
+  double heading(const Vec &x) const override { return x[2]; }
+
+private:
+  std::string name_;
+};
+
+/// Second-order unicycle: x = [x, y, theta, v, omega], u = [a, alpha].
+class Unicycle2 final : public Model {
+public:
+  Unicycle2() {
+    xlo_ = vec({-kInf, -kInf, -kInf, -0.5, -0.5});
+    xhi_ = vec({kInf, kInf, kInf, 0.5, 0.5});
+    ulo_ = vec({-0.25, -0.25});
+    uhi_ = vec({0.25, 0.25});
+    angles_ = {2};
+    radius_ = 0.28;
+  }
+  std::string name() const override { return "unicycle2"; }
+  int stateDim() const override { return 5; }
+  int controlDim() const override { return 2; }
+  int workspaceDim() const override { return 2; }
+  Vec dynamics(const Vec &x, const Vec &u) const override {
+    return vec({x[3] * std::cos(x[2]), x[3] * std::sin(x[2]), x[4], u[0], u[1]});
+  }
+  void jacobians(const Vec &x, const Vec &, Mat &fx, Mat &fu) const override {
+    fx = Mat::Zero(5, 5);
+    fu = Mat::Zero(5, 2);
+    const double c = std::cos(x[2]), s = std::sin(x[2]);
+    fx(0, 2) = -x[3] * s;
+    fx(0, 3) = c;
+    fx(1, 2) = x[3] * c;
+    fx(1, 3) = s;
+    fx(2, 4) = 1.0;
+    fu(3, 0) = 1.0;
+    fu(4, 1) = 1.0;
+  }
+  double maxSpeed() const override { return xhi_[3]; }
+  std::optional<Vec> holdControl(const Vec &x) const override {
+    if (x[3] == 0.0 && x[4] == 0.0)
+      return Vec::Zero(2);
+    return std::nullopt;
+  }
+  Vec restState(const Eigen::Vector3d &p, double yaw) const override {
+    return vec({p.x(), p.y(), yaw, 0.0, 0.0});
+  }
+  double heading(const Vec &x) const override { return x[2]; }
+};
+
+/// Planar double integrator: x = [x, y, vx, vy], u = [ax, ay].
+class DoubleIntegrator final : public Model {
+public:
+  DoubleIntegrator() {
+    xlo_ = vec({-kInf, -kInf, -0.5, -0.5});
+    xhi_ = vec({kInf, kInf, 0.5, 0.5});
+    ulo_ = vec({-2.0, -2.0});
+    uhi_ = vec({2.0, 2.0});
+    radius_ = 0.1;
+  }
+  std::string name() const override { return "double_integrator"; }
+  int stateDim() const override { return 4; }
+  int controlDim() const override { return 2; }
+  int workspaceDim() const override { return 2; }
+  Vec dynamics(const Vec &x, const Vec &u) const override { return vec({x[2], x[3], u[0], u[1]}); }
+  void jacobians(const Vec &, const Vec &, Mat &fx, Mat &fu) const override {
+    fx = Mat::Zero(4, 4);
+    fu = Mat::Zero(4, 2);
+    fx(0, 2) = fx(1, 3) = 1.0;
+    fu(2, 0) = fu(3, 1) = 1.0;
+  }
+  double maxSpeed() const override { return std::hypot(xhi_[2], xhi_[3]); }
+  double cruiseSpeed() const override { return 0.8 * xhi_[2]; }
+  std::optional<Vec> holdControl(const Vec &x) const override {
+    if (x[2] == 0.0 && x[3] == 0.0)
+      return Vec::Zero(2);
+    return std::nullopt;
+  }
+  Vec restState(const Eigen::Vector3d &p, double) const override { return vec({p.x(), p.y(), 0.0, 0.0}); }
+};
+
+/// The paper's second-order quadrotor, x = [p, (phi, theta, psi), p', (phi', theta', psi')],
+/// u = [T, tau_phi, tau_theta, tau_psi].
+class Quadrotor final : public Model {
+public:
+  static constexpr double kMass = 1.0, kG = 9.81, kIxx = 0.01, kIyy = 0.01, kIzz = 0.02;
+  Quadrotor() {
+    const double a = std::numbers::pi / 4;
+    xlo_ = vec({-kInf, -kInf, -kInf, -a, -a, -kInf, -1, -1, -1, -2, -2, -2});
+    xhi_ = vec({kInf, kInf, kInf, a, a, kInf, 1, 1, 1, 2, 2, 2});
+    ulo_ = vec({0.0, -0.1, -0.1, -0.1});
+    uhi_ = vec({2.0 * kMass * kG, 0.1, 0.1, 0.1});
+    angles_ = {3, 4, 5};
+    radius_ = 0.2;
+  }
+  std::string name() const override { return "quadrotor"; }
+  int stateDim() const override { return 12; }
+  int controlDim() const override { return 4; }
+  int workspaceDim() const override { return 3; }
+  Vec dynamics(const Vec &x, const Vec &u) const override {
+    const double cf = std::cos(x[3]), sf = std::sin(x[3]), ct = std::cos(x[4]), st = std::sin(x[4]);
+    const double cp = std::cos(x[5]), sp = std::sin(x[5]), a = u[0] / kMass;
+    Vec f(12);
+    f.segment<6>(0) = x.segment<6>(6);
+    f[6] = a * (cf * st * cp + sf * sp);
+    f[7] = a * (cf * st * sp - sf * cp);
+    f[8] = a * cf * ct - kG;
+    f[9] = u[1] / kIxx;
+    f[10] = u[2] / kIyy;
+    f[11] = u[3] / kIzz;
+    return f;
+  }
+  void jacobians(const Vec &x, const Vec &u, Mat &fx, Mat &fu) const override {
+    fx = Mat::Zero(12, 12);
+    fu = Mat::Zero(12, 4);
+    fx.block<6, 6>(0, 6).setIdentity();
+    const double cf = std::cos(x[3]), sf = std::sin(x[3]), ct = std::cos(x[4]), st = std::sin(x[4]);
+    const double cp = std::cos(x[5]), sp = std::sin(x[5]), a = u[0] / kMass;
+    // d/dphi, d/dtheta, d/dpsi of the three translational accelerations.
+    fx(6, 3) = a * (-sf * st * cp + cf * sp);
+    fx(6, 4) = a * (cf * ct * cp);
+    fx(6, 5) = a * (-cf * st * sp + sf * cp);
+    fx(7, 3) = a * (-sf * st * sp - cf * cp);
+    fx(7, 4) = a * (cf * ct * sp);
+    fx(7, 5) = a * (cf * st * cp + sf * sp);
+    fx(8, 3) = -a * sf * ct;
+    fx(8, 4) = -a * cf * st;
+    fu(6, 0) = (cf * st * cp + sf * sp) / kMass;
+    fu(7, 0) = (cf * st * sp - sf * cp) / kMass;
+    fu(8, 0) = cf * ct / kMass;
+    fu(9, 1) = 1.0 / kIxx;
+    fu(10, 2) = 1.0 / kIyy;
+    fu(11, 3) = 1.0 / kIzz;
+  }
+  double maxSpeed() const override { return std::sqrt(3.0); }
+  double cruiseSpeed() const override { return 0.5; }
+  std::optional<Vec> holdControl(const Vec &x) const override {
+    if (x[3] == 0.0 && x[4] == 0.0 && x.tail<6>().isZero(0.0))
+      return vec({kMass * kG, 0.0, 0.0, 0.0});
+    return std::nullopt;
+  }
+  Vec restState(const Eigen::Vector3d &p, double yaw) const override {
+    Vec x = Vec::Zero(12);
+    x.head<3>() = p;
+    x[5] = yaw;
+    return x;
+  }
+  double heading(const Vec &x) const override { return x[5]; }
+};
+
+} // namespace
+
+ModelPtr makeModel(const std::string &name) {
+  static const std::map<std::string, ModelPtr> models = [] {
+    std::map<std::string, ModelPtr> m;
+    auto u1 = std::make_shared<Unicycle1>("unicycle1", 0.5, 0.28);
+    auto u1s = std::make_shared<Unicycle1>("unicycle_first_order_0_sphere", 2.0, 0.4);
+    auto u2 = std::make_shared<Unicycle2>();
+    auto di = std::make_shared<DoubleIntegrator>();
+    auto quad = std::make_shared<Quadrotor>();
+    for (const char *n : {"unicycle1", "unicycle1_v0", "unicycle_first_order_0"})
+      m[n] = u1;
+    m["unicycle_first_order_0_sphere"] = u1s;
+    for (const char *n : {"unicycle2", "unicycle2_v0", "unicycle_second_order_0"})
+      m[n] = u2;
+    for (const char *n : {"double_integrator", "double_integrator_0", "integrator2_2d_v0"})
+      m[n] = di;
+    m["quadrotor"] = quad;
+    return m;
+  }();
+  auto it = models.find(name);
+  return it == models.end() ? nullptr : it->second;
+}
+
+std::vector<std::string> modelNames() {
+  return {"unicycle1", "unicycle_first_order_0_sphere", "unicycle2", "double_integrator", "quadrotor"};
+}
+
+} // namespace karc
