@@ -10,5 +10,6 @@ namespace karc::cli {
 using Runner = std::function<int()>;
 
 void addCheckCommand(CLI::App &app, Runner &run);
+void addPlanCommand(CLI::App &app, Runner &run);
 
 } // namespace karc::cli

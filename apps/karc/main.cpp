@@ -9,6 +9,7 @@ int main(int argc, char **argv) {
   app.require_subcommand(1);
   karc::cli::Runner run;
   karc::cli::addCheckCommand(app, run);
+  karc::cli::addPlanCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {

@@ -1,0 +1,63 @@
+// karc plan INSTANCE --planner NAME ...: plan, check, write the solution and stats.
+// Exit 0 solved (checker accepted), 1 not solved within the limits, 2 bad input.
+#include "commands.hpp"
+#include "karc/check/checker.hpp"
+#include "karc/io/error.hpp"
+#include "karc/planner/planner.hpp"
+#include "karc/util/deadline.hpp"
+
+#include <iostream>
+#include <memory>
+
+namespace karc::cli {
+
+void addPlanCommand(CLI::App &app, Runner &run) {
+  struct Opts {
+    std::string instance, output, stats, planner = "karc";
+    PlanOptions plan;
+  };
+  auto o = std::make_shared<Opts>();
+  auto *sub = app.add_subcommand("plan", "Plan trajectories for every robot of an instance");
+  sub->add_option("instance", o->instance, "problem file (YAML)")->required();
+  std::string names;
+  for (const auto &n : plannerNames())
+    names += (names.empty() ? "" : ", ") + n;
+  sub->add_option("--planner", o->planner, "planner: " + names)->capture_default_str();
+  sub->add_option("--time-limit", o->plan.timeLimit, "wall-clock limit in seconds")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--seed", o->plan.seed, "random seed")->capture_default_str();
+  sub->add_option("--threads", o->plan.threads, "worker threads (0: all cores)")->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--segments", o->plan.segments, "K-ARC path segments m (0: default)")->check(CLI::NonNegativeNumber);
+  sub->add_option("-o,--output", o->output, "solution file to write (YAML)")->required();
+  sub->add_option("--stats", o->stats, "statistics file to write (JSON)");
+  sub->add_flag("-v,--verbose", o->plan.verbose, "print progress");
+  sub->callback([o, &run] {
+    run = [o] {
+      const Instance inst = loadInstance(o->instance);
+      auto planner = makePlanner(o->planner);
+      if (!planner)
+        inputError("--planner", 0, "", "unknown planner '" + o->planner + "'");
+      const Stopwatch clock;
+      PlanResult res = planner->solve(inst, o->plan);
+      // The planner already checked its answer; check again here so that nothing
+      // unchecked is ever written as solved.
+      if (res.solution.solved && !checkSolution(inst, res.solution).valid())
+        res.solution.solved = false;
+      res.stats["solved"] = res.solution.solved;
+      res.stats["wall_time"] = clock.seconds();
+      std::cout << planner->name() << ": " << (res.solution.solved ? "solved" : "not solved") << " in "
+                << clock.seconds() << " s";
+      if (res.solution.solved)
+        std::cout << ", cost " << res.solution.cost << ", makespan " << res.solution.makespan;
+      std::cout << "\n";
+      if (res.solution.solved)
+        saveSolution(res.solution, o->output);
+      if (!o->stats.empty())
+        writeFileAtomic(o->stats, res.stats.dump(2) + "\n");
+      return res.solution.solved ? 0 : 1;
+    };
+  });
+}
+
+} // namespace karc::cli

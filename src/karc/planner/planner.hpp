@@ -1,0 +1,46 @@
+// The multi-robot planner interface: every planner (K-ARC, the naive ones, the
+// baselines) takes an instance and options and returns a checked solution plus stats.
+#pragma once
+
+#include "karc/io/instance.hpp"
+#include "karc/io/solution.hpp"
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace karc {
+
+struct PlanOptions {
+  double timeLimit = 600.0; ///< wall-clock seconds
+  unsigned seed = 0;
+  int threads = 0;   ///< 0: all cores
+  int segments = 0;  ///< K-ARC's m; 0: the planner's default
+  bool verbose = false;
+};
+
+struct PlanResult {
+  /// solved is true only when the checker accepted the trajectories.
+  Solution solution;
+  /// Planner statistics: at least runtime, solved, cost, makespan, phases (seconds per phase).
+  nlohmann::json stats;
+};
+
+class Planner {
+public:
+  virtual ~Planner() = default;
+  virtual std::string name() const = 0;
+  virtual PlanResult solve(const Instance &inst, const PlanOptions &opts) = 0;
+};
+
+/// The planner of that name, or nullptr.
+std::unique_ptr<Planner> makePlanner(const std::string &name);
+std::vector<std::string> plannerNames();
+
+/// Fill solution.planner/cost/makespan, run the checker and set solution.solved
+/// accordingly; stats gets runtime, solved, cost, makespan and the checker's verdict.
+/// Every planner calls this on its answer before returning it.
+void finalizeResult(const Instance &inst, const std::string &planner, double runtime, PlanResult &res);
+
+} // namespace karc
