@@ -25,8 +25,8 @@ void addCheckCommand(CLI::App &app, Runner &run) {
       if (!o->quiet)
         for (const auto &v : rep.violations)
           std::cout << describe(v) << "\n";
-      std::cout << (rep.valid() ? "valid" : "invalid") << ": " << rep.violations.size()
-                << " violations, cost " << rep.cost << ", makespan " << rep.makespan << "\n";
+      std::cout << (rep.valid() ? "valid" : "invalid") << ": " << rep.violations.size() << " violations, cost "
+                << rep.cost << ", makespan " << rep.makespan << "\n";
       return rep.valid() ? 0 : 1;
     };
   });

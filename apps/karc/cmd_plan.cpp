@@ -23,10 +23,12 @@ void addPlanCommand(CLI::App &app, Runner &run) {
   for (const auto &n : plannerNames())
     names += (names.empty() ? "" : ", ") + n;
   sub->add_option("--planner", o->planner, "planner: " + names)->capture_default_str();
-  sub->add_option("--time-limit", o->plan.timeLimit, "wall-clock limit in seconds")->capture_default_str()
+  sub->add_option("--time-limit", o->plan.timeLimit, "wall-clock limit in seconds")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub->add_option("--seed", o->plan.seed, "random seed")->capture_default_str();
-  sub->add_option("--threads", o->plan.threads, "worker threads (0: all cores)")->capture_default_str()
+  sub->add_option("--threads", o->plan.threads, "worker threads (0: all cores)")
+      ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--segments", o->plan.segments, "K-ARC path segments m (0: default)")->check(CLI::NonNegativeNumber);
   sub->add_option("-o,--output", o->output, "solution file to write (YAML)")->required();

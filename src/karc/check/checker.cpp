@@ -61,7 +61,8 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
     }
     for (Eigen::Index i = 0; i < x.size(); ++i)
       if (x[i] < m.stateLower()[i] - 1e-9 || x[i] > m.stateUpper()[i] + 1e-9)
-        out.push_back(make("state", robot, ki, t, "component " + std::to_string(i) + " = " + fmt(x[i]) + " out of bounds"));
+        out.push_back(
+            make("state", robot, ki, t, "component " + std::to_string(i) + " = " + fmt(x[i]) + " out of bounds"));
     const Eigen::Vector3d p = m.position(x);
     if (!env.inside(p))
       out.push_back(make("workspace", robot, ki, t, "footprint centre outside the workspace"));
@@ -83,7 +84,8 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
     }
     for (Eigen::Index i = 0; i < u.size(); ++i)
       if (u[i] < m.controlLower()[i] - 1e-9 || u[i] > m.controlUpper()[i] + 1e-9)
-        out.push_back(make("control", robot, ki, t, "component " + std::to_string(i) + " = " + fmt(u[i]) + " out of bounds"));
+        out.push_back(
+            make("control", robot, ki, t, "component " + std::to_string(i) + " = " + fmt(u[i]) + " out of bounds"));
     const double err = m.difference(traj.states[k + 1], m.step(x, u, dt)).lpNorm<Eigen::Infinity>();
     if (!(err <= kDynamicsTolerance))
       out.push_back(make("dynamics", robot, ki, t, "Euler step off by " + fmt(err)));
@@ -105,8 +107,8 @@ std::vector<Violation> checkKeepOuts(const Motion &motion, const std::vector<Mot
   std::vector<Violation> out;
   for (size_t j = 0; j < others.size(); ++j)
     if (auto c = firstConflict(motion, others[j])) {
-      out.push_back(make("collision", robot, -1, c->time, "closer than " + fmt(motion.radius + others[j].radius) +
-                                                              " to keep-out " + std::to_string(j)));
+      out.push_back(make("collision", robot, -1, c->time,
+                         "closer than " + fmt(motion.radius + others[j].radius) + " to keep-out " + std::to_string(j)));
       out.back().other = static_cast<int>(j);
     }
   return out;
@@ -115,9 +117,9 @@ std::vector<Violation> checkKeepOuts(const Motion &motion, const std::vector<Mot
 CheckReport checkSolution(const Instance &inst, const Solution &sol) {
   CheckReport rep;
   if (sol.result.size() != inst.robots.size()) {
-    rep.violations.push_back(make("length", -1, -1, 0, "solution has " + std::to_string(sol.result.size()) +
-                                                            " trajectories for " + std::to_string(inst.robots.size()) +
-                                                            " robots"));
+    rep.violations.push_back(make("length", -1, -1, 0,
+                                  "solution has " + std::to_string(sol.result.size()) + " trajectories for " +
+                                      std::to_string(inst.robots.size()) + " robots"));
     return rep;
   }
   std::vector<Motion> motions;

@@ -28,8 +28,8 @@ struct Motion {
 Motion motionOf(const Model &model, const Trajectory &traj, double radius, double t0 = 0.0);
 
 struct Conflict {
-  int a = -1, b = -1;   ///< robot indices, a < b
-  double time = 0.0;    ///< first instant their footprints overlap
+  int a = -1, b = -1;    ///< robot indices, a < b
+  double time = 0.0;     ///< first instant their footprints overlap
   double distance = 0.0; ///< closest distance of the centres around that instant
   Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = Eigen::Vector3d::Zero();
 };

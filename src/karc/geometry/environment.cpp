@@ -73,7 +73,7 @@ int Environment::collidingObstacle(const Eigen::Vector3d &a, const Eigen::Vector
     if (std::min(o.signedDistance(a), o.signedDistance(b)) - (a - b).norm() / 2 >= r)
       continue;
     if (o.segmentDistance(a, b) < r)
-        return static_cast<int>(i);
+      return static_cast<int>(i);
   }
   return -1;
 }

@@ -12,8 +12,7 @@ public:
 };
 
 /// "file:line: field: message" (line omitted when 0).
-[[noreturn]] void inputError(const std::string &file, int line, const std::string &field,
-                             const std::string &message);
+[[noreturn]] void inputError(const std::string &file, int line, const std::string &field, const std::string &message);
 
 /// Write `content` to `path` whole or not at all (temporary file, then rename).
 void writeFileAtomic(const std::string &path, const std::string &content);

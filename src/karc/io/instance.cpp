@@ -96,8 +96,8 @@ Instance parseInstance(const std::string &text, const std::string &source) {
       }
       if (spec.model->workspaceDim() != inst.env.dim)
         c.fail(tn, f + ".type",
-               "model '" + spec.type + "' is " + std::to_string(spec.model->workspaceDim()) + "D but the environment is " +
-                   std::to_string(inst.env.dim) + "D");
+               "model '" + spec.type + "' is " + std::to_string(spec.model->workspaceDim()) +
+                   "D but the environment is " + std::to_string(inst.env.dim) + "D");
       for (const char *key : {"start", "goal"}) {
         const YAML::Node sn = c.require(r, key, f + "." + key);
         Vec v = c.vector(sn, f + "." + key);
@@ -133,15 +133,17 @@ void validateInstance(const Instance &inst) {
       const std::string f = "robots[" + std::to_string(i) + "]." + key;
       for (Eigen::Index k = 0; k < x.size(); ++k)
         if (x[k] < r.model->stateLower()[k] || x[k] > r.model->stateUpper()[k])
-          inputError(inst.source, r.line, f, "component " + std::to_string(k) + " = " + formatDouble(x[k]) +
-                                            " is outside the model's bounds");
+          inputError(inst.source, r.line, f,
+                     "component " + std::to_string(k) + " = " + formatDouble(x[k]) + " is outside the model's bounds");
       const Eigen::Vector3d p = r.model->position(x);
       if (!inst.env.inside(p))
         inputError(inst.source, r.line, f, "position is outside the workspace");
       if (int o = inst.env.collidingObstacle(p, r.radius); o >= 0)
-        inputError(inst.source, r.line, f,
-                   "robot " + std::to_string(i) + " (radius " + formatDouble(r.radius) + ") collides with obstacle " +
-                       std::to_string(o) + (inst.env.obstacles[o].line ? " (line " + std::to_string(inst.env.obstacles[o].line) + ")" : ""));
+        inputError(
+            inst.source, r.line, f,
+            "robot " + std::to_string(i) + " (radius " + formatDouble(r.radius) + ") collides with obstacle " +
+                std::to_string(o) +
+                (inst.env.obstacles[o].line ? " (line " + std::to_string(inst.env.obstacles[o].line) + ")" : ""));
       for (size_t j = 0; j < i; ++j) {
         const auto &q = inst.robots[j];
         const Eigen::Vector3d pj = q.model->position(isStart ? q.start : q.goal);
@@ -172,7 +174,8 @@ std::string instanceToYaml(const Instance &inst) {
   }
   s << "robots:\n";
   for (const auto &r : inst.robots) {
-    s << "  - type: " << r.type << "\n    start: " << yaml::flow(r.start) << "\n    goal: " << yaml::flow(r.goal) << "\n";
+    s << "  - type: " << r.type << "\n    start: " << yaml::flow(r.start) << "\n    goal: " << yaml::flow(r.goal)
+      << "\n";
     if (r.radius != r.model->radius())
       s << "    radius: " << formatDouble(r.radius) << "\n";
   }

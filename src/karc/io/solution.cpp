@@ -75,8 +75,8 @@ Solution parseSolution(const std::string &text, const std::string &source, const
       if (const YAML::Node dn = r["durations"]; dn && !dn.IsNull()) {
         const Vec d = c.vector(dn, f + ".durations");
         if (static_cast<size_t>(d.size()) != t.actions.size())
-          c.fail(dn, f + ".durations", "expected " + std::to_string(t.actions.size()) + " durations, got " +
-                                           std::to_string(d.size()));
+          c.fail(dn, f + ".durations",
+                 "expected " + std::to_string(t.actions.size()) + " durations, got " + std::to_string(d.size()));
         t.durations.assign(d.data(), d.data() + d.size());
       } else {
         t.durations.assign(t.actions.size(), kMaxStepDuration);

@@ -54,7 +54,10 @@ public:
   /// A state at position p with heading yaw (where the model has one), at rest.
   virtual Vec restState(const Eigen::Vector3d &p, double yaw) const = 0;
   /// Heading of a state (0 where the model has none).
-  virtual double heading(const Vec &x) const { (void)x; return 0.0; }
+  virtual double heading(const Vec &x) const {
+    (void)x;
+    return 0.0;
+  }
 
   /// Explicit Euler step x + f(x, u) dt.
   Vec step(const Vec &x, const Vec &u, double dt) const { return x + dynamics(x, u) * dt; }

@@ -92,9 +92,7 @@ public:
       return Vec::Zero(2);
     return std::nullopt;
   }
-  Vec restState(const Eigen::Vector3d &p, double yaw) const override {
-    return vec({p.x(), p.y(), yaw, 0.0, 0.0});
-  }
+  Vec restState(const Eigen::Vector3d &p, double yaw) const override { return vec({p.x(), p.y(), yaw, 0.0, 0.0}); }
   double heading(const Vec &x) const override { return x[2]; }
 };
 

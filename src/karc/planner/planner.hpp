@@ -15,8 +15,8 @@ namespace karc {
 struct PlanOptions {
   double timeLimit = 600.0; ///< wall-clock seconds
   unsigned seed = 0;
-  int threads = 0;   ///< 0: all cores
-  int segments = 0;  ///< K-ARC's m; 0: the planner's default
+  int threads = 0;  ///< 0: all cores
+  int segments = 0; ///< K-ARC's m; 0: the planner's default
   bool verbose = false;
 };
 
