@@ -1,0 +1,41 @@
+// Kinematic guide paths (K-ARC Alg. 1 lines 2-5): collision-free footprint paths from
+// start to goal that ignore dynamics and (for the single-robot version) other robots,
+// planned with OMPL's geometric planners, simplified, and time-parameterised at the
+// model's cruise speed into a state sequence with a fixed step (headings and
+// velocities filled in where the model has them), usable as optimiser warm starts.
+#pragma once
+
+#include "karc/check/checker.hpp"
+#include "karc/geometry/environment.hpp"
+#include "karc/util/deadline.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace karc {
+
+struct GuidePath {
+  std::vector<Vec> states;   ///< model states, one per step, states.front() == start
+  std::vector<double> times; ///< time of each state (step dt, last step may be shorter)
+  double length = 0.0;       ///< geometric length of the footprint path
+  /// Footprint centre along the path.
+  std::vector<Eigen::Vector3d> positions() const;
+};
+
+struct GuideOptions {
+  unsigned seed = 0;
+  double dt = kMaxStepDuration; ///< time step of the parameterisation
+  double clearance = 0.05;      ///< extra obstacle clearance beyond the footprint radius
+  Deadline deadline = Deadline(1.0);
+};
+
+/// One robot, ignoring the others. nullopt when no path was found in time.
+std::optional<GuidePath> planGuide(const Environment &env, const RobotQuery &q, const GuideOptions &opt);
+
+/// Several robots together (a group planner: geometric planning in the product of their
+/// position spaces with robot-robot clearance), each path time-parameterised on a
+/// common clock so that they do not collide kinematically.
+std::optional<std::vector<GuidePath>> planGroupGuide(const Environment &env, const std::vector<RobotQuery> &qs,
+                                                     const GuideOptions &opt);
+
+} // namespace karc

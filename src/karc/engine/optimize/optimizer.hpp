@@ -1,0 +1,63 @@
+// Free-time trajectory optimisation for one robot, the K-ARC paper's Eq. 2:
+//   min  sum_k beta |u_k|^2 + T dt
+//   s.t. x_0 = start, |x_T - goal| <= tol (angles wrapped), x_{k+1} = x_k + f(x_k, u_k) dt,
+//        control and state bounds, dt in [dtMin, dtMax], obstacle clearance,
+//        clearance from other robots' fixed trajectories (keep-outs) at t0 + k dt,
+//        clearance from (configuration, time interval) keep-outs.
+// Solved with IPOPT through its TNLP interface with sparse exact derivatives.
+#pragma once
+
+#include "karc/check/checker.hpp"
+#include "karc/check/motion.hpp"
+#include "karc/geometry/environment.hpp"
+#include "karc/util/deadline.hpp"
+
+#include <string>
+#include <vector>
+
+namespace karc {
+
+/// A disc/sphere at `center` that must be kept clear during [t0, t1] (absolute time).
+struct TimedKeepOut {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+  double t0 = 0.0, t1 = 0.0;
+};
+
+struct OptimizeProblem {
+  const Environment *env = nullptr;
+  RobotQuery query;         ///< model, radius, start, goal, goal tolerance
+  int steps = 50;           ///< T: number of controls
+  double t0 = 0.0;          ///< absolute time of x_0 (keep-outs are in absolute time)
+  double dtMin = 0.01;      ///< dtMin == dtMax fixes the duration
+  double dtMax = kMaxStepDuration;
+  double beta = 1.0;        ///< control effort weight
+  /// Warm start: states (T+1 of them, or any number: resampled to T+1) and optional
+  /// controls (T) and dt. Typically the time-parameterised guide path.
+  std::vector<Vec> warmStates;
+  std::vector<Vec> warmControls;
+  double warmDt = 0.0;      ///< 0: from the warm states' own timing or dtMax
+  /// Other robots' fixed trajectories to keep clear of (Motion::radius is theirs).
+  std::vector<Motion> keepOuts;
+  std::vector<TimedKeepOut> timedKeepOuts;
+  /// Extra clearance the optimiser asks for beyond r_i + r_j and obstacle contact, so
+  /// that the checker's exact continuous-time tests pass.
+  double margin = 0.02;
+  int maxIterations = 300;
+  Deadline deadline = Deadline::never();
+};
+
+struct OptimizeResult {
+  /// True only when the trajectory passes checkTrajectory and checkKeepOuts.
+  bool success = false;
+  Trajectory traj;      ///< T+1 states, T controls, T equal durations
+  double dt = 0.0;
+  double objective = 0.0;
+  int iterations = 0;
+  std::string status;   ///< IPOPT's status or the checker's first complaint
+  double seconds = 0.0;
+};
+
+OptimizeResult optimizeTrajectory(const OptimizeProblem &problem);
+
+} // namespace karc
