@@ -11,5 +11,7 @@ using Runner = std::function<int()>;
 
 void addCheckCommand(CLI::App &app, Runner &run);
 void addPlanCommand(CLI::App &app, Runner &run);
+void addScenarioCommand(CLI::App &app, Runner &run);
+void addRenderCommand(CLI::App &app, Runner &run);
 
 } // namespace karc::cli

@@ -10,6 +10,8 @@ int main(int argc, char **argv) {
   karc::cli::Runner run;
   karc::cli::addCheckCommand(app, run);
   karc::cli::addPlanCommand(app, run);
+  karc::cli::addScenarioCommand(app, run);
+  karc::cli::addRenderCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {

@@ -1,0 +1,57 @@
+// karc render INSTANCE [SOLUTION] -o FILE: draw an instance, and a solution with the
+// checker's verdict marked on it. The output extension picks the renderer. Exit 2 on bad input.
+#include "commands.hpp"
+#include "karc/check/checker.hpp"
+#include "karc/io/error.hpp"
+#include "karc/render/svg.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+namespace karc::cli {
+
+void addRenderCommand(CLI::App &app, Runner &run) {
+  struct Opts {
+    std::string instance, solution, output;
+  };
+  auto o = std::make_shared<Opts>();
+  auto *sub = app.add_subcommand("render", "Draw an instance and optionally a solution (SVG picture)");
+  sub->add_option("instance", o->instance, "problem file (YAML)")->required();
+  sub->add_option("solution", o->solution, "solution file (YAML)");
+  sub->add_option("-o,--output", o->output, "picture to write: FILE.svg")->required();
+  sub->callback([o, &run] {
+    run = [o] {
+      std::string ext = std::filesystem::path(o->output).extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+      if (ext != ".svg" && ext != ".html")
+        inputError(o->output, 0, "--output", "unknown output format '" + ext + "' (expected .svg or .html)");
+      const Instance inst = loadInstance(o->instance);
+      std::optional<Solution> sol;
+      std::optional<CheckReport> rep;
+      if (!o->solution.empty()) {
+        sol = loadSolution(o->solution, &inst);
+        rep = checkSolution(inst, *sol);
+      }
+      std::string doc;
+      if (ext == ".html")
+        inputError(o->output, 0, "--output", "unsupported output format '.html'");
+      else
+        doc = renderSvg(inst, sol ? &*sol : nullptr, rep ? &*rep : nullptr);
+      try {
+        writeFileAtomic(o->output, doc);
+      } catch (const std::runtime_error &e) {
+        throw InputError(e.what());
+      }
+      std::cout << "wrote " << o->output;
+      if (rep)
+        std::cout << " (" << (rep->valid() ? "valid" : "invalid") << ": " << rep->violations.size() << " violations)";
+      std::cout << "\n";
+      return 0;
+    };
+  });
+}
+
+} // namespace karc::cli

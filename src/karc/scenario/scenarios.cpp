@@ -1,0 +1,166 @@
+// Scenario generator: exact geometry of the four benchmark scenarios (docs/scenarios.md).
+#include "karc/scenario/scenarios.hpp"
+
+#include "karc/io/error.hpp"
+
+#include <algorithm>
+#include <numbers>
+
+namespace karc {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+std::string joined(const std::vector<std::string> &v) {
+  std::string s;
+  for (const auto &x : v)
+    s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+/// The canonical model for `requested` ("" = the first allowed one), if the scenario supports it.
+ModelPtr resolveModel(const std::string &scenario, const std::string &requested,
+                      const std::vector<std::string> &allowed) {
+  const ModelPtr m = makeModel(requested.empty() ? allowed.front() : requested);
+  if (!m || std::find(allowed.begin(), allowed.end(), m->name()) == allowed.end())
+    inputError("scenario " + scenario, 0, "model",
+               "unsupported model '" + requested + "' (supported: " + joined(allowed) + ")");
+  return m;
+}
+
+void addRobot(Instance &inst, const ModelPtr &m, const Eigen::Vector3d &from, const Eigen::Vector3d &to, double yaw) {
+  RobotSpec r;
+  r.type = m->name();
+  r.model = m;
+  r.start = m->restState(from, yaw);
+  r.goal = m->restState(to, yaw);
+  r.radius = m->radius();
+  inst.robots.push_back(std::move(r));
+}
+
+struct CrossLayout {
+  int horizontal, vertical; ///< lane counts
+  double side;              ///< workspace side S
+  /// Coordinate of lane i of n lanes, 1 m apart and centred on S/2.
+  double lane(int i, int n) const { return side / 2 + (i - (n - 1) / 2.0); }
+};
+
+CrossLayout crossLayout(int n) {
+  const int h = (n + 3) / 4, v = n / 4;
+  return {h, v, static_cast<double>(std::max(6, h + 4))};
+}
+
+/// The swapping pairs of every lane at height z (ignored by planar models).
+void addCrossRobots(Instance &inst, const ModelPtr &m, const CrossLayout &c, double z) {
+  const double lo = 1.0, hi = c.side - 1.0;
+  for (int i = 0; i < c.horizontal; ++i) {
+    const double y = c.lane(i, c.horizontal);
+    addRobot(inst, m, {lo, y, z}, {hi, y, z}, 0.0);
+    addRobot(inst, m, {hi, y, z}, {lo, y, z}, kPi);
+  }
+  for (int i = 0; i < c.vertical; ++i) {
+    const double x = c.lane(i, c.vertical);
+    addRobot(inst, m, {x, lo, z}, {x, hi, z}, kPi / 2);
+    addRobot(inst, m, {x, hi, z}, {x, lo, z}, -kPi / 2);
+  }
+}
+
+/// A box as the problem files give it, so that a written and re-read instance is identical.
+Obstacle box(const Eigen::Vector3d &center, const Eigen::Vector3d &size) {
+  Obstacle o;
+  o.type = Obstacle::Type::Box;
+  o.center = center;
+  o.half = size / 2;
+  return o;
+}
+
+void requireEvenTeam(const std::string &scenario, int n) {
+  if (n < 2 || n % 2 != 0 || n > kMaxScenarioRobots)
+    inputError("scenario " + scenario, 0, "robots",
+               "needs an even number of robots from 2 to " + std::to_string(kMaxScenarioRobots) + ", got " +
+                   std::to_string(n));
+}
+
+Instance crossScenario(const std::string &scenario, int n, const std::string &model, bool cluttered) {
+  requireEvenTeam(scenario, n);
+  const ModelPtr m = resolveModel(scenario, model, {"unicycle1", "unicycle2"});
+  const CrossLayout c = crossLayout(n);
+  Instance inst;
+  inst.source = "scenario " + scenario;
+  inst.name = std::string(cluttered ? "cluttered" : "open") + "_cross_" + std::to_string(n) +
+              (m->name() == "unicycle1" ? "" : "_" + m->name());
+  inst.env.dim = 2;
+  inst.env.max = {c.side, c.side, 0.0};
+  addCrossRobots(inst, m, c, 0.0);
+  if (cluttered) {
+    // Box centres midway between neighbouring lanes and half a lane outside the
+    // outermost ones. Without vertical lanes (N = 2) the columns flank the centre line.
+    const int rows = c.horizontal, cols = std::max(c.vertical, 1);
+    for (int a = 0; a <= cols; ++a)
+      for (int b = 0; b <= rows; ++b)
+        inst.env.obstacles.push_back(
+            box({c.side / 2 + a - cols / 2.0, c.side / 2 + b - rows / 2.0, 0.0}, {0.3, 0.3, 0.0}));
+  }
+  validateInstance(inst);
+  return inst;
+}
+
+Instance quadrotorCross(int n, const std::string &model) {
+  const std::string scenario = "quadrotor-cross";
+  requireEvenTeam(scenario, n);
+  const ModelPtr m = resolveModel(scenario, model, {"quadrotor"});
+  const CrossLayout c = crossLayout(n);
+  Instance inst;
+  inst.source = "scenario " + scenario;
+  inst.name = "quadrotor_cross_" + std::to_string(n);
+  inst.env.dim = 3;
+  inst.env.max = {c.side, c.side, 3.0};
+  inst.goalTolerance = 0.5;
+  addCrossRobots(inst, m, c, 1.5);
+  validateInstance(inst);
+  return inst;
+}
+
+Instance quadrotorInlet(int n, const std::string &model) {
+  const std::string scenario = "quadrotor-inlet";
+  if (n != 2)
+    inputError("scenario " + scenario, 0, "robots", "is defined for 2 robots only, got " + std::to_string(n));
+  const ModelPtr m = resolveModel(scenario, model, {"quadrotor"});
+  Instance inst;
+  inst.source = "scenario " + scenario;
+  inst.name = "quadrotor_inlet_2";
+  inst.env.dim = 3;
+  inst.env.max = {6.0, 2.5, 2.0};
+  inst.goalTolerance = 0.5;
+  // Free space: the corridor x in [0, 6], y, z in [0.65, 1.35] and the inlet pocket
+  // x in [2.6, 3.4], y in [1.35, 2.15] at the same height. Six boxes fill the rest.
+  auto &obs = inst.env.obstacles;
+  obs.push_back(box({3, 1.25, 0.325}, {6, 2.5, 0.65}));  // floor
+  obs.push_back(box({3, 1.25, 1.675}, {6, 2.5, 0.65}));  // ceiling
+  obs.push_back(box({3, 0.325, 1}, {6, 0.65, 0.7}));     // closed side wall
+  obs.push_back(box({1.3, 1.925, 1}, {2.6, 1.15, 0.7})); // wall before the inlet
+  obs.push_back(box({4.7, 1.925, 1}, {2.6, 1.15, 0.7})); // wall after the inlet
+  obs.push_back(box({3, 2.325, 1}, {0.8, 0.35, 0.7}));   // back of the inlet
+  addRobot(inst, m, {0.5, 1, 1}, {5.5, 1, 1}, 0.0);
+  addRobot(inst, m, {5.5, 1, 1}, {0.5, 1, 1}, kPi);
+  validateInstance(inst);
+  return inst;
+}
+
+} // namespace
+
+std::vector<std::string> scenarioNames() {
+  return {"open-cross", "cluttered-cross", "quadrotor-cross", "quadrotor-inlet"};
+}
+
+Instance makeScenario(const std::string &name, int robots, const std::string &model) {
+  if (name == "open-cross" || name == "cluttered-cross")
+    return crossScenario(name, robots, model, name == "cluttered-cross");
+  if (name == "quadrotor-cross")
+    return quadrotorCross(robots, model);
+  if (name == "quadrotor-inlet")
+    return quadrotorInlet(robots, model);
+  inputError("scenario", 0, "name", "unknown scenario '" + name + "' (known: " + joined(scenarioNames()) + ")");
+}
+
+} // namespace karc
