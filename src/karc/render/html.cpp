@@ -1,0 +1,779 @@
+#include "karc/render/html.hpp"
+
+#include "karc/render/palette.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace karc {
+
+namespace {
+
+/// Fixed-point scale of the embedded numbers: 4 decimals.
+constexpr double kScale = 1e4;
+/// Larger magnitudes are not drawable (and would overflow the fixed-point integers).
+constexpr double kDrawable = 1e9;
+
+bool drawable(const Vec &v, Eigen::Index dim) {
+  if (v.size() != dim)
+    return false;
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!(std::abs(v[i]) < kDrawable))
+      return false;
+  return true;
+}
+
+/// The longest well-formed prefix of `traj` (or just `start` when it has none): what
+/// can be drawn of a trajectory the checker may reject.
+Trajectory drawablePrefix(const Model &m, const Trajectory *traj, const Vec &start) {
+  Trajectory out;
+  if (!traj || traj->states.empty() || !drawable(traj->states.front(), m.stateDim())) {
+    out.states.push_back(start);
+    return out;
+  }
+  out.states.push_back(traj->states.front());
+  for (size_t k = 0; k + 1 < traj->states.size() && k < traj->actions.size() && k < traj->durations.size(); ++k) {
+    const double dt = traj->durations[k];
+    if (!drawable(traj->actions[k], m.controlDim()) || !drawable(traj->states[k + 1], m.stateDim()) ||
+        !(dt >= 0.0 && dt < kDrawable))
+      break;
+    out.states.push_back(traj->states[k + 1]);
+    out.actions.push_back(traj->actions[k]);
+    out.durations.push_back(dt);
+  }
+  return out;
+}
+
+void number(std::string &out, double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.4f", std::round(v * kScale) / kScale);
+  std::string s = buf;
+  s.erase(s.find_last_not_of('0') + 1);
+  if (s.back() == '.')
+    s.pop_back();
+  out += s == "-0" ? "0" : s;
+}
+
+void point(std::string &out, const Eigen::Vector3d &p, int dim) {
+  out += '[';
+  for (int c = 0; c < dim; ++c) {
+    if (c)
+      out += ',';
+    number(out, p[c]);
+  }
+  out += ']';
+}
+
+/// Rows of `dim` values as fixed-point integers, each the difference to the same
+/// component one row earlier: smooth motions give short numbers (docs/viewer.md).
+class DeltaArray {
+public:
+  DeltaArray(std::string &out, int dim) : out_(out), last_(static_cast<size_t>(dim), 0) { out_ += '['; }
+  void row(const double *v) {
+    for (size_t c = 0; c < last_.size(); ++c) {
+      const long long q = std::llround(v[c] * kScale);
+      if (!first_)
+        out_ += ',';
+      first_ = false;
+      out_ += std::to_string(q - last_[c]);
+      last_[c] = q;
+    }
+  }
+  void close() { out_ += ']'; }
+
+private:
+  std::string &out_;
+  std::vector<long long> last_;
+  bool first_ = true;
+};
+
+/// A JSON string that is also safe inside a <script> element.
+std::string jsonString(const std::string &s) {
+  const std::string j = nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string out;
+  for (char ch : j)
+    out += ch == '<' ? std::string("\\u003c") : std::string(1, ch);
+  return out;
+}
+
+std::string htmlEscape(const std::string &s) {
+  std::string out;
+  for (char ch : s)
+    switch (ch) {
+    case '<':
+      out += "&lt;";
+      break;
+    case '>':
+      out += "&gt;";
+      break;
+    case '&':
+      out += "&amp;";
+      break;
+    default:
+      out += ch;
+    }
+  return out;
+}
+
+std::string dataJson(const Instance &inst, const Solution &sol, const CheckReport &report) {
+  int dim = inst.env.dim;
+  for (const auto &r : inst.robots)
+    dim = std::max(dim, r.model->workspaceDim());
+
+  std::vector<Motion> motions;
+  std::string o = "{\"name\":" + jsonString(inst.name) + ",\"planner\":" + jsonString(sol.planner);
+  o += ",\"solved\":" + std::string(sol.solved ? "true" : "false");
+  o += ",\"valid\":" + std::string(report.valid() ? "true" : "false");
+  o += ",\"cost\":";
+  number(o, report.cost);
+  o += ",\"makespan\":";
+  number(o, report.makespan);
+  o += ",\"dim\":" + std::to_string(dim) + ",\"scale\":";
+  number(o, kScale);
+
+  o += ",\"env\":{\"min\":";
+  point(o, inst.env.min, dim);
+  o += ",\"max\":";
+  point(o, inst.env.max, dim);
+  o += ",\"obstacles\":[";
+  for (size_t i = 0; i < inst.env.obstacles.size(); ++i) {
+    const Obstacle &ob = inst.env.obstacles[i];
+    o += i ? ",{" : "{";
+    o += "\"c\":";
+    point(o, ob.center, dim);
+    if (ob.type == Obstacle::Type::Box) {
+      o += ",\"h\":";
+      point(o, ob.half, dim);
+    } else {
+      o += ",\"r\":";
+      number(o, ob.radius);
+    }
+    o += '}';
+  }
+  o += "]}";
+
+  o += ",\"robots\":[";
+  for (size_t i = 0; i < inst.robots.size(); ++i) {
+    const RobotSpec &spec = inst.robots[i];
+    const Model &m = *spec.model;
+    const Trajectory traj = drawablePrefix(m, i < sol.result.size() ? &sol.result[i] : nullptr, spec.start);
+    motions.push_back(motionOf(m, traj, spec.radius));
+    const Motion &mo = motions.back();
+    const bool heading = !m.angleIndices().empty();
+    o += i ? ",{" : "{";
+    o += "\"type\":" + jsonString(spec.type) + ",\"r\":";
+    number(o, spec.radius);
+    o += ",\"color\":" + jsonString(robotColor(static_cast<int>(i)));
+    o += ",\"heading\":" + std::string(heading ? "true" : "false");
+    o += ",\"ang\":[";
+    for (size_t a = 0; a < m.angleIndices().size(); ++a) {
+      if (a)
+        o += ',';
+      o += std::to_string(m.angleIndices()[a]);
+    }
+    o += "],\"sd\":" + std::to_string(m.stateDim()) + ",\"cd\":" + std::to_string(m.controlDim());
+    o += ",\"goal\":";
+    point(o, m.position(spec.goal), dim);
+    o += ",\"gh\":";
+    number(o, m.heading(spec.goal));
+    o += ",\"n\":" + std::to_string(mo.times.size());
+
+    o += ",\"t\":";
+    DeltaArray t(o, 1);
+    for (double v : mo.times)
+      t.row(&v);
+    t.close();
+    o += ",\"p\":";
+    DeltaArray p(o, dim);
+    for (const auto &v : mo.pos)
+      p.row(v.data());
+    p.close();
+    if (heading) {
+      o += ",\"h\":";
+      DeltaArray h(o, 1);
+      for (const auto &x : traj.states) {
+        const double v = m.heading(x);
+        h.row(&v);
+      }
+      h.close();
+    }
+    o += ",\"x\":";
+    DeltaArray x(o, m.stateDim());
+    for (const auto &v : traj.states)
+      x.row(v.data());
+    x.close();
+    o += ",\"u\":";
+    DeltaArray u(o, m.controlDim());
+    for (const auto &v : traj.actions)
+      u.row(v.data());
+    u.close();
+    o += '}';
+  }
+  o += ']';
+
+  o += ",\"violations\":[";
+  const int nrobots = static_cast<int>(motions.size());
+  for (size_t i = 0; i < report.violations.size(); ++i) {
+    const Violation &v = report.violations[i];
+    o += i ? ",{" : "{";
+    o += "\"kind\":" + jsonString(v.kind) + ",\"robot\":" + std::to_string(v.robot) +
+         ",\"other\":" + std::to_string(v.other) + ",\"step\":" + std::to_string(v.step) + ",\"time\":";
+    number(o, v.time);
+    o += ",\"msg\":" + jsonString(describe(v));
+    if (v.robot >= 0 && v.robot < nrobots) {
+      const Motion &mo = motions[static_cast<size_t>(v.robot)];
+      o += ",\"a\":";
+      point(o, mo.at(v.time), dim);
+      // The whole offending motion, so the place is visible even between knots.
+      if (v.kind == "obstacle" && v.step >= 0 && static_cast<size_t>(v.step) + 1 < mo.pos.size()) {
+        o += ",\"b\":";
+        point(o, mo.pos[static_cast<size_t>(v.step) + 1], dim);
+      }
+      if (v.kind == "collision" && v.other >= 0 && v.other < nrobots) {
+        o += ",\"o\":";
+        point(o, motions[static_cast<size_t>(v.other)].at(v.time), dim);
+      }
+    }
+    o += '}';
+  }
+  o += "]}";
+  return o;
+}
+
+// The page: markup and style, then the data, then the player. Kept in one file so the
+// output is self-contained without a build step.
+const char *const kHead = R"HTML(<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>@TITLE@</title>
+<style>
+html, body { margin: 0; height: 100%; font: 13px/1.4 system-ui, sans-serif; color: #222; background: #f4f4f4; }
+body { display: flex; flex-direction: column; }
+header { padding: 6px 10px; background: #fff; border-bottom: 1px solid #ddd; display: flex; gap: 14px;
+  align-items: baseline; flex-wrap: wrap; }
+header b { font-size: 15px; }
+.ok { color: #1a7f37; font-weight: 600; }
+.bad { color: #c62828; font-weight: 600; }
+main { flex: 1; display: flex; min-height: 0; }
+#views { flex: 1; display: flex; gap: 4px; padding: 4px; min-width: 0; }
+.view { flex: 1; position: relative; min-width: 0; background: #fff; border: 1px solid #ddd; }
+.view canvas { position: absolute; left: 0; top: 0; width: 100%; height: 100%; cursor: crosshair; }
+.view .label { position: absolute; left: 6px; top: 4px; color: #555; pointer-events: none; }
+aside { width: 320px; background: #fff; border-left: 1px solid #ddd; display: flex; flex-direction: column;
+  min-height: 0; }
+#info { margin: 0; padding: 8px 10px; min-height: 7.5em; border-bottom: 1px solid #ddd; white-space: pre-wrap;
+  font: 12px/1.45 ui-monospace, monospace; }
+#vhead { padding: 6px 10px 2px; font-weight: 600; }
+#violations { flex: 1; overflow: auto; margin: 0; padding: 0 6px 6px 2.4em; font: 12px/1.4 ui-monospace, monospace; }
+#violations li { padding: 2px 4px; cursor: pointer; border-radius: 3px; }
+#violations li:hover { background: #fde7e7; }
+#violations li.now { background: #f8c4c4; }
+footer { display: flex; gap: 10px; align-items: center; padding: 6px 10px; background: #fff;
+  border-top: 1px solid #ddd; }
+footer button { width: 3.2em; font-size: 14px; }
+#slider { flex: 1; }
+#time { font: 13px ui-monospace, monospace; min-width: 15em; }
+#fps { color: #777; min-width: 4.5em; }
+#tip { position: fixed; pointer-events: none; background: rgba(34, 34, 34, .85); color: #fff; padding: 1px 6px;
+  border-radius: 3px; font-size: 12px; display: none; }
+#errors { margin: 0; padding: 6px 10px; color: #fff; background: #c62828; white-space: pre-wrap; }
+#errors:empty, #probe { display: none; }
+</style>
+</head>
+<body>
+<pre id="errors"></pre>
+<script>
+// Installed first, so that failures of the player below are shown (and seen by tests).
+(function () {
+  const report = (msg) => { document.getElementById('errors').textContent += msg + '\n'; };
+  window.addEventListener('error', (e) => report('error: ' + e.message + ' (line ' + e.lineno + ')'));
+  window.addEventListener('unhandledrejection', (e) => report('unhandled rejection: ' + e.reason));
+})();
+</script>
+<header><b id="title"></b><span id="summary"></span></header>
+<main>
+<div id="views"></div>
+<aside><pre id="info"></pre><div id="vhead"></div><ol id="violations"></ol></aside>
+</main>
+<footer>
+<button id="play" title="play / pause (space)">&#9654;</button>
+<input id="slider" type="range" min="0" max="1" step="any" value="0" title="time (arrow keys step)">
+<span id="time"></span>
+<label>speed <select id="speed">
+<option value="0.1">0.1&times;</option><option value="0.25">0.25&times;</option>
+<option value="0.5">0.5&times;</option><option value="1" selected>1&times;</option>
+<option value="2">2&times;</option><option value="4">4&times;</option>
+<option value="8">8&times;</option><option value="16">16&times;</option>
+</select></label>
+<span id="fps"></span>
+</footer>
+<div id="tip"></div>
+<pre id="probe"></pre>
+<script type="application/json" id="karc-data">)HTML";
+
+const char *const kPlayer = R"JS(</script>
+<script>
+'use strict';
+(function () {
+const D = JSON.parse(document.getElementById('karc-data').textContent);
+const $ = (id) => document.getElementById(id);
+const DIM = D.dim;
+
+// Undo the delta encoding: rows of `dim` fixed-point integers, each relative to the row before.
+function decode(a, dim) {
+  const out = new Float64Array(a.length);
+  const acc = new Float64Array(dim);
+  for (let i = 0; i < a.length; i++) {
+    const c = i % dim;
+    acc[c] += a[i];
+    out[i] = acc[c] / D.scale;
+  }
+  return out;
+}
+const wrap = (a) => a - 2 * Math.PI * Math.round(a / (2 * Math.PI));
+
+const R = D.robots.map((r, i) => ({
+  i, type: r.type, r: r.r, color: r.color, heading: r.heading, ang: r.ang, sd: r.sd, cd: r.cd,
+  goal: r.goal, gh: r.gh, n: r.n,
+  t: decode(r.t, 1), p: decode(r.p, DIM), h: r.heading ? decode(r.h, 1) : null,
+  x: decode(r.x, r.sd), u: r.cd > 0 ? decode(r.u, r.cd) : new Float64Array(0),
+  k: 0, s: 0, pos: [0, 0, 0], yaw: 0, bad: 0,
+}));
+const T = R.reduce((m, r) => Math.max(m, r.t[r.n - 1]), 0);
+const V = D.violations.map((v, j) => Object.assign({ j }, v));
+
+// Where a robot is at time t, exactly as the checker's Motion::at: step k = last knot
+// with time <= t, linear inside it; before the first knot and after the last it stays put.
+function locate(r, t) {
+  const ts = r.t, n = r.n;
+  let k = 0, s = 0;
+  if (n > 1 && t > ts[0]) {
+    if (t >= ts[n - 1]) k = n - 1;
+    else {
+      let lo = 0, hi = n - 1;
+      while (hi - lo > 1) {
+        const m = (lo + hi) >> 1;
+        if (ts[m] <= t) lo = m; else hi = m;
+      }
+      const dt = ts[hi] - ts[lo];
+      k = lo;
+      s = dt > 0 ? (t - ts[lo]) / dt : 1;
+    }
+  }
+  r.k = k;
+  r.s = s;
+  const a = k * DIM, b = Math.min(k + 1, n - 1) * DIM;
+  for (let c = 0; c < DIM; c++) r.pos[c] = r.p[a + c] + s * (r.p[b + c] - r.p[a + c]);
+  if (r.heading) r.yaw = r.h[k] + s * wrap(r.h[Math.min(k + 1, n - 1)] - r.h[k]);
+}
+
+// ---- views: one for planar problems, top and side for aerial ones ----
+const VIEWS = (DIM === 3 ? [['top view (x, y)', 0, 1], ['side view (x, z)', 0, 2]] : [['', 0, 1]]).map(
+  ([name, a, b]) => {
+    const box = document.createElement('div');
+    box.className = 'view';
+    const canvas = document.createElement('canvas');
+    box.appendChild(canvas);
+    if (name) {
+      const l = document.createElement('div');
+      l.className = 'label';
+      l.textContent = name;
+      box.appendChild(l);
+    }
+    $('views').appendChild(box);
+    return { box, canvas, ctx: canvas.getContext('2d'), a, b, top: b === 1,
+      still: document.createElement('canvas'), trail: document.createElement('canvas'), trailT: 0,
+      k: 1, ox: 0, oy: 0, dpr: 1 };
+  });
+
+const X = (v, p) => v.ox + (p[v.a] - D.env.min[v.a]) * v.k;
+const Y = (v, p) => v.oy + (D.env.max[v.b] - p[v.b]) * v.k;
+
+function layout() {
+  for (const v of VIEWS) {
+    const dpr = window.devicePixelRatio || 1;
+    const w = Math.max(1, Math.round(v.box.clientWidth * dpr)), h = Math.max(1, Math.round(v.box.clientHeight * dpr));
+    for (const c of [v.canvas, v.still, v.trail]) { c.width = w; c.height = h; }
+    const m = 24 * dpr;
+    const ew = Math.max(D.env.max[v.a] - D.env.min[v.a], 1e-9), eh = Math.max(D.env.max[v.b] - D.env.min[v.b], 1e-9);
+    v.dpr = dpr;
+    v.k = Math.max(1e-9, Math.min((w - 2 * m) / ew, (h - 2 * m) / eh));
+    v.ox = (w - ew * v.k) / 2;
+    v.oy = (h - eh * v.k) / 2;
+    drawStill(v);
+    v.trailT = -Infinity;
+  }
+}
+
+// Workspace, grid, obstacles, planned paths, goals and the places of all violations:
+// everything that does not move, drawn once per layout.
+function drawStill(v) {
+  const g = v.still.getContext('2d'), dpr = v.dpr;
+  const x0 = X(v, D.env.min), y0 = Y(v, D.env.max), x1 = X(v, D.env.max), y1 = Y(v, D.env.min);
+  g.fillStyle = '#eef0f2';
+  g.fillRect(0, 0, v.still.width, v.still.height);
+  g.fillStyle = '#fff';
+  g.fillRect(x0, y0, x1 - x0, y1 - y0);
+  const span = Math.max(D.env.max[v.a] - D.env.min[v.a], D.env.max[v.b] - D.env.min[v.b]);
+  const step = Math.pow(10, Math.floor(Math.log10(span / 4 || 1)));
+  g.strokeStyle = '#e6e6e6';
+  g.lineWidth = dpr;
+  g.beginPath();
+  for (let u = Math.ceil(D.env.min[v.a] / step) * step; u <= D.env.max[v.a]; u += step) {
+    const px = v.ox + (u - D.env.min[v.a]) * v.k;
+    g.moveTo(px, y0); g.lineTo(px, y1);
+  }
+  for (let u = Math.ceil(D.env.min[v.b] / step) * step; u <= D.env.max[v.b]; u += step) {
+    const py = v.oy + (D.env.max[v.b] - u) * v.k;
+    g.moveTo(x0, py); g.lineTo(x1, py);
+  }
+  g.stroke();
+  g.strokeStyle = '#888';
+  g.strokeRect(x0, y0, x1 - x0, y1 - y0);
+  g.fillStyle = '#888';
+  g.font = 11 * dpr + 'px system-ui, sans-serif';
+  g.textBaseline = 'top';
+  g.fillText(step + ' m grid', x0, y1 + 4 * dpr);
+
+  const hitObstacles = new Set(V.filter((w) => w.kind === 'obstacle').map((w) => w.other));
+  D.env.obstacles.forEach((o, j) => {
+    g.beginPath();
+    if (o.h) {
+      const hx = Math.max(o.h[v.a] * v.k, 0.5), hy = Math.max(o.h[v.b] * v.k, 0.5);
+      g.rect(X(v, o.c) - hx, Y(v, o.c) - hy, 2 * hx, 2 * hy);
+    } else {
+      g.arc(X(v, o.c), Y(v, o.c), o.r * v.k, 0, 2 * Math.PI);
+    }
+    g.fillStyle = '#6b6f76';
+    g.fill();
+    if (hitObstacles.has(j)) {
+      g.strokeStyle = '#e53935';
+      g.lineWidth = 3 * dpr;
+      g.stroke();
+    }
+  });
+
+  g.lineJoin = 'round';
+  for (const r of R) {
+    g.globalAlpha = 0.28;
+    g.strokeStyle = r.color;
+    g.lineWidth = dpr;
+    g.beginPath();
+    for (let k = 0; k < r.n; k++) {
+      const p = [r.p[k * DIM], r.p[k * DIM + 1], r.p[k * DIM + 2]];
+      if (k) g.lineTo(X(v, p), Y(v, p)); else g.moveTo(X(v, p), Y(v, p));
+    }
+    g.stroke();
+    g.globalAlpha = 1;
+    const gx = X(v, r.goal), gy = Y(v, r.goal), gr = r.r * v.k;
+    g.setLineDash([4 * dpr, 3 * dpr]);
+    g.lineWidth = 1.5 * dpr;
+    g.beginPath();
+    g.arc(gx, gy, gr, 0, 2 * Math.PI);
+    g.stroke();
+    g.setLineDash([]);
+    g.beginPath();
+    g.moveTo(gx - 3 * dpr, gy); g.lineTo(gx + 3 * dpr, gy);
+    g.moveTo(gx, gy - 3 * dpr); g.lineTo(gx, gy + 3 * dpr);
+    if (r.heading && v.top) {
+      g.moveTo(gx, gy);
+      g.lineTo(gx + gr * Math.cos(r.gh), gy - gr * Math.sin(r.gh));
+    }
+    g.stroke();
+  }
+
+  g.strokeStyle = '#e53935';
+  g.lineWidth = 2 * dpr;
+  for (const w of V) {
+    if (!w.a) continue;
+    const ax = X(v, w.a), ay = Y(v, w.a), d = 4 * dpr;
+    g.beginPath();
+    g.moveTo(ax - d, ay - d); g.lineTo(ax + d, ay + d);
+    g.moveTo(ax - d, ay + d); g.lineTo(ax + d, ay - d);
+    if (w.b) { g.moveTo(ax, ay); g.lineTo(X(v, w.b), Y(v, w.b)); }
+    if (w.o) { g.moveTo(ax, ay); g.lineTo(X(v, w.o), Y(v, w.o)); }
+    g.stroke();
+  }
+}
+
+// Travelled paths, drawn incrementally while time moves forward (redrawn on a jump back),
+// so that long plans do not cost a full polyline per robot per frame.
+function updateTrail(v, t) {
+  const g = v.trail.getContext('2d');
+  let from = v.trailT;
+  if (t < from) {
+    g.clearRect(0, 0, v.trail.width, v.trail.height);
+    from = -Infinity;
+  }
+  g.lineWidth = 2.5 * v.dpr;
+  g.lineJoin = 'round';
+  g.lineCap = 'round';
+  for (const r of R) {
+    locate(r, from);
+    const k0 = r.k, x0 = X(v, r.pos), y0 = Y(v, r.pos);
+    locate(r, t);
+    if (r.k === k0 && x0 === X(v, r.pos) && y0 === Y(v, r.pos)) continue;
+    g.strokeStyle = r.color;
+    g.beginPath();
+    g.moveTo(x0, y0);
+    for (let k = k0 + 1; k <= r.k; k++) {
+      const p = [r.p[k * DIM], r.p[k * DIM + 1], r.p[k * DIM + 2]];
+      g.lineTo(X(v, p), Y(v, p));
+    }
+    g.lineTo(X(v, r.pos), Y(v, r.pos));
+    g.stroke();
+  }
+  v.trailT = t;
+}
+
+// ---- state ----
+let now = 0, playing = false, speed = 1, hover = -1, selected = -1, lastFrame = 0;
+let fpsFrames = 0, fpsSince = 0;
+const NEAR = 0.3; // seconds around a violation during which it is highlighted
+
+function drawFrame() {
+  for (const v of VIEWS) updateTrail(v, now); // leaves every robot located at `now`
+  for (const r of R) r.bad = 0;
+  const active = V.filter((w) => Math.abs(now - w.time) <= NEAR);
+  for (const w of active) {
+    if (w.robot >= 0 && w.robot < R.length) R[w.robot].bad = 1;
+    if (w.kind === 'collision' && w.other >= 0 && w.other < R.length) R[w.other].bad = 1;
+  }
+  for (const v of VIEWS) {
+    const g = v.ctx, dpr = v.dpr;
+    g.drawImage(v.still, 0, 0);
+    g.globalAlpha = 0.75;
+    g.drawImage(v.trail, 0, 0);
+    g.globalAlpha = 1;
+    for (const w of active) {
+      if (!w.a) continue;
+      const fade = 1 - Math.abs(now - w.time) / NEAR;
+      const rr = R[w.robot] ? R[w.robot].r * v.k : 0;
+      g.strokeStyle = 'rgba(229, 57, 53, ' + (0.35 + 0.65 * fade) + ')';
+      g.lineWidth = 3 * dpr;
+      g.beginPath();
+      g.arc(X(v, w.a), Y(v, w.a), rr + 6 * dpr, 0, 2 * Math.PI);
+      if (w.o) {
+        const ro = R[w.other].r * v.k + 6 * dpr;
+        g.moveTo(X(v, w.o) + ro, Y(v, w.o));
+        g.arc(X(v, w.o), Y(v, w.o), ro, 0, 2 * Math.PI);
+      }
+      g.stroke();
+    }
+    g.lineWidth = dpr;
+    for (const r of R) {
+      const x = X(v, r.pos), y = Y(v, r.pos), rr = Math.max(r.r * v.k, 2 * dpr);
+      g.beginPath();
+      g.arc(x, y, rr, 0, 2 * Math.PI);
+      g.fillStyle = r.color;
+      g.fill();
+      g.strokeStyle = r.bad ? '#e53935' : 'rgba(0, 0, 0, .55)';
+      g.lineWidth = (r.bad ? 3 : 1) * dpr;
+      g.stroke();
+      if (r.heading && v.top) {
+        const c = Math.cos(r.yaw), s = Math.sin(r.yaw);
+        g.strokeStyle = '#fff';
+        g.lineWidth = Math.max(1.5 * dpr, 0.18 * rr);
+        g.beginPath();
+        g.moveTo(x + 0.35 * rr * c, y - 0.35 * rr * s);
+        g.lineTo(x + 0.95 * rr * c, y - 0.95 * rr * s);
+        g.stroke();
+      }
+      if (r.i === selected || r.i === hover) {
+        g.strokeStyle = '#111';
+        g.lineWidth = 2 * dpr;
+        g.setLineDash(r.i === selected ? [] : [3 * dpr, 3 * dpr]);
+        g.beginPath();
+        g.arc(x, y, rr + 4 * dpr, 0, 2 * Math.PI);
+        g.stroke();
+        g.setLineDash([]);
+      }
+      if (rr >= 6 * dpr) {
+        g.fillStyle = '#222';
+        g.font = 11 * dpr + 'px system-ui, sans-serif';
+        g.textBaseline = 'bottom';
+        g.fillText(String(r.i), x + 0.75 * rr, y - 0.75 * rr);
+      }
+    }
+  }
+  $('time').textContent = 't = ' + now.toFixed(2) + ' s / ' + T.toFixed(2) + ' s';
+  $('slider').value = String(now);
+  for (const w of V) w.li.classList.toggle('now', Math.abs(now - w.time) <= NEAR);
+  showInfo();
+  if (!playing) probe();
+}
+
+// Test hook (docs/viewer.md): the canvas pixel under robot 0's first position.
+function probe() {
+  if (!R.length) return;
+  const v = VIEWS[0], r = R[0];
+  const p = [r.p[0], r.p[1], r.p[2]];
+  const x = Math.round(X(v, p)), y = Math.round(Y(v, p));
+  const px = v.ctx.getImageData(x, y, 1, 1).data;
+  $('probe').textContent = JSON.stringify({ t: now, x, y, rgba: Array.from(px) });
+}
+
+const fmt = (a) => '[' + Array.from(a, (z) => z.toFixed(3)).join(', ') + ']';
+function showInfo() {
+  const i = hover >= 0 ? hover : selected;
+  if (i < 0) {
+    $('info').textContent = 'hover over or click a robot to see\nits state and control at this instant';
+    return;
+  }
+  const r = R[i];
+  const last = r.n - 1, k = r.k, s = r.s;
+  // The state moves linearly inside an Euler step too (angles along the short way).
+  const x = new Float64Array(r.sd);
+  for (let c = 0; c < r.sd; c++) {
+    const a = r.x[k * r.sd + c], b = r.x[Math.min(k + 1, last) * r.sd + c];
+    x[c] = a + s * (r.ang.includes(c) ? wrap(b - a) : b - a);
+  }
+  const lines = ['robot ' + i + '  ' + r.type + '  radius ' + r.r];
+  if (k < last) {
+    lines.push('step ' + k + ' of ' + last + '  [' + r.t[k].toFixed(3) + ', ' + r.t[k + 1].toFixed(3) + '] s');
+    lines.push('x = ' + fmt(x));
+    lines.push('u = ' + fmt(r.u.subarray(k * r.cd, (k + 1) * r.cd)));
+  } else {
+    lines.push((now >= r.t[last] && last > 0 ? 'finished at ' : 'at rest, t = ') + r.t[last].toFixed(3) + ' s');
+    lines.push('x = ' + fmt(x));
+    lines.push('u = none (holds its last state)');
+  }
+  const mine = V.filter((w) => w.robot === i || (w.kind === 'collision' && w.other === i));
+  if (mine.length) lines.push(mine.length + ' violation' + (mine.length > 1 ? 's' : '') + ' (see the list)');
+  $('info').textContent = lines.join('\n');
+}
+
+function request() {
+  if (!playing) drawFrame();
+}
+function seek(t) {
+  now = Math.min(Math.max(Number.isFinite(t) ? t : 0, 0), T);
+  request();
+}
+function setPlaying(on) {
+  if (on && now >= T) now = 0;
+  playing = on && T > 0;
+  $('play').innerHTML = playing ? '&#10074;&#10074;' : '&#9654;';
+  $('fps').textContent = '';
+  if (playing) {
+    lastFrame = fpsSince = performance.now();
+    fpsFrames = 0;
+    requestAnimationFrame(tick);
+  } else drawFrame();
+}
+function tick(ts) {
+  if (!playing) return;
+  now += Math.max(0, ts - lastFrame) / 1000 * speed;
+  lastFrame = ts;
+  if (now >= T) {
+    now = T;
+    setPlaying(false);
+    return;
+  }
+  drawFrame();
+  fpsFrames++;
+  if (ts - fpsSince >= 1000) {
+    $('fps').textContent = Math.round(fpsFrames * 1000 / (ts - fpsSince)) + ' fps';
+    fpsFrames = 0;
+    fpsSince = ts;
+  }
+  requestAnimationFrame(tick);
+}
+
+// ---- page furniture ----
+$('title').textContent = D.name || 'karc solution';
+const n = R.length;
+const sum = [n + ' robot' + (n === 1 ? '' : 's'), 'planner ' + (D.planner || '?'),
+  'makespan ' + D.makespan + ' s', 'cost ' + D.cost + ' s'];
+$('summary').textContent = sum.join(' · ') + ' · ';
+const verdict = document.createElement('span');
+verdict.className = D.valid ? 'ok' : 'bad';
+verdict.textContent = D.valid ? 'valid' : 'INVALID: ' + V.length + ' violation' + (V.length === 1 ? '' : 's');
+$('summary').appendChild(verdict);
+$('vhead').textContent = V.length ? 'Violations (click to jump)' : 'No violations: the checker accepts this solution.';
+for (const w of V) {
+  const li = document.createElement('li');
+  li.textContent = w.msg;
+  li.addEventListener('click', () => {
+    setPlaying(false);
+    if (w.robot >= 0 && w.robot < R.length) selected = w.robot;
+    seek(w.time);
+  });
+  $('violations').appendChild(li);
+  w.li = li;
+}
+$('slider').max = String(T);
+$('slider').addEventListener('input', () => seek(parseFloat($('slider').value)));
+$('play').addEventListener('click', () => setPlaying(!playing));
+$('speed').addEventListener('change', () => { speed = parseFloat($('speed').value); });
+window.addEventListener('keydown', (e) => {
+  if (e.target.tagName === 'SELECT') return;
+  const dt = e.shiftKey ? 1 : 0.1;
+  if (e.key === ' ') setPlaying(!playing);
+  else if (e.key === 'ArrowRight') seek(now + dt);
+  else if (e.key === 'ArrowLeft') seek(now - dt);
+  else if (e.key === 'Home') seek(0);
+  else if (e.key === 'End') seek(T);
+  else return;
+  e.preventDefault();
+});
+
+// The robot under the pointer: nearest footprint within a few pixels.
+function pick(v, e) {
+  const rect = v.canvas.getBoundingClientRect();
+  const mx = (e.clientX - rect.left) * v.dpr, my = (e.clientY - rect.top) * v.dpr;
+  let best = -1, bestD = Infinity;
+  for (const r of R) {
+    const d = Math.hypot(X(v, r.pos) - mx, Y(v, r.pos) - my) - Math.max(r.r * v.k, 2 * v.dpr);
+    if (d < 4 * v.dpr && d < bestD) { best = r.i; bestD = d; }
+  }
+  return best;
+}
+for (const v of VIEWS) {
+  v.canvas.addEventListener('mousemove', (e) => {
+    const h = pick(v, e);
+    const tip = $('tip');
+    if (h >= 0) {
+      tip.style.display = 'block';
+      tip.style.left = e.clientX + 14 + 'px';
+      tip.style.top = e.clientY + 10 + 'px';
+      tip.textContent = 'robot ' + h;
+    } else tip.style.display = 'none';
+    if (h !== hover) { hover = h; request(); }
+  });
+  v.canvas.addEventListener('mouseleave', () => {
+    $('tip').style.display = 'none';
+    if (hover >= 0) { hover = -1; request(); }
+  });
+  v.canvas.addEventListener('click', (e) => { selected = pick(v, e); request(); });
+}
+
+// "#t=3.5" opens paused at that instant; without it the page plays from the start.
+function fromHash() {
+  const m = /(?:^#|&)t=([-+0-9.eE]+)/.exec(location.hash);
+  if (m) { setPlaying(false); seek(parseFloat(m[1])); return true; }
+  return false;
+}
+window.addEventListener('hashchange', fromHash);
+window.addEventListener('resize', () => { layout(); request(); });
+layout();
+if (!fromHash()) setPlaying(true);
+})();
+</script>
+</body>
+</html>
+)JS";
+
+} // namespace
+
+std::string renderHtml(const Instance &inst, const Solution &sol, const CheckReport &report) {
+  std::string head = kHead;
+  const std::string title = "karc: " + (inst.name.empty() ? std::string("solution") : inst.name);
+  head.replace(head.find("@TITLE@"), 7, htmlEscape(title));
+  return head + dataJson(inst, sol, report) + kPlayer;
+}
+
+} // namespace karc
