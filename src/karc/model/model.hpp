@@ -58,6 +58,15 @@ public:
     (void)x;
     return 0.0;
   }
+  /// Bound on the heading rate (0 where the model has no heading).
+  virtual double maxTurnRate() const { return 0.0; }
+  /// A state at position p with heading yaw, its centre moving with velocity v and its heading
+  /// turning at rate w, as far as the state holds velocities (restState where it holds none).
+  virtual Vec movingState(const Eigen::Vector3d &p, double yaw, const Eigen::Vector3d &v, double w) const {
+    (void)v;
+    (void)w;
+    return restState(p, yaw);
+  }
 
   /// Explicit Euler step x + f(x, u) dt.
   Vec step(const Vec &x, const Vec &u, double dt) const { return x + dynamics(x, u) * dt; }

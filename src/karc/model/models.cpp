@@ -51,6 +51,7 @@ public:
   std::optional<Vec> holdControl(const Vec &) const override { return Vec::Zero(2); }
   Vec restState(const Eigen::Vector3d &p, double yaw) const override { return vec({p.x(), p.y(), yaw}); }
   double heading(const Vec &x) const override { return x[2]; }
+  double maxTurnRate() const override { return uhi_[1]; }
 
 private:
   std::string name_;
@@ -94,6 +95,10 @@ public:
   }
   Vec restState(const Eigen::Vector3d &p, double yaw) const override { return vec({p.x(), p.y(), yaw, 0.0, 0.0}); }
   double heading(const Vec &x) const override { return x[2]; }
+  double maxTurnRate() const override { return xhi_[4]; }
+  Vec movingState(const Eigen::Vector3d &p, double yaw, const Eigen::Vector3d &v, double w) const override {
+    return vec({p.x(), p.y(), yaw, v.x() * std::cos(yaw) + v.y() * std::sin(yaw), w});
+  }
 };
 
 /// Planar double integrator: x = [x, y, vx, vy], u = [ax, ay].
@@ -125,6 +130,9 @@ public:
     return std::nullopt;
   }
   Vec restState(const Eigen::Vector3d &p, double) const override { return vec({p.x(), p.y(), 0.0, 0.0}); }
+  Vec movingState(const Eigen::Vector3d &p, double, const Eigen::Vector3d &v, double) const override {
+    return vec({p.x(), p.y(), v.x(), v.y()});
+  }
 };
 
 /// The paper's second-order quadrotor, x = [p, (phi, theta, psi), p', (phi', theta', psi')],
@@ -194,6 +202,13 @@ public:
     return x;
   }
   double heading(const Vec &x) const override { return x[5]; }
+  double maxTurnRate() const override { return xhi_[11]; }
+  Vec movingState(const Eigen::Vector3d &p, double yaw, const Eigen::Vector3d &v, double w) const override {
+    Vec x = restState(p, yaw);
+    x.segment<3>(6) = v;
+    x[11] = w;
+    return x;
+  }
 };
 
 } // namespace

@@ -18,6 +18,7 @@ struct GuidePath {
   std::vector<Vec> states;   ///< model states, one per step, states.front() == start
   std::vector<double> times; ///< time of each state (step dt, last step may be shorter)
   double length = 0.0;       ///< geometric length of the footprint path
+  int dim = 2;               ///< workspace dimension (the position is states[k].head(dim))
   /// Footprint centre along the path.
   std::vector<Eigen::Vector3d> positions() const;
 };
