@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace karc {
@@ -179,20 +180,25 @@ size_t drawableStates(const RobotSpec &r, const Trajectory &t) {
   return n;
 }
 
-/// Where violation v happened, for each robot it involves (empty when it has no place).
+/// Where violation v happened, for each robot it involves. Only kinds with a meaningful
+/// place are marked (collision, obstacle, workspace, start, goal); the rest are counted
+/// in the title.
 std::vector<Eigen::Vector3d> violationPlaces(const Instance &inst, const Solution &sol, const Violation &v) {
   std::vector<Eigen::Vector3d> out;
   const int n = static_cast<int>(std::min(inst.robots.size(), sol.result.size()));
   auto wellFormed = [&](int i) {
+    if (i < 0 || i >= n)
+      return false;
     const Trajectory &t = sol.result[static_cast<size_t>(i)];
-    return i >= 0 && i < n && !t.states.empty() && drawableStates(inst.robots[i], t) == t.states.size() &&
+    return !t.states.empty() && drawableStates(inst.robots[i], t) == t.states.size() &&
            t.actions.size() + 1 == t.states.size() && t.durations.size() == t.actions.size();
   };
   if (v.kind == "collision") {
     for (int i : {v.robot, v.other})
       if (wellFormed(i))
         out.push_back(motionOf(*inst.robots[i].model, sol.result[i], inst.robots[i].radius).at(v.time));
-  } else if (v.robot >= 0 && v.robot < n && v.step >= 0) {
+  } else if ((v.kind == "obstacle" || v.kind == "workspace" || v.kind == "start" || v.kind == "goal") && v.robot >= 0 &&
+             v.robot < n && v.step >= 0) {
     const auto &r = inst.robots[v.robot];
     const Trajectory &t = sol.result[v.robot];
     if (static_cast<size_t>(v.step) < drawableStates(r, t))
@@ -371,9 +377,11 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
     o << "<g class=\"violations\" stroke=\"#e00\" stroke-width=\"2.5\" stroke-linecap=\"round\">\n";
     for (const auto &v : views) {
       o << "<g clip-path=\"url(#" << v.clip << ")\">\n";
+      std::set<std::pair<long, long>> drawn; // one cross per pixel
       for (const auto &viol : report->violations)
         for (const auto &p : violationPlaces(inst, *sol, viol))
-          drawCross(o, v, p, 6);
+          if (drawn.emplace(std::lround(v.px(p)), std::lround(v.py(p))).second)
+            drawCross(o, v, p, 6);
       o << "</g>\n";
     }
     o << "</g>\n";
