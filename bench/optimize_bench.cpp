@@ -1,0 +1,142 @@
+// optimizeTrajectory on 50-step segments (docs/optimizer.md): unicycle1 among five boxes,
+// unicycle2 and the quadrotor, each alone and with one other robot crossing, warm-started
+// from a straight, guide-like path at cruise speed. Counter "ok" is the success rate.
+#include "karc/engine/optimize/optimizer.hpp"
+#include "karc/engine/optimize/trajectory_nlp.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+namespace karc {
+namespace {
+
+Obstacle box(double x, double y, double hx, double hy) {
+  Obstacle o;
+  o.center = {x, y, 0};
+  o.half = {hx, hy, 0};
+  return o;
+}
+
+Obstacle sphere(double x, double y, double z, double r) {
+  Obstacle o;
+  o.type = Obstacle::Type::Sphere;
+  o.center = {x, y, z};
+  o.radius = r;
+  return o;
+}
+
+const Environment &planar() {
+  static const Environment env = [] {
+    Environment e;
+    e.dim = 2;
+    e.max = {5, 5, 0};
+    e.obstacles = {box(2.5, 2.5, 0.4, 0.4), box(1.2, 1.0, 0.3, 0.3), box(3.8, 4.0, 0.3, 0.3), box(1.2, 4.2, 0.3, 0.3),
+                   box(3.8, 0.8, 0.3, 0.3)};
+    return e;
+  }();
+  return env;
+}
+
+const Environment &aerial() {
+  static const Environment env = [] {
+    Environment e;
+    e.dim = 3;
+    e.max = {5, 5, 3};
+    e.obstacles = {sphere(2.0, 1.2, 1.0, 0.3), sphere(2.6, 2.55, 1.4, 0.4)};
+    return e;
+  }();
+  return env;
+}
+
+/// The segment start -> goal for `model`, warm-started from the straight line at cruise speed
+/// (heading along it), optionally with one robot crossing it half-way.
+OptimizeProblem segment(const char *model, const Environment &env, Eigen::Vector3d a, Eigen::Vector3d b,
+                        bool crossing) {
+  const Model &m = *makeModel(model);
+  const int T = 50;
+  const Eigen::Vector3d dir = (b - a).normalized();
+  const double yaw = m.workspaceDim() == 2 ? std::atan2(dir.y(), dir.x()) : 0.0;
+  OptimizeProblem p;
+  p.env = &env;
+  p.query.model = &m;
+  p.query.radius = m.radius();
+  p.query.start = m.restState(a, yaw);
+  p.query.goal = m.restState(b, yaw);
+  p.query.goalTolerance = 0.2;
+  p.steps = T;
+  p.beta = 0.1;
+  const double dt = std::min(kMaxStepDuration, (b - a).norm() / (T * m.cruiseSpeed()));
+  for (int k = 0; k <= T; ++k) {
+    const double s = static_cast<double>(k) / T;
+    const bool ends = k == 0 || k == T;
+    p.warmStates.push_back(
+        m.movingState(a + s * (b - a), yaw, ends ? Eigen::Vector3d::Zero() : (dir * m.cruiseSpeed()).eval(), 0.0));
+  }
+  p.warmDt = dt;
+  if (crossing) {
+    // Crosses the segment's midpoint perpendicularly, 0.4 s after the warm start passes it.
+    const Eigen::Vector3d mid = 0.5 * (a + b);
+    Eigen::Vector3d side(-dir.y(), dir.x(), 0.0);
+    Motion other;
+    other.radius = m.radius();
+    const double v = 0.4, tc = 0.5 * T * dt + 0.4;
+    for (int k = 0; k <= 100; ++k) {
+      const double t = 0.1 * k;
+      other.times.push_back(t);
+      other.pos.push_back(mid + side * v * (tc - t));
+    }
+    p.keepOuts = {other};
+  }
+  return p;
+}
+
+void run(benchmark::State &state, const OptimizeProblem &p) {
+  detail::SolverOptions options;
+  options.exactHessian = state.range(0) != 0;
+  int ok = 0, runs = 0, iterations = 0;
+  for (auto _ : state) {
+    const OptimizeResult r = detail::optimizeTrajectory(p, options);
+    ok += r.success;
+    iterations += r.iterations;
+    ++runs;
+    benchmark::DoNotOptimize(r.objective);
+  }
+  state.counters["ok"] = static_cast<double>(ok) / runs;
+  state.counters["iters"] = static_cast<double>(iterations) / runs;
+}
+
+void BM_Unicycle1Boxes(benchmark::State &state) {
+  static const auto p = segment("unicycle1", planar(), {0.6, 2.4, 0}, {2.4, 3.4, 0}, false);
+  run(state, p);
+}
+void BM_Unicycle1BoxesKeepOut(benchmark::State &state) {
+  static const auto p = segment("unicycle1", planar(), {0.6, 2.4, 0}, {2.4, 3.4, 0}, true);
+  run(state, p);
+}
+void BM_Unicycle2(benchmark::State &state) {
+  static const auto p = segment("unicycle2", planar(), {0.6, 2.0, 0}, {1.7, 2.7, 0}, false);
+  run(state, p);
+}
+void BM_Unicycle2KeepOut(benchmark::State &state) {
+  static const auto p = segment("unicycle2", planar(), {0.6, 2.0, 0}, {1.7, 2.7, 0}, true);
+  run(state, p);
+}
+void BM_Quadrotor(benchmark::State &state) {
+  static const auto p = segment("quadrotor", aerial(), {1.0, 1.5, 1.0}, {3.0, 2.0, 1.5}, false);
+  run(state, p);
+}
+void BM_QuadrotorKeepOut(benchmark::State &state) {
+  static const auto p = segment("quadrotor", aerial(), {1.0, 1.5, 1.0}, {3.0, 2.0, 1.5}, true);
+  run(state, p);
+}
+
+BENCHMARK(BM_Unicycle1Boxes)->ArgName("exactHessian")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Unicycle1BoxesKeepOut)->ArgName("exactHessian")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Unicycle2)->ArgName("exactHessian")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Unicycle2KeepOut)->ArgName("exactHessian")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Quadrotor)->ArgName("exactHessian")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QuadrotorKeepOut)->ArgName("exactHessian")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+} // namespace
+} // namespace karc

@@ -1,0 +1,529 @@
+// Free-time trajectory optimisation (K-ARC Eq. 2), see optimizer.hpp and docs/optimizer.md:
+// warm start, pruned clearance constraints, IPOPT solve, Euler replay, exact check, and
+// safety passes that add the constraints the check shows missing.
+#include "karc/engine/optimize/optimizer.hpp"
+
+#include "karc/engine/optimize/mumps_lock.hpp"
+#include "karc/engine/optimize/trajectory_nlp.hpp"
+
+#include <coin/IpIpoptApplication.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+namespace karc {
+
+namespace {
+
+using detail::ClearanceRow;
+using detail::NlpSetup;
+using detail::ObstacleRow;
+
+/// The goal constraint asks for this fraction of the tolerance (room for replay drift).
+constexpr double kGoalShrink = 0.95;
+/// Finite state and workspace bounds are tightened by this (relative) amount so that the
+/// Euler replay, which differs from the NLP states by the remaining dynamics residual,
+/// stays inside the checker's 1e-9 bound tolerance.
+constexpr double kBoundShrink = 1e-5;
+/// Constraint pairs are kept when the warm start comes this close to violating them.
+constexpr double kWarmSlack = 0.3;
+/// Knots next to a kept (knot, obstacle) pair are kept too (the path bends around obstacles).
+constexpr int kWarmDilation = 2;
+/// Safety passes add pairs the solution comes this close to violating.
+constexpr double kSafetySlack = 0.1;
+constexpr int kMaxPasses = 4;
+/// Keep-out knots are matched over warm dt * [1 - w, 1 + w].
+constexpr double kTimeWindow = 0.3;
+
+std::string returnName(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+  case Ipopt::Solve_Succeeded:
+    return "Solve_Succeeded";
+  case Ipopt::Solved_To_Acceptable_Level:
+    return "Solved_To_Acceptable_Level";
+  case Ipopt::Infeasible_Problem_Detected:
+    return "Infeasible_Problem_Detected";
+  case Ipopt::Search_Direction_Becomes_Too_Small:
+    return "Search_Direction_Becomes_Too_Small";
+  case Ipopt::Diverging_Iterates:
+    return "Diverging_Iterates";
+  case Ipopt::User_Requested_Stop:
+    return "User_Requested_Stop";
+  case Ipopt::Feasible_Point_Found:
+    return "Feasible_Point_Found";
+  case Ipopt::Maximum_Iterations_Exceeded:
+    return "Maximum_Iterations_Exceeded";
+  case Ipopt::Restoration_Failed:
+    return "Restoration_Failed";
+  case Ipopt::Error_In_Step_Computation:
+    return "Error_In_Step_Computation";
+  case Ipopt::Maximum_CpuTime_Exceeded:
+    return "Maximum_CpuTime_Exceeded";
+  case Ipopt::Not_Enough_Degrees_Of_Freedom:
+    return "Not_Enough_Degrees_Of_Freedom";
+  case Ipopt::Invalid_Problem_Definition:
+    return "Invalid_Problem_Definition";
+  case Ipopt::Invalid_Option:
+    return "Invalid_Option";
+  case Ipopt::Invalid_Number_Detected:
+    return "Invalid_Number_Detected";
+  case Ipopt::Unrecoverable_Exception:
+    return "Unrecoverable_Exception";
+  case Ipopt::NonIpopt_Exception_Thrown:
+    return "NonIpopt_Exception_Thrown";
+  case Ipopt::Insufficient_Memory:
+    return "Insufficient_Memory";
+  case Ipopt::Internal_Error:
+    return "Internal_Error";
+  }
+  return "Unknown_Ipopt_Status";
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+double maxMotionSpeed(const Motion &m) {
+  double v = 0.0;
+  for (size_t i = 1; i < m.pos.size(); ++i)
+    if (m.times[i] > m.times[i - 1])
+      v = std::max(v, (m.pos[i] - m.pos[i - 1]).norm() / (m.times[i] - m.times[i - 1]));
+  return v;
+}
+
+double pointSegmentDistance(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * ab - p).norm();
+}
+
+/// Smallest distance from p to where m is during [ta, tb].
+double distanceDuring(const Motion &m, const Eigen::Vector3d &p, double ta, double tb) {
+  Eigen::Vector3d prev = m.at(ta);
+  double best = (prev - p).norm();
+  for (size_t i = 0; i < m.times.size(); ++i)
+    if (m.times[i] > ta && m.times[i] < tb) {
+      best = std::min(best, pointSegmentDistance(p, prev, m.pos[i]));
+      prev = m.pos[i];
+    }
+  return std::min(best, pointSegmentDistance(p, prev, m.at(tb)));
+}
+
+/// The query's state sequence with angles unwrapped (consecutive differences wrapped) and
+/// the first angle moved next to the start's.
+std::vector<Vec> unwrap(const Model &model, const std::vector<Vec> &xs, const Vec &start) {
+  std::vector<Vec> out;
+  out.reserve(xs.size());
+  for (const Vec &x : xs) {
+    const Vec &ref = out.empty() ? start : out.back();
+    Vec y = x;
+    for (int i : model.angleIndices())
+      y[i] = ref[i] + wrapAngle(x[i] - ref[i]);
+    out.push_back(y);
+  }
+  return out;
+}
+
+/// count states, linearly interpolated at uniform parameters of the sequence's index.
+std::vector<Vec> resample(const std::vector<Vec> &xs, int count) {
+  if (static_cast<int>(xs.size()) == count)
+    return xs;
+  std::vector<Vec> out;
+  const double last = static_cast<double>(xs.size() - 1);
+  for (int k = 0; k < count; ++k) {
+    const double s = count > 1 ? last * k / (count - 1) : 0.0;
+    const size_t i = std::min(static_cast<size_t>(s), xs.size() - 1);
+    if (i + 1 >= xs.size()) {
+      out.push_back(xs.back());
+      continue;
+    }
+    const double a = s - static_cast<double>(i);
+    out.push_back((1 - a) * xs[i] + a * xs[i + 1]);
+  }
+  return out;
+}
+
+/// Least-squares control for x -> xn in one Euler step (exact for control-affine f).
+Vec fitControl(const Model &model, const Vec &x, const Vec &xn, double dt) {
+  Vec u0 = Vec::Zero(model.controlDim());
+  for (int c = 0; c < model.controlDim(); ++c) {
+    const double lo = model.controlLower()[c], hi = model.controlUpper()[c];
+    if (std::isfinite(lo) && std::isfinite(hi))
+      u0[c] = 0.5 * (lo + hi);
+  }
+  u0 = model.clampControl(u0);
+  Mat fx, fu;
+  model.jacobians(x, u0, fx, fu);
+  const Vec r = (xn - x) / dt - model.dynamics(x, u0);
+  return model.clampControl(u0 + fu.completeOrthogonalDecomposition().solve(r));
+}
+
+struct Context {
+  Context(const OptimizeProblem &problem, const Model &m) : p(problem), model(m) {}
+  const OptimizeProblem &p;
+  const Model &model;
+  int T = 0, n = 0, m = 0, wd = 0;
+  double vmax = 0.0;
+  double obstacleClearance = 0.0;   ///< sd(p_k) required at knots
+  std::vector<double> keepOutSpeed; ///< max speed of each keep-out motion
+  std::vector<Motion> motions;      ///< keep-outs as the NLP sees them
+  /// Pairs already constrained: (kind, knot, source, sub).
+  std::set<std::tuple<int, int, int, int>> present;
+};
+
+enum Kind { KObstacle, KMoving, KPostEnd, KTimed };
+
+ObstacleRow obstacleRow(const Context &c, int k, int o) { return {k, o, c.obstacleClearance}; }
+
+ClearanceRow movingRow(const Context &c, int k, int j) {
+  ClearanceRow r;
+  r.knot = k;
+  r.motion = j;
+  // Between knots both footprints drift by at most (v_i + v_j) dt / 2 from the nearest knot.
+  r.base = c.p.query.radius + c.motions[static_cast<size_t>(j)].radius + c.p.margin;
+  r.rate = 0.5 * (c.vmax + c.keepOutSpeed[static_cast<size_t>(j)]);
+  return r;
+}
+
+ClearanceRow postEndRow(const Context &c, int j, int i) {
+  // After x_T the robot stays put while keep-out j goes on: clear its knot i by half the
+  // longer adjacent segment so that the segments in between are clear too.
+  const Motion &mo = c.motions[static_cast<size_t>(j)];
+  double seg = 0.0;
+  if (i > 0)
+    seg = std::max(seg, (mo.pos[static_cast<size_t>(i)] - mo.pos[static_cast<size_t>(i - 1)]).norm());
+  if (static_cast<size_t>(i) + 1 < mo.pos.size())
+    seg = std::max(seg, (mo.pos[static_cast<size_t>(i) + 1] - mo.pos[static_cast<size_t>(i)]).norm());
+  ClearanceRow r;
+  r.knot = c.T;
+  r.point = mo.pos[static_cast<size_t>(i)];
+  r.base = c.p.query.radius + mo.radius + c.p.margin + 0.5 * seg;
+  return r;
+}
+
+ClearanceRow timedRow(const Context &c, int k, int j) {
+  const TimedKeepOut &t = c.p.timedKeepOuts[static_cast<size_t>(j)];
+  ClearanceRow r;
+  r.knot = k;
+  r.point = t.center;
+  r.base = c.p.query.radius + t.radius + c.p.margin;
+  r.rate = 0.5 * c.vmax;
+  return r;
+}
+
+/// Adds every pair the states xs (at step dt) come within `slack` of violating; with dtLo/dtHi
+/// the keep-out times are matched over that range of step durations. Returns the count added.
+int addPairs(Context &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo, double dtHi, double slack,
+             int dilation) {
+  int added = 0;
+  const auto &obs = c.p.env->obstacles;
+  const double t0 = c.p.t0;
+  auto mark = [&](int kind, int k, int src, int sub) { return c.present.insert({kind, k, src, sub}).second; };
+  for (size_t o = 0; o < obs.size(); ++o) {
+    std::vector<bool> near(static_cast<size_t>(c.T + 1), false);
+    for (int k = 1; k <= c.T; ++k)
+      near[static_cast<size_t>(k)] =
+          obs[o].signedDistance(c.model.position(xs[static_cast<size_t>(k)])) < c.obstacleClearance + slack;
+    for (int k = 1; k <= c.T; ++k) {
+      bool use = false;
+      for (int d = -dilation; d <= dilation && !use; ++d)
+        use = k + d >= 1 && k + d <= c.T && near[static_cast<size_t>(k + d)];
+      if (use && mark(KObstacle, k, static_cast<int>(o), 0)) {
+        s.obstacleRows.push_back(obstacleRow(c, k, static_cast<int>(o)));
+        ++added;
+      }
+    }
+  }
+  for (size_t j = 0; j < c.motions.size(); ++j) {
+    const Motion &mo = c.motions[j];
+    for (int k = 1; k <= c.T; ++k) {
+      const ClearanceRow r = movingRow(c, k, static_cast<int>(j));
+      const double d = distanceDuring(mo, c.model.position(xs[static_cast<size_t>(k)]), t0 + k * dtLo, t0 + k * dtHi);
+      if (d < r.base + r.rate * dtHi + slack && mark(KMoving, k, static_cast<int>(j), 0)) {
+        s.clearanceRows.push_back(r);
+        ++added;
+      }
+    }
+    const Eigen::Vector3d pT = c.model.position(xs.back());
+    for (size_t i = 0; i < mo.pos.size(); ++i) {
+      if (mo.times[i] < t0 + c.T * dtLo)
+        continue;
+      const ClearanceRow r = postEndRow(c, static_cast<int>(j), static_cast<int>(i));
+      if ((pT - r.point).norm() < r.base + slack && mark(KPostEnd, c.T, static_cast<int>(j), static_cast<int>(i))) {
+        s.clearanceRows.push_back(r);
+        ++added;
+      }
+    }
+  }
+  for (size_t j = 0; j < c.p.timedKeepOuts.size(); ++j) {
+    const TimedKeepOut &t = c.p.timedKeepOuts[j];
+    for (int k = 1; k <= c.T; ++k) {
+      // Knot k's step [t_k - dt, t_k + dt] can overlap [t.t0, t.t1]; after the end the robot stays.
+      const double lo = t0 + k * dtLo - dtHi, hi = k == c.T ? 1e300 : t0 + k * dtHi + dtHi;
+      if (hi < t.t0 || lo > t.t1)
+        continue;
+      const ClearanceRow r = timedRow(c, k, static_cast<int>(j));
+      const double d = (c.model.position(xs[static_cast<size_t>(k)]) - t.center).norm();
+      if (d < r.base + r.rate * dtHi + slack && mark(KTimed, k, static_cast<int>(j), 0)) {
+        s.clearanceRows.push_back(r);
+        ++added;
+      }
+    }
+  }
+  return added;
+}
+
+/// checkTrajectory plus continuous-time clearance from the keep-outs from t0 on (the robot's
+/// motion before t0 is not this trajectory's).
+std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj) {
+  std::vector<Violation> out = checkTrajectory(*p.env, p.query, traj, 0, p.t0);
+  if (!out.empty())
+    return out;
+  const Motion me = motionOf(*p.query.model, traj, p.query.radius, p.t0);
+  for (size_t j = 0; j < p.keepOuts.size(); ++j)
+    if (auto c = firstConflict(me, p.keepOuts[j], p.t0)) {
+      Violation v;
+      v.kind = "collision";
+      v.other = static_cast<int>(j);
+      v.time = c->time;
+      v.message = "closer than " + fmt(me.radius + p.keepOuts[j].radius) + " to keep-out " + std::to_string(j) +
+                  " (distance " + fmt(c->distance) + ")";
+      out.push_back(v);
+    }
+  for (size_t j = 0; j < p.timedKeepOuts.size(); ++j) {
+    const TimedKeepOut &t = p.timedKeepOuts[j];
+    if (t.t1 < p.t0)
+      continue;
+    Motion still;
+    still.pos = {t.center, t.center};
+    still.times = {t.t0, t.t1};
+    still.radius = t.radius;
+    if (auto c = firstConflict(me, still, std::max(p.t0, t.t0), t.t1)) {
+      Violation v;
+      v.kind = "collision";
+      v.other = static_cast<int>(j);
+      v.time = c->time;
+      v.message = "closer than " + fmt(me.radius + t.radius) + " to timed keep-out " + std::to_string(j);
+      out.push_back(v);
+    }
+  }
+  return out;
+}
+
+std::optional<std::string> invalid(const OptimizeProblem &p) {
+  const Model *m = p.query.model;
+  if (p.env == nullptr || m == nullptr)
+    return "environment and model are required";
+  if (p.steps < 1)
+    return "steps must be positive";
+  if (p.query.start.size() != m->stateDim() || p.query.goal.size() != m->stateDim())
+    return "start or goal of wrong dimension";
+  if (!(p.dtMin > 0.0 && p.dtMin <= p.dtMax && p.dtMax <= kMaxStepDuration))
+    return "need 0 < dtMin <= dtMax <= " + fmt(kMaxStepDuration);
+  for (const Vec &x : p.warmStates)
+    if (x.size() != m->stateDim() || !x.allFinite())
+      return "warm state of wrong dimension or not finite";
+  return std::nullopt;
+}
+
+struct SolveOutcome {
+  std::vector<double> z;
+  std::string status;
+  double objective = 0.0;
+  int iterations = 0;
+  bool deadlineHit = false;
+};
+
+SolveOutcome solve(NlpSetup setup, const OptimizeProblem &p) {
+  SolveOutcome out;
+  // Without the MUMPS wrapper the whole application (whose constructor and destructor call
+  // MUMPS too) must run under the lock.
+  std::unique_lock<std::mutex> whole;
+  if (!detail::mumpsCallsSerialised())
+    whole = std::unique_lock<std::mutex>(detail::solverMutex());
+  try {
+    auto *raw = new detail::TrajectoryNlp(std::move(setup), p.deadline);
+    Ipopt::SmartPtr<Ipopt::TNLP> nlp = raw;
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false, false);
+    std::istringstream noOptionsFile;
+    if (app->Initialize(noOptionsFile) != Ipopt::Solve_Succeeded) {
+      out.status = "IPOPT initialisation failed";
+      return out;
+    }
+    auto o = app->Options();
+    o->SetIntegerValue("print_level", 0);
+    o->SetStringValue("sb", "yes");
+    o->SetNumericValue("tol", 1e-4);
+    o->SetNumericValue("acceptable_tol", 1e-3);
+    o->SetNumericValue("constr_viol_tol", 1e-6);
+    o->SetNumericValue("acceptable_constr_viol_tol", 1e-6);
+    o->SetIntegerValue("max_iter", std::max(1, p.maxIterations));
+    o->SetNumericValue("max_cpu_time", std::max(1e-3, p.deadline.remaining()));
+    o->SetStringValue("hessian_approximation", raw->setup().exactHessian ? "exact" : "limited-memory");
+    const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+    out.status = returnName(st);
+    out.z = raw->solution();
+    out.objective = raw->objective();
+    out.iterations = raw->iterations();
+    out.deadlineHit = raw->stoppedByDeadline() || st == Ipopt::Maximum_CpuTime_Exceeded;
+  } catch (const std::exception &e) {
+    out.status = std::string("exception in IPOPT: ") + e.what();
+  } catch (...) {
+    out.status = "exception in IPOPT";
+  }
+  return out;
+}
+
+} // namespace
+
+OptimizeResult optimizeTrajectory(const OptimizeProblem &problem) { return detail::optimizeTrajectory(problem, {}); }
+
+OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const SolverOptions &options) {
+  Stopwatch watch;
+  OptimizeResult res;
+  auto finish = [&](std::string status) {
+    res.status = std::move(status);
+    res.seconds = watch.seconds();
+    return res;
+  };
+  if (auto why = invalid(p))
+    return finish("invalid problem: " + *why);
+  const Model &model = *p.query.model;
+  Context c(p, model);
+  c.T = p.steps;
+  c.n = model.stateDim();
+  c.m = model.controlDim();
+  c.wd = model.workspaceDim();
+  c.vmax = model.maxSpeed();
+  const double reach = c.T * p.dtMax * c.vmax;
+  const double gap = (model.position(p.query.goal) - model.position(p.query.start)).norm() - p.query.goalTolerance;
+  if (gap > reach)
+    return finish("unreachable: goal is " + fmt(gap) + " beyond the tolerance, T dtMax maxSpeed = " + fmt(reach));
+
+  // Warm states: unwrapped, resampled to T+1, x_0 = start; straight line without any.
+  std::vector<Vec> xs;
+  if (p.warmStates.empty()) {
+    Vec goal = p.query.goal;
+    for (int i : model.angleIndices())
+      goal[i] = p.query.start[i] + wrapAngle(goal[i] - p.query.start[i]);
+    for (int k = 0; k <= c.T; ++k)
+      xs.push_back(p.query.start + (goal - p.query.start) * (static_cast<double>(k) / c.T));
+  } else {
+    xs = resample(unwrap(model, p.warmStates, p.query.start), c.T + 1);
+  }
+  xs.front() = p.query.start;
+  double warmDt = p.warmDt;
+  if (!(warmDt > 0.0)) {
+    double length = 0.0;
+    for (size_t k = 1; k < xs.size(); ++k)
+      length += (model.position(xs[k]) - model.position(xs[k - 1])).norm();
+    warmDt = length > 0.0 ? length / (c.T * model.cruiseSpeed()) : p.dtMax;
+  }
+  warmDt = std::clamp(warmDt, p.dtMin, p.dtMax);
+
+  NlpSetup s;
+  s.model = &model;
+  s.steps = c.T;
+  s.t0 = p.t0;
+  s.dtMin = p.dtMin;
+  s.dtMax = p.dtMax;
+  s.beta = p.beta;
+  s.exactHessian = options.exactHessian;
+  s.start = p.query.start;
+  s.goal = p.query.goal;
+  for (int i : model.angleIndices())
+    s.goal[i] = xs.back()[i] + wrapAngle(s.goal[i] - xs.back()[i]);
+  s.goalRadius = kGoalShrink * p.query.goalTolerance;
+  s.controlScale = Vec::Ones(c.m);
+  for (int j = 0; j < c.m; ++j) {
+    const double b = std::max(std::abs(model.controlLower()[j]), std::abs(model.controlUpper()[j]));
+    if (std::isfinite(b) && b > 0.0)
+      s.controlScale[j] = b;
+  }
+  s.stateLower = model.stateLower();
+  s.stateUpper = model.stateUpper();
+  for (int a = 0; a < c.wd; ++a) {
+    s.stateLower[a] = std::max(s.stateLower[a], p.env->min[a]);
+    s.stateUpper[a] = std::min(s.stateUpper[a], p.env->max[a]);
+  }
+  for (int i = 0; i < c.n; ++i) {
+    if (std::isfinite(s.stateLower[i]))
+      s.stateLower[i] += kBoundShrink * std::max(1.0, std::abs(s.stateLower[i]));
+    if (std::isfinite(s.stateUpper[i]))
+      s.stateUpper[i] -= kBoundShrink * std::max(1.0, std::abs(s.stateUpper[i]));
+  }
+  s.obstacles = &p.env->obstacles;
+  c.motions = p.keepOuts;
+  s.motions = &c.motions;
+  for (const Motion &mo : c.motions)
+    c.keepOutSpeed.push_back(maxMotionSpeed(mo));
+  // Knot clearance that keeps the whole Euler segment clear: a segment of length L whose
+  // ends are D from a set stays sqrt(D^2 - L^2/4) away, with L <= vmax dtMax.
+  const double half = 0.5 * c.vmax * p.dtMax, want = p.query.radius + p.margin;
+  c.obstacleClearance = std::sqrt(want * want + half * half);
+
+  const double dtLo = std::max(p.dtMin, (1 - kTimeWindow) * warmDt);
+  const double dtHi = std::min(p.dtMax, (1 + kTimeWindow) * warmDt);
+  addPairs(c, s, xs, dtLo, dtHi, kWarmSlack, kWarmDilation);
+
+  s.initial.assign(static_cast<size_t>((c.T + 1) * c.n + c.T * c.m + 1), 0.0);
+  for (int k = 0; k <= c.T; ++k)
+    std::copy(xs[static_cast<size_t>(k)].data(), xs[static_cast<size_t>(k)].data() + c.n, s.initial.begin() + k * c.n);
+  for (int k = 0; k < c.T; ++k) {
+    Vec u = static_cast<int>(p.warmControls.size()) == c.T && p.warmControls[static_cast<size_t>(k)].size() == c.m
+                ? model.clampControl(p.warmControls[static_cast<size_t>(k)])
+                : fitControl(model, xs[static_cast<size_t>(k)], xs[static_cast<size_t>(k) + 1], warmDt);
+    for (int j = 0; j < c.m; ++j)
+      s.initial[static_cast<size_t>((c.T + 1) * c.n + k * c.m + j)] = u[j] / s.controlScale[j];
+  }
+  s.initial.back() = warmDt;
+
+  std::string last;
+  for (int pass = 0; pass < kMaxPasses; ++pass) {
+    if (p.deadline.expired())
+      return finish(last.empty() ? "deadline passed before solving" : last + "; deadline passed");
+    SolveOutcome out = solve(s, p);
+    res.iterations += out.iterations;
+    if (out.z.empty())
+      return finish(out.status);
+    const double dt = out.z.back();
+    Trajectory traj;
+    traj.states.push_back(p.query.start);
+    for (int k = 0; k < c.T; ++k) {
+      Vec u = Eigen::Map<const Vec>(out.z.data() + (c.T + 1) * c.n + k * c.m, c.m).cwiseProduct(s.controlScale);
+      traj.push(model, model.clampControl(u), dt);
+    }
+    res.traj = traj;
+    res.dt = dt;
+    res.objective = out.objective;
+    const std::vector<Violation> viol = verify(p, traj);
+    if (viol.empty()) {
+      res.success = true;
+      return finish(out.status);
+    }
+    const Violation &v = viol.front();
+    if (v.kind == "goal")
+      last = out.status + "; replay ends outside the goal region: " + v.message;
+    else
+      last = out.status + "; " + describe(v);
+    if (out.deadlineHit)
+      return finish(last);
+    // Safety pass: constrain what the solution came close to and solve again from it.
+    const std::vector<Vec> ys = unwrap(model, traj.states, p.query.start);
+    if (addPairs(c, s, ys, dt, dt, kSafetySlack, 1) == 0)
+      return finish(last);
+    s.initial = out.z;
+  }
+  return finish(last);
+}
+
+} // namespace karc

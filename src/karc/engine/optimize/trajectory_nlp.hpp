@@ -1,0 +1,150 @@
+// The nonlinear program behind optimizeTrajectory (the K-ARC paper's Eq. 2) as an IPOPT
+// TNLP with sparse exact first and second derivatives. Internal: optimizer.cpp builds it,
+// the derivative tests probe it. Variables z = [x_0 .. x_T, v_0 .. v_{T-1}, dt] with
+// bound-scaled controls u_k = S v_k (S = diag of max |bound|); constraints in this order:
+//   dynamics   x_{k+1} - x_k - f(x_k, S v_k) dt = 0                    (T n rows)
+//   goal       |x_T - goal|^2 <= goalRadius^2                          (1 row)
+//   obstacles  sd_o(p_k) >= minDistance                                 (ObstacleRow)
+//   clearance  |p_k - c_k(dt)|^2 - (base + rate dt)^2 >= 0              (ClearanceRow)
+// where c_k(dt) is a keep-out Motion at t0 + k dt or a fixed point.
+#pragma once
+
+#include "karc/engine/optimize/optimizer.hpp"
+
+#include <coin/IpTNLP.hpp>
+
+#include <array>
+#include <vector>
+
+namespace karc::detail {
+
+/// Signed distance from knot k's footprint centre to obstacle `obstacle` >= minDistance.
+struct ObstacleRow {
+  int knot = 0;
+  int obstacle = 0;
+  double minDistance = 0.0;
+};
+
+/// |p_k - c|^2 >= (base + rate dt)^2, c = motions[motion].at(t0 + k dt), or `point` when motion < 0.
+struct ClearanceRow {
+  int knot = 0;
+  int motion = -1;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  double base = 0.0;
+  double rate = 0.0;
+};
+
+struct NlpSetup {
+  const Model *model = nullptr;
+  int steps = 0;
+  double t0 = 0.0, dtMin = 0.0, dtMax = 0.0, beta = 0.0;
+  Vec start, goal;            ///< goal with its angles shifted near the expected end
+  double goalRadius = 0.0;    ///< |x_T - goal| <= goalRadius
+  Vec controlScale;           ///< S
+  Vec stateLower, stateUpper; ///< model bounds intersected with the workspace (+-inf allowed)
+  const std::vector<Obstacle> *obstacles = nullptr;
+  const std::vector<Motion> *motions = nullptr;
+  std::vector<ObstacleRow> obstacleRows;
+  std::vector<ClearanceRow> clearanceRows;
+  std::vector<double> initial; ///< starting point z (numVariables() values)
+  /// Exact Hessian (FD of the analytic Jacobians for f'') or IPOPT's L-BFGS; see docs/optimizer.md.
+  bool exactHessian = true;
+};
+
+/// Which entries of df/d(x,u) can be nonzero and which (x,u) components f is nonlinear in,
+/// found from exact zero patterns at a few sample points.
+struct ModelStructure {
+  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> fx, fu;
+  std::vector<int> nonlinear;                               ///< indices into (x, u) where df/d(x,u) is not constant
+  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> hess; ///< (n+m)^2 pattern of d2 f_i
+};
+ModelStructure analyseModel(const Model &model);
+
+class TrajectoryNlp final : public Ipopt::TNLP {
+public:
+  TrajectoryNlp(NlpSetup setup, Deadline deadline);
+
+  int numVariables() const { return nz_; }
+  int numConstraints() const { return ng_; }
+  int stateIndex(int k) const { return k * n_; }
+  int controlIndex(int k) const { return (setup_.steps + 1) * n_ + k * m_; }
+  int dtIndex() const { return nz_ - 1; }
+  const NlpSetup &setup() const { return setup_; }
+
+  /// After the solve: the final iterate, its multipliers, IPOPT's return and iteration count.
+  const std::vector<double> &solution() const { return solution_; }
+  Ipopt::SolverReturn solverReturn() const { return return_; }
+  double objective() const { return objective_; }
+  int iterations() const { return iterations_; }
+  bool stoppedByDeadline() const { return deadlineHit_; }
+
+  bool get_nlp_info(Ipopt::Index &n, Ipopt::Index &m, Ipopt::Index &nnz_jac_g, Ipopt::Index &nnz_h_lag,
+                    IndexStyleEnum &index_style) override;
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number *x_l, Ipopt::Number *x_u, Ipopt::Index m, Ipopt::Number *g_l,
+                       Ipopt::Number *g_u) override;
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number *x, bool init_z, Ipopt::Number *z_L,
+                          Ipopt::Number *z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number *lambda) override;
+  bool eval_f(Ipopt::Index n, const Ipopt::Number *x, bool new_x, Ipopt::Number &obj_value) override;
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number *x, bool new_x, Ipopt::Number *grad_f) override;
+  bool eval_g(Ipopt::Index n, const Ipopt::Number *x, bool new_x, Ipopt::Index m, Ipopt::Number *g) override;
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number *x, bool new_x, Ipopt::Index m, Ipopt::Index nele_jac,
+                  Ipopt::Index *iRow, Ipopt::Index *jCol, Ipopt::Number *values) override;
+  bool eval_h(Ipopt::Index n, const Ipopt::Number *x, bool new_x, Ipopt::Number obj_factor, Ipopt::Index m,
+              const Ipopt::Number *lambda, bool new_lambda, Ipopt::Index nele_hess, Ipopt::Index *iRow,
+              Ipopt::Index *jCol, Ipopt::Number *values) override;
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number *x, const Ipopt::Number *z_L,
+                         const Ipopt::Number *z_U, Ipopt::Index m, const Ipopt::Number *g, const Ipopt::Number *lambda,
+                         Ipopt::Number obj_value, const Ipopt::IpoptData *ip_data,
+                         Ipopt::IpoptCalculatedQuantities *ip_cq) override;
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj_value,
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu, Ipopt::Number d_norm,
+                             Ipopt::Number regularization_size, Ipopt::Number alpha_du, Ipopt::Number alpha_pr,
+                             Ipopt::Index ls_trials, const Ipopt::IpoptData *ip_data,
+                             Ipopt::IpoptCalculatedQuantities *ip_cq) override;
+
+private:
+  /// One Jacobian entry of dynamics row i at step k.
+  struct Entry {
+    enum Kind { State, Next, Control, Step } kind;
+    int index; ///< x_k component (State) or control component (Control)
+  };
+  Vec state(const double *z, int k) const;
+  Vec control(const double *z, int k) const;
+  Eigen::Vector3d position(const double *z, int k) const;
+  /// Keep-out centre and its velocity at t0 + k dt (velocity 0 outside the motion).
+  void clearanceCentre(const ClearanceRow &r, double dt, Eigen::Vector3d &c, Eigen::Vector3d &w) const;
+  void buildStructure();
+
+  NlpSetup setup_;
+  Deadline deadline_;
+  ModelStructure structure_;
+  int n_ = 0, m_ = 0, wd_ = 0, nz_ = 0, ng_ = 0;
+  int goalRow_ = 0, obstacleRow0_ = 0, clearanceRow0_ = 0;
+  std::vector<std::vector<Entry>> dynEntries_; ///< per state row i, the same at every step
+  std::vector<Ipopt::Index> jacRow_, jacCol_;
+  // Hessian (lower triangle) and where every contribution goes.
+  std::vector<Ipopt::Index> hessRow_, hessCol_;
+  std::vector<std::pair<int, int>> dynHessPairs_; ///< (a, b) in (x, u) index space, a >= b
+  std::vector<std::vector<int>> dynHess_;         ///< per step: index of each dynHessPairs_ entry
+  std::vector<int> dynDtCols_;                    ///< (x, u) columns of df/d(x,u) that can be nonzero
+  std::vector<std::vector<int>> dynDtHess_;       ///< per step: (dt, column) for each dynDtCols_
+  std::vector<std::vector<int>> objHess_;         ///< per step: v_k diagonal
+  std::vector<int> goalHess_;
+  std::vector<std::array<int, 6>> posHess_; ///< per knot: lower triangle of the position block
+  std::vector<std::array<int, 3>> dtPosHess_;
+  int dtdtHess_ = -1;
+
+  std::vector<double> solution_;
+  Ipopt::SolverReturn return_ = Ipopt::UNASSIGNED;
+  double objective_ = 0.0;
+  int iterations_ = 0;
+  bool deadlineHit_ = false;
+};
+
+/// How IPOPT is run; the public optimizeTrajectory uses the defaults (the benchmark compares).
+struct SolverOptions {
+  bool exactHessian = true;
+};
+OptimizeResult optimizeTrajectory(const OptimizeProblem &problem, const SolverOptions &options);
+
+} // namespace karc::detail
