@@ -1,0 +1,290 @@
+#include "karc/engine/sipp/sipp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <queue>
+
+namespace karc {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A keep-out as the planner sees it: grown by the margins, radius including the robot's.
+struct Grown {
+  Eigen::Vector3d c;
+  double r, t0, t1;
+};
+
+std::vector<Grown> grow(const std::vector<KeepOut> &keepOuts, double radius) {
+  std::vector<Grown> g;
+  g.reserve(keepOuts.size());
+  for (const auto &k : keepOuts)
+    g.push_back({k.center, k.radius + radius + kSippSpaceMargin, k.t0 - kSippTimeMargin, k.t1 + kSippTimeMargin});
+  return g;
+}
+
+std::vector<TimeInterval> safeAt(const Eigen::Vector3d &p, const std::vector<Grown> &keepOuts) {
+  std::vector<TimeInterval> unsafe;
+  for (const auto &k : keepOuts)
+    if ((p - k.c).squaredNorm() < k.r * k.r && k.t0 <= k.t1)
+      unsafe.push_back({k.t0, k.t1});
+  std::sort(unsafe.begin(), unsafe.end(), [](const TimeInterval &a, const TimeInterval &b) { return a.lo < b.lo; });
+  std::vector<TimeInterval> safe;
+  double from = -kInf;
+  for (const auto &u : unsafe) {
+    if (u.lo > from)
+      safe.push_back({from, u.lo});
+    from = std::max(from, u.hi);
+  }
+  if (from < kInf)
+    safe.push_back({from, kInf});
+  return safe;
+}
+
+/// Departure times (open intervals, sorted by start) at which the edge's motion overlaps a
+/// keep-out. Inside Euler step j the centre moves linearly, so the relative times at which
+/// it is within r of the centre form one interval (sa, sb) from a quadratic; a departure at
+/// t overlaps iff t + s lies in [t0, t1] for some such s, i.e. t in (t0 - sb, t1 - sa).
+std::vector<TimeInterval> blockedDepartures(const Model &model, const RoadmapEdge &e,
+                                            const std::vector<Grown> &keepOuts) {
+  std::vector<TimeInterval> out;
+  for (const auto &k : keepOuts) {
+    if (!(k.t0 <= k.t1) || e.bounds.exteriorDistance(k.c) >= k.r)
+      continue;
+    double tau = 0.0;
+    for (size_t j = 0; j < e.motion.actions.size(); ++j) {
+      const double dt = e.motion.durations[j];
+      const Eigen::Vector3d p = model.position(e.motion.states[j]) - k.c;
+      const Eigen::Vector3d v = model.position(e.motion.states[j + 1]) - k.c - p;
+      const double a = v.squaredNorm(), b = p.dot(v), c = p.squaredNorm() - k.r * k.r;
+      double s0 = 1.0, s1 = 0.0;
+      if (a < 1e-30) {
+        if (c < 0.0)
+          s0 = 0.0, s1 = 1.0;
+      } else if (const double disc = b * b - a * c; disc > 0.0) {
+        const double sq = std::sqrt(disc);
+        s0 = std::max(0.0, (-b - sq) / a);
+        s1 = std::min(1.0, (-b + sq) / a);
+      }
+      if (s1 > s0)
+        out.push_back({k.t0 - (tau + s1 * dt), k.t1 - (tau + s0 * dt)});
+      tau += dt;
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const TimeInterval &a, const TimeInterval &b) { return a.lo < b.lo; });
+  return out;
+}
+
+/// Smallest t >= from outside every open interval of `blocked` (sorted by start).
+double earliestFree(const std::vector<TimeInterval> &blocked, double from) {
+  double t = from;
+  for (const auto &b : blocked) {
+    if (b.lo >= t)
+      break;
+    t = std::max(t, b.hi);
+  }
+  return t;
+}
+
+int stepsFor(double total) { return std::max(1, static_cast<int>(std::ceil(total / kMaxStepDuration - 1e-9))); }
+
+struct Node {
+  int v, interval;
+  double g;      ///< arrival time
+  double depart; ///< departure time from the parent
+  int parent, edge;
+};
+
+struct Open {
+  double f, g;
+  int node;
+  bool operator<(const Open &o) const { // std::priority_queue pops the largest
+    if (f != o.f)
+      return f > o.f;
+    if (g != o.g)
+      return g < o.g;
+    return node > o.node;
+  }
+};
+
+} // namespace
+
+std::vector<TimeInterval> safeIntervals(const Eigen::Vector3d &p, double radius, const std::vector<KeepOut> &keepOuts) {
+  return safeAt(p, grow(keepOuts, radius));
+}
+
+int keepOutViolated(const Model &model, double radius, const Trajectory &motion, double t0,
+                    const std::vector<KeepOut> &keepOuts) {
+  const Motion m = motionOf(model, motion, radius, t0);
+  for (size_t i = 0; i < keepOuts.size(); ++i) {
+    const KeepOut &k = keepOuts[i];
+    // Before its start the trajectory does not exist; after its end and t0 nothing moves.
+    const double from = std::max(k.t0, m.start());
+    const double to = std::min(k.t1, std::max(from, m.end()));
+    if (to < from)
+      continue;
+    Motion disc;
+    disc.pos = {k.center, k.center};
+    disc.times = {from, to};
+    disc.radius = k.radius;
+    if (firstConflict(m, disc, from, to))
+      return static_cast<int>(i);
+  }
+  return -1;
+}
+
+SippResult planSipp(const SippProblem &problem) {
+  const Stopwatch clock;
+  SippResult res;
+  const Roadmap &rm = *problem.roadmap;
+  const Model &model = rm.model();
+  const RobotQuery &q = problem.query;
+  const std::vector<Grown> keepOuts = grow(problem.keepOuts, q.radius);
+  const int nv = static_cast<int>(rm.numVertices());
+  auto finish = [&](std::string status) {
+    res.status = std::move(status);
+    res.seconds = clock.seconds();
+    return res;
+  };
+
+  int start = -1;
+  for (int v = 0; v < nv && start < 0; ++v)
+    if (model.distance(rm.vertex(v), q.start) <= 1e-9)
+      start = v;
+  if (start < 0)
+    return finish("start not on the roadmap");
+
+  // Per-vertex safe intervals, per-edge blocked departures: computed on first use.
+  std::vector<std::optional<std::vector<TimeInterval>>> intervals(static_cast<size_t>(nv));
+  std::vector<std::vector<double>> best(static_cast<size_t>(nv));
+  auto intervalsOf = [&](int v) -> const std::vector<TimeInterval> & {
+    auto &iv = intervals[static_cast<size_t>(v)];
+    if (!iv) {
+      iv = safeAt(model.position(rm.vertex(v)), keepOuts);
+      best[static_cast<size_t>(v)].assign(iv->size(), kInf);
+    }
+    return *iv;
+  };
+  std::vector<std::optional<std::vector<TimeInterval>>> blocked(rm.numEdges());
+  auto blockedOf = [&](int e) -> const std::vector<TimeInterval> & {
+    auto &b = blocked[static_cast<size_t>(e)];
+    if (!b)
+      b = blockedDepartures(model, rm.edge(e), keepOuts);
+    return *b;
+  };
+
+  const Eigen::Vector3d goalPos = model.position(q.goal);
+  const double vmax = model.maxSpeed();
+  auto heuristic = [&](int v) {
+    return std::max(0.0, (model.position(rm.vertex(v)) - goalPos).norm() - q.goalTolerance) / vmax;
+  };
+  std::vector<char> isGoal(static_cast<size_t>(nv));
+  for (int v = 0; v < nv; ++v)
+    isGoal[static_cast<size_t>(v)] = model.distance(rm.vertex(v), q.goal) <= q.goalTolerance;
+
+  std::vector<Node> nodes;
+  std::priority_queue<Open> open;
+  {
+    const auto &iv = intervalsOf(start);
+    const auto it = std::find_if(iv.begin(), iv.end(),
+                                 [&](const TimeInterval &s) { return s.lo <= problem.t0 && problem.t0 <= s.hi; });
+    if (it == iv.end())
+      return finish("start blocked");
+    const int si = static_cast<int>(it - iv.begin());
+    best[static_cast<size_t>(start)][static_cast<size_t>(si)] = problem.t0;
+    nodes.push_back({start, si, problem.t0, problem.t0, -1, -1});
+    open.push({problem.t0 + heuristic(start), problem.t0, 0});
+  }
+
+  int goalNode = -1;
+  while (!open.empty()) {
+    if ((res.expansions & 63) == 0 && problem.deadline.expired())
+      return finish("deadline");
+    const Open top = open.top();
+    open.pop();
+    const Node n = nodes[static_cast<size_t>(top.node)];
+    double &bestHere = best[static_cast<size_t>(n.v)][static_cast<size_t>(n.interval)];
+    if (n.g > bestHere || std::isnan(bestHere))
+      continue; // superseded, or already expanded
+    bestHere = std::numeric_limits<double>::quiet_NaN();
+    ++res.expansions;
+    const TimeInterval here = (*intervals[static_cast<size_t>(n.v)])[static_cast<size_t>(n.interval)];
+    if (isGoal[static_cast<size_t>(n.v)] && here.hi == kInf) {
+      goalNode = top.node;
+      break;
+    }
+    const bool canWait = model.holdControl(rm.vertex(n.v)).has_value();
+    for (int e : rm.outEdges(n.v)) {
+      const RoadmapEdge &edge = rm.edge(e);
+      const double d = edge.duration;
+      const auto &targets = intervalsOf(edge.to);
+      for (size_t j = 0; j < targets.size(); ++j) {
+        const TimeInterval &J = targets[j];
+        if (J.hi < n.g + d)
+          continue;
+        const double lo = std::max(n.g, J.lo - d);
+        const double hi = canWait ? std::min(here.hi, J.hi - d) : n.g;
+        if (lo > hi) {
+          if (J.lo - d > hi)
+            break; // later intervals start later still
+          continue;
+        }
+        const double t = earliestFree(blockedOf(e), lo);
+        if (t > hi)
+          continue;
+        const double arrive = t + d;
+        double &b = best[static_cast<size_t>(edge.to)][j];
+        if (!(arrive < b)) // also false once expanded (NaN)
+          continue;
+        b = arrive;
+        nodes.push_back({edge.to, static_cast<int>(j), arrive, t, top.node, e});
+        open.push({arrive + heuristic(edge.to), arrive, static_cast<int>(nodes.size()) - 1});
+      }
+    }
+  }
+  if (goalNode < 0)
+    return finish("no path");
+
+  // The trajectory: hold still until each departure, then the edge's own states, with the
+  // knot between edges being the roadmap vertex itself.
+  std::vector<int> chain;
+  for (int i = goalNode; nodes[static_cast<size_t>(i)].parent >= 0; i = nodes[static_cast<size_t>(i)].parent)
+    chain.push_back(i);
+  std::reverse(chain.begin(), chain.end());
+  Trajectory &traj = res.traj;
+  traj.states.push_back(rm.vertex(start));
+  double t = problem.t0;
+  for (int i : chain) {
+    const Node &n = nodes[static_cast<size_t>(i)];
+    const double wait = n.depart - t;
+    if (wait > 1e-9) { // shorter gaps are rounding between the search's and the trajectory's sums
+      const Vec u = *model.holdControl(traj.states.back());
+      const int steps = stepsFor(wait);
+      for (int k = 0; k < steps; ++k) {
+        traj.push(model, u, wait / steps);
+        t += wait / steps;
+      }
+    }
+    const RoadmapEdge &edge = rm.edge(n.edge);
+    for (size_t k = 0; k < edge.motion.actions.size(); ++k) {
+      traj.actions.push_back(edge.motion.actions[k]);
+      traj.durations.push_back(edge.motion.durations[k]);
+      traj.states.push_back(edge.motion.states[k + 1]);
+      t += edge.motion.durations[k];
+    }
+    traj.states.back() = rm.vertex(edge.to);
+  }
+  res.goalVertex = nodes[static_cast<size_t>(goalNode)].v;
+  res.arrival = t;
+
+  if (const auto v = checkTrajectory(*problem.env, q, traj, 0, problem.t0); !v.empty())
+    return finish("verification failed: " + describe(v.front()));
+  if (const int k = keepOutViolated(model, q.radius, traj, problem.t0, problem.keepOuts); k >= 0)
+    return finish("verification failed: keep-out " + std::to_string(k));
+  res.success = true;
+  return finish("solved");
+}
+
+} // namespace karc

@@ -1,0 +1,79 @@
+// Safe-Interval Path Planning (Phillips & Likhachev, "SIPP: Safe Interval Path Planning
+// for Dynamic Environments", ICRA 2011) on a kinodynamic roadmap (engine/sipp/roadmap.hpp):
+// A* over (vertex, safe interval) states with the arrival time as cost, waiting by holding
+// still where the model can, against keep-outs that are discs/spheres over time intervals
+// (the constraints a K-CBS high level imposes). Departure times are exact: the set of
+// departure times at which an edge's piecewise-linear motion overlaps a keep-out is a
+// union of intervals computed in closed form per Euler step (Sec. IV-B's "earliest
+// arrival time" without discretising time).
+#pragma once
+
+#include "karc/check/checker.hpp"
+#include "karc/engine/sipp/roadmap.hpp"
+#include "karc/util/deadline.hpp"
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace karc {
+
+/// The robot's footprint must not overlap the disc/sphere (center, radius) at any time in
+/// [t0, t1] (absolute time; t1 may be +infinity). Touching is allowed.
+struct KeepOut {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+  double t0 = 0.0;
+  double t1 = std::numeric_limits<double>::infinity();
+};
+
+/// A closed time interval; hi may be +infinity.
+struct TimeInterval {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+};
+
+/// The planner keeps this much extra distance (m) and time (s) from every keep-out, so
+/// that its closed-form times survive rounding and the exact final verification.
+inline constexpr double kSippSpaceMargin = 1e-5;
+inline constexpr double kSippTimeMargin = 1e-6;
+
+/// Maximal intervals (sorted, disjoint) in which a footprint of `radius` at p stays clear
+/// of every keep-out, keep-outs grown by the margins above.
+std::vector<TimeInterval> safeIntervals(const Eigen::Vector3d &p, double radius, const std::vector<KeepOut> &keepOuts);
+
+/// Whether `motion`, starting at absolute time t0 (and standing at its last state forever
+/// after), keeps clear of every keep-out in continuous time: the checker's exact
+/// firstConflict against each keep-out over its interval. Returns the index of the first
+/// keep-out it overlaps, or -1.
+int keepOutViolated(const Model &model, double radius, const Trajectory &motion, double t0,
+                    const std::vector<KeepOut> &keepOuts);
+
+struct SippProblem {
+  const Environment *env = nullptr;
+  const Roadmap *roadmap = nullptr;
+  /// q.start must be a roadmap vertex (Model::distance <= 1e-9); goals are the vertices
+  /// within q.goalTolerance of q.goal.
+  RobotQuery query;
+  double t0 = 0.0; ///< absolute time of the start
+  std::vector<KeepOut> keepOuts;
+  Deadline deadline = Deadline(10.0);
+};
+
+struct SippResult {
+  bool success = false;
+  /// From the start vertex to a goal vertex; passes checkTrajectory(env, query, traj, 0, t0)
+  /// and keepOutViolated(...) == -1.
+  Trajectory traj;
+  double arrival = 0.0; ///< absolute time the robot reaches its goal vertex (t0 + traj.duration())
+  int goalVertex = -1;
+  int expansions = 0;
+  double seconds = 0.0;
+  std::string status; ///< "solved", "no path", "start not on the roadmap", "start blocked", "deadline"
+};
+
+/// Earliest arrival at a goal vertex whose safe interval is unbounded (a finished robot
+/// stays where it is). Deterministic.
+SippResult planSipp(const SippProblem &problem);
+
+} // namespace karc

@@ -1,0 +1,196 @@
+#include "karc/engine/sipp/sipp.hpp"
+
+#include <gtest/gtest.h>
+
+namespace karc {
+namespace {
+
+Environment box(double x0, double y0, double x1, double y1) {
+  Environment env;
+  env.dim = 2;
+  env.min = {x0, y0, 0.0};
+  env.max = {x1, y1, 0.0};
+  return env;
+}
+
+Vec state(double x, double y, double th) {
+  Vec s(3);
+  s << x, y, th;
+  return s;
+}
+
+/// Vertices (0,0), (1,0), ..., (n-1,0) heading +x; edges forward and backward between
+/// neighbours at full speed: 20 steps of 0.1 s, 2 s per edge.
+Roadmap lineRoadmap(const Environment &env, const Model &model, double radius, int n) {
+  std::vector<Vec> states;
+  std::vector<RoadmapMotion> motions;
+  for (int i = 0; i < n; ++i)
+    states.push_back(state(i, 0.0, 0.0));
+  Vec fwd(2), bwd(2);
+  fwd << 0.5, 0.0;
+  bwd << -0.5, 0.0;
+  for (int i = 0; i + 1 < n; ++i) {
+    motions.push_back({i, i + 1, std::vector<Vec>(20, fwd), std::vector<double>(20, 0.1)});
+    motions.push_back({i + 1, i, std::vector<Vec>(20, bwd), std::vector<double>(20, 0.1)});
+  }
+  return buildRoadmap(env, model, radius, states, motions);
+}
+
+/// The result passes the checker and keeps clear of every keep-out (checked here with the
+/// checker's continuous-time clearance).
+void expectValid(const Environment &env, const RobotQuery &q, const SippProblem &p, const SippResult &r) {
+  ASSERT_TRUE(r.success) << r.status;
+  for (const auto &v : checkTrajectory(env, q, r.traj, 0, p.t0))
+    ADD_FAILURE() << describe(v);
+  const Motion m = motionOf(*q.model, r.traj, q.radius, p.t0);
+  for (const auto &k : p.keepOuts) {
+    Motion disc;
+    disc.pos = {k.center, k.center};
+    disc.times = {k.t0, std::min(k.t1, std::max(k.t0, m.end()) + 1.0)};
+    disc.radius = k.radius;
+    EXPECT_GE(minClearance(m, disc, k.t0, std::min(k.t1, std::max(k.t0, m.end()) + 1.0)), -1e-9);
+  }
+  EXPECT_NEAR(r.arrival, p.t0 + r.traj.duration(), 1e-9);
+}
+
+struct LineFixture {
+  Environment env = box(-1.0, -1.0, 5.0, 1.0);
+  ModelPtr model = makeModel("unicycle1");
+  RobotQuery q{model.get(), 0.28, state(0, 0, 0), state(3, 0, 0), 0.2};
+  Roadmap rm = lineRoadmap(env, *model, 0.28, 4);
+  SippProblem problem() const {
+    SippProblem p;
+    p.env = &env;
+    p.roadmap = &rm;
+    p.query = q;
+    return p;
+  }
+};
+
+TEST(Sipp, WaitsForAKeepOutToPassAndArrivesAtTheEarliestTime) {
+  LineFixture f;
+  SippProblem p = f.problem();
+  p.keepOuts.push_back({{2.0, 0.0, 0.0}, 0.2, 0.0, 5.0});
+  const SippResult r = planSipp(p);
+  expectValid(f.env, f.q, p, r);
+  // The footprint may reach x = 2 - 0.48 (keep-out radius + robot radius) at t = 5 at the
+  // earliest, and then drives on to x = 3 at 0.5 m/s; the margins are the planner's.
+  const double edgeX = 2.0 - 0.48 - kSippSpaceMargin;
+  EXPECT_NEAR(r.arrival, 5.0 + kSippTimeMargin + (3.0 - edgeX) / 0.5, 1e-9);
+  EXPECT_EQ(r.goalVertex, 3);
+  bool waited = false;
+  for (const auto &u : r.traj.actions)
+    waited |= u.isZero();
+  EXPECT_TRUE(waited);
+}
+
+TEST(Sipp, DoesNotFinishAtAGoalThatAKeepOutCoversLater) {
+  LineFixture f;
+  SippProblem p = f.problem();
+  const SippResult free = planSipp(p);
+  expectValid(f.env, f.q, p, free);
+  EXPECT_NEAR(free.arrival, 6.0, 1e-9);
+
+  p.keepOuts.push_back({{3.0, 0.0, 0.0}, 0.2, 10.0, 12.0});
+  const SippResult r = planSipp(p);
+  expectValid(f.env, f.q, p, r);
+  // Arriving at 6 and staying would meet the keep-out at t = 10: the robot must come within
+  // 0.48 of the goal only after t = 12.
+  EXPECT_NEAR(r.arrival, 12.0 + kSippTimeMargin + (0.48 + kSippSpaceMargin) / 0.5, 1e-9);
+}
+
+TEST(Sipp, StartTimeIsAbsolute) {
+  LineFixture f;
+  SippProblem p = f.problem();
+  p.t0 = 4.0;
+  p.keepOuts.push_back({{2.0, 0.0, 0.0}, 0.2, 0.0, 5.0});
+  const SippResult r = planSipp(p);
+  expectValid(f.env, f.q, p, r);
+  // Starting at t0 = 4 the footprint reaches x = 1.52 only at t = 7.04, after the keep-out.
+  EXPECT_NEAR(r.arrival, 10.0, 1e-9);
+}
+
+struct LatticeFixture {
+  Environment env = [] {
+    Environment e = box(0.0, 0.0, 4.0, 3.0);
+    Obstacle o;
+    o.type = Obstacle::Type::Box;
+    o.center = {2.0, 1.5, 0.0};
+    o.half = {0.3, 0.6, 0.0};
+    e.obstacles.push_back(o);
+    return e;
+  }();
+  ModelPtr model = makeModel("unicycle1");
+  RobotQuery q{model.get(), 0.28, state(0.5, 1.5, 0.0), state(3.5, 1.5, 0.0), 0.2};
+  Roadmap rm = buildUnicycleLattice(env, q);
+  SippProblem problem() const {
+    SippProblem p;
+    p.env = &env;
+    p.roadmap = &rm;
+    p.query = q;
+    return p;
+  }
+};
+
+TEST(Sipp, LatticeEdgesAreFreeEulerMotionsBetweenTheirVertices) {
+  LatticeFixture f;
+  ASSERT_GT(f.rm.numEdges(), 1000u);
+  EXPECT_EQ(f.rm.vertex(0), f.q.start);
+  for (size_t e = 0; e < f.rm.numEdges(); ++e) {
+    const RoadmapEdge &edge = f.rm.edge(static_cast<int>(e));
+    EXPECT_TRUE(edge.motion.states.front() == f.rm.vertex(edge.from));
+    EXPECT_LE(f.model->distance(edge.motion.states.back(), f.rm.vertex(edge.to)), kRoadmapTolerance);
+    EXPECT_TRUE(motionIsFree(f.env, *f.model, f.q.radius, edge.motion));
+  }
+}
+
+TEST(Sipp, LatticePathAvoidsObstacleAndKeepOuts) {
+  LatticeFixture f;
+  SippProblem p = f.problem();
+  const SippResult free = planSipp(p);
+  expectValid(f.env, f.q, p, free);
+
+  // Block both ways around the obstacle for a while.
+  p.keepOuts.push_back({{2.0, 0.55, 0.0}, 0.3, 0.0, 12.0});
+  p.keepOuts.push_back({{2.0, 2.45, 0.0}, 0.3, 4.0, 9.0});
+  p.keepOuts.push_back({{3.0, 1.5, 0.0}, 0.2, 0.0, 3.0});
+  const SippResult r = planSipp(p);
+  expectValid(f.env, f.q, p, r);
+  // Constraints can only delay the earliest arrival.
+  EXPECT_GE(r.arrival, free.arrival - 1e-9);
+  EXPECT_LE(f.model->distance(r.traj.states.back(), f.q.goal), f.q.goalTolerance);
+}
+
+TEST(Sipp, NoPathWhenTheGoalIsBlockedForever) {
+  LatticeFixture f;
+  SippProblem p = f.problem();
+  p.keepOuts.push_back({{3.5, 1.5, 0.0}, 0.3, 5.0, std::numeric_limits<double>::infinity()});
+  const SippResult r = planSipp(p);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, "no path");
+  EXPECT_GT(r.expansions, 100);
+}
+
+TEST(Sipp, StopsAtTheDeadline) {
+  LatticeFixture f;
+  SippProblem p = f.problem();
+  p.deadline = Deadline(0.0);
+  const SippResult r = planSipp(p);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, "deadline");
+}
+
+TEST(Roadmap, RejectsMotionsThatMissTheirTarget) {
+  const ModelPtr m = makeModel("unicycle1");
+  Roadmap rm(*m);
+  rm.addVertex(state(0, 0, 0));
+  rm.addVertex(state(1, 0, 0));
+  Vec u(2);
+  u << 0.5, 0.0;
+  EXPECT_THROW(rm.addEdge(0, 1, integrateControls(*m, rm.vertex(0), {u}, {0.1})), std::invalid_argument);
+  EXPECT_EQ(
+      rm.addEdge(0, 1, integrateControls(*m, rm.vertex(0), std::vector<Vec>(20, u), std::vector<double>(20, 0.1))), 0);
+}
+
+} // namespace
+} // namespace karc
