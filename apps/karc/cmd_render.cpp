@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "karc/check/checker.hpp"
 #include "karc/io/error.hpp"
+#include "karc/render/html.hpp"
 #include "karc/render/svg.hpp"
 
 #include <algorithm>
@@ -18,10 +19,10 @@ void addRenderCommand(CLI::App &app, Runner &run) {
     std::string instance, solution, output;
   };
   auto o = std::make_shared<Opts>();
-  auto *sub = app.add_subcommand("render", "Draw an instance and optionally a solution (SVG picture)");
+  auto *sub = app.add_subcommand("render", "Draw an instance and optionally a solution (SVG picture, or HTML viewer)");
   sub->add_option("instance", o->instance, "problem file (YAML)")->required();
   sub->add_option("solution", o->solution, "solution file (YAML)");
-  sub->add_option("-o,--output", o->output, "picture to write: FILE.svg")->required();
+  sub->add_option("-o,--output", o->output, "FILE.svg (picture) or FILE.html (animated viewer)")->required();
   sub->callback([o, &run] {
     run = [o] {
       std::string ext = std::filesystem::path(o->output).extension().string();
@@ -36,9 +37,11 @@ void addRenderCommand(CLI::App &app, Runner &run) {
         rep = checkSolution(inst, *sol);
       }
       std::string doc;
-      if (ext == ".html")
-        inputError(o->output, 0, "--output", "unsupported output format '.html'");
-      else
+      if (ext == ".html") {
+        if (!sol)
+          inputError(o->output, 0, "--output", "the HTML viewer plays a solution: give INSTANCE and SOLUTION");
+        doc = renderHtml(inst, *sol, *rep);
+      } else
         doc = renderSvg(inst, sol ? &*sol : nullptr, rep ? &*rep : nullptr);
       try {
         writeFileAtomic(o->output, doc);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 namespace karc {
@@ -97,32 +98,16 @@ std::string jsonString(const std::string &s) {
   return out;
 }
 
-std::string htmlEscape(const std::string &s) {
-  std::string out;
-  for (char ch : s)
-    switch (ch) {
-    case '<':
-      out += "&lt;";
-      break;
-    case '>':
-      out += "&gt;";
-      break;
-    case '&':
-      out += "&amp;";
-      break;
-    default:
-      out += ch;
-    }
-  return out;
-}
-
 std::string dataJson(const Instance &inst, const Solution &sol, const CheckReport &report) {
   int dim = inst.env.dim;
   for (const auto &r : inst.robots)
     dim = std::max(dim, r.model->workspaceDim());
 
   std::vector<Motion> motions;
-  std::string o = "{\"name\":" + jsonString(inst.name) + ",\"planner\":" + jsonString(sol.planner);
+  std::string name = inst.name;
+  if (name.empty() && inst.source != Instance{}.source)
+    name = std::filesystem::path(inst.source).stem().string();
+  std::string o = "{\"name\":" + jsonString(name) + ",\"planner\":" + jsonString(sol.planner);
   o += ",\"solved\":" + std::string(sol.solved ? "true" : "false");
   o += ",\"valid\":" + std::string(report.valid() ? "true" : "false");
   o += ",\"cost\":";
@@ -248,7 +233,7 @@ const char *const kHead = R"HTML(<!DOCTYPE html>
 <head>
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
-<title>@TITLE@</title>
+<title>karc viewer</title>
 <style>
 html, body { margin: 0; height: 100%; font: 13px/1.4 system-ui, sans-serif; color: #222; background: #f4f4f4; }
 body { display: flex; flex-direction: column; }
@@ -262,7 +247,7 @@ main { flex: 1; display: flex; min-height: 0; }
 .view { flex: 1; position: relative; min-width: 0; background: #fff; border: 1px solid #ddd; }
 .view canvas { position: absolute; left: 0; top: 0; width: 100%; height: 100%; cursor: crosshair; }
 .view .label { position: absolute; left: 6px; top: 4px; color: #555; pointer-events: none; }
-aside { width: 320px; background: #fff; border-left: 1px solid #ddd; display: flex; flex-direction: column;
+aside { width: 340px; background: #fff; border-left: 1px solid #ddd; display: flex; flex-direction: column;
   min-height: 0; }
 #info { margin: 0; padding: 8px 10px; min-height: 7.5em; border-bottom: 1px solid #ddd; white-space: pre-wrap;
   font: 12px/1.45 ui-monospace, monospace; }
@@ -321,6 +306,7 @@ const char *const kPlayer = R"JS(</script>
 const D = JSON.parse(document.getElementById('karc-data').textContent);
 const $ = (id) => document.getElementById(id);
 const DIM = D.dim;
+const BAD = '#e00000'; // violations
 
 // Undo the delta encoding: rows of `dim` fixed-point integers, each relative to the row before.
 function decode(a, dim) {
@@ -433,10 +419,6 @@ function drawStill(v) {
   g.stroke();
   g.strokeStyle = '#888';
   g.strokeRect(x0, y0, x1 - x0, y1 - y0);
-  g.fillStyle = '#888';
-  g.font = 11 * dpr + 'px system-ui, sans-serif';
-  g.textBaseline = 'top';
-  g.fillText(step + ' m grid', x0, y1 + 4 * dpr);
 
   const hitObstacles = new Set(V.filter((w) => w.kind === 'obstacle').map((w) => w.other));
   D.env.obstacles.forEach((o, j) => {
@@ -450,7 +432,7 @@ function drawStill(v) {
     g.fillStyle = '#6b6f76';
     g.fill();
     if (hitObstacles.has(j)) {
-      g.strokeStyle = '#e53935';
+      g.strokeStyle = BAD;
       g.lineWidth = 3 * dpr;
       g.stroke();
     }
@@ -485,8 +467,9 @@ function drawStill(v) {
     g.stroke();
   }
 
-  g.strokeStyle = '#e53935';
-  g.lineWidth = 2 * dpr;
+  // Violation places, numbered as in the list (nearby ones share a label). Red with a
+  // white halo, so that they stand out from a red robot.
+  const labels = [];
   for (const w of V) {
     if (!w.a) continue;
     const ax = X(v, w.a), ay = Y(v, w.a), d = 4 * dpr;
@@ -495,8 +478,34 @@ function drawStill(v) {
     g.moveTo(ax - d, ay + d); g.lineTo(ax + d, ay - d);
     if (w.b) { g.moveTo(ax, ay); g.lineTo(X(v, w.b), Y(v, w.b)); }
     if (w.o) { g.moveTo(ax, ay); g.lineTo(X(v, w.o), Y(v, w.o)); }
-    g.stroke();
+    for (const [color, width] of [['#fff', 5], [BAD, 2]]) {
+      g.strokeStyle = color;
+      g.lineWidth = width * dpr;
+      g.stroke();
+    }
+    const near = labels.find((l) => Math.hypot(l.x - ax, l.y - ay) < 12 * dpr);
+    if (!near) labels.push({ x: ax, y: ay, ids: [w.j + 1] });
+    else if (near.ids.length < 5) near.ids.push(w.j + 1);
+    else near.more = true;
   }
+  g.font = 'bold ' + 11 * dpr + 'px system-ui, sans-serif';
+  g.textBaseline = 'bottom';
+  g.lineWidth = 3 * dpr;
+  for (const l of labels) {
+    const text = '#' + l.ids.join(',') + (l.more ? '\u2026' : '');
+    g.strokeStyle = '#fff';
+    g.strokeText(text, l.x + 5 * dpr, l.y - 4 * dpr);
+    g.fillStyle = BAD;
+    g.fillText(text, l.x + 5 * dpr, l.y - 4 * dpr);
+  }
+  g.fillStyle = '#888';
+  g.font = 11 * dpr + 'px system-ui, sans-serif';
+  g.textBaseline = 'top';
+  const corner = (p) => '(' + p[v.a] + ', ' + p[v.b] + ')';
+  g.textAlign = 'right';
+  g.fillText(corner(D.env.max), x1, y1 + 4 * dpr);
+  g.textAlign = 'left';
+  g.fillText(corner(D.env.min) + '   ' + step + ' m grid', x0, y1 + 4 * dpr);
 }
 
 // Travelled paths, drawn incrementally while time moves forward (redrawn on a jump back),
@@ -548,29 +557,16 @@ function drawFrame() {
     g.globalAlpha = 0.75;
     g.drawImage(v.trail, 0, 0);
     g.globalAlpha = 1;
-    for (const w of active) {
-      if (!w.a) continue;
-      const fade = 1 - Math.abs(now - w.time) / NEAR;
-      const rr = R[w.robot] ? R[w.robot].r * v.k : 0;
-      g.strokeStyle = 'rgba(229, 57, 53, ' + (0.35 + 0.65 * fade) + ')';
-      g.lineWidth = 3 * dpr;
-      g.beginPath();
-      g.arc(X(v, w.a), Y(v, w.a), rr + 6 * dpr, 0, 2 * Math.PI);
-      if (w.o) {
-        const ro = R[w.other].r * v.k + 6 * dpr;
-        g.moveTo(X(v, w.o) + ro, Y(v, w.o));
-        g.arc(X(v, w.o), Y(v, w.o), ro, 0, 2 * Math.PI);
-      }
-      g.stroke();
-    }
+    // Aerial robots: the nearer one on top (lower first from above, farther first from the side).
+    const order = DIM === 3 ? R.slice().sort((p, q) => (v.top ? p.pos[2] - q.pos[2] : q.pos[1] - p.pos[1])) : R;
     g.lineWidth = dpr;
-    for (const r of R) {
+    for (const r of order) {
       const x = X(v, r.pos), y = Y(v, r.pos), rr = Math.max(r.r * v.k, 2 * dpr);
       g.beginPath();
       g.arc(x, y, rr, 0, 2 * Math.PI);
       g.fillStyle = r.color;
       g.fill();
-      g.strokeStyle = r.bad ? '#e53935' : 'rgba(0, 0, 0, .55)';
+      g.strokeStyle = r.bad ? BAD : 'rgba(0, 0, 0, .55)';
       g.lineWidth = (r.bad ? 3 : 1) * dpr;
       g.stroke();
       if (r.heading && v.top) {
@@ -597,6 +593,38 @@ function drawFrame() {
         g.textBaseline = 'bottom';
         g.fillText(String(r.i), x + 0.75 * rr, y - 0.75 * rr);
       }
+    }
+    // Violations under way, drawn over the robots.
+    for (const w of active) {
+      if (!w.a) continue;
+      const fade = 1 - Math.abs(now - w.time) / NEAR;
+      const ra = R[w.robot].r * v.k + 6 * dpr, ax = X(v, w.a), ay = Y(v, w.a);
+      g.beginPath();
+      g.arc(ax, ay, ra, 0, 2 * Math.PI);
+      if (w.o) {
+        const ro = R[w.other].r * v.k + 6 * dpr;
+        g.moveTo(X(v, w.o) + ro, Y(v, w.o));
+        g.arc(X(v, w.o), Y(v, w.o), ro, 0, 2 * Math.PI);
+      }
+      g.globalAlpha = 0.4 + 0.6 * fade;
+      g.setLineDash([]);
+      g.strokeStyle = '#fff';
+      g.lineWidth = 6 * dpr;
+      g.stroke();
+      g.setLineDash([5 * dpr, 3 * dpr]);
+      g.strokeStyle = BAD;
+      g.lineWidth = 3 * dpr;
+      g.stroke();
+      g.setLineDash([]);
+      const label = '#' + (w.j + 1) + ' ' + w.kind + (w.o ? ': robots ' + w.robot + ', ' + w.other : ': robot ' + w.robot);
+      g.font = 'bold ' + 12 * dpr + 'px system-ui, sans-serif';
+      g.textBaseline = 'top';
+      g.lineWidth = 3 * dpr;
+      g.strokeStyle = '#fff';
+      g.strokeText(label, ax + ra, ay + ra * 0.7);
+      g.fillStyle = BAD;
+      g.fillText(label, ax + ra, ay + ra * 0.7);
+      g.globalAlpha = 1;
     }
   }
   $('time').textContent = 't = ' + now.toFixed(2) + ' s / ' + T.toFixed(2) + ' s';
@@ -631,7 +659,7 @@ function showInfo() {
     const a = r.x[k * r.sd + c], b = r.x[Math.min(k + 1, last) * r.sd + c];
     x[c] = a + s * (r.ang.includes(c) ? wrap(b - a) : b - a);
   }
-  const lines = ['robot ' + i + '  ' + r.type + '  radius ' + r.r];
+  const lines = ['robot ' + i + ': ' + r.type + ', radius ' + r.r];
   if (k < last) {
     lines.push('step ' + k + ' of ' + last + '  [' + r.t[k].toFixed(3) + ', ' + r.t[k + 1].toFixed(3) + '] s');
     lines.push('x = ' + fmt(x));
@@ -685,6 +713,7 @@ function tick(ts) {
 
 // ---- page furniture ----
 $('title').textContent = D.name || 'karc solution';
+document.title = 'karc: ' + (D.name || 'solution');
 const n = R.length;
 const sum = [n + ' robot' + (n === 1 ? '' : 's'), 'planner ' + (D.planner || '?'),
   'makespan ' + D.makespan + ' s', 'cost ' + D.cost + ' s'];
@@ -770,10 +799,7 @@ if (!fromHash()) setPlaying(true);
 } // namespace
 
 std::string renderHtml(const Instance &inst, const Solution &sol, const CheckReport &report) {
-  std::string head = kHead;
-  const std::string title = "karc: " + (inst.name.empty() ? std::string("solution") : inst.name);
-  head.replace(head.find("@TITLE@"), 7, htmlEscape(title));
-  return head + dataJson(inst, sol, report) + kPlayer;
+  return kHead + dataJson(inst, sol, report) + kPlayer;
 }
 
 } // namespace karc
