@@ -1,5 +1,6 @@
 #include "karc/check/checker.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -21,6 +22,12 @@ Violation make(std::string kind, int robot, int step, double time, std::string m
   v.time = time;
   v.message = std::move(msg);
   return v;
+}
+
+/// The step of `m` under way at time t (motion from knot k to k+1), or its last knot once finished.
+int stepAt(const Motion &m, double t) {
+  const auto it = std::upper_bound(m.times.begin(), m.times.end(), t);
+  return static_cast<int>(std::max<std::ptrdiff_t>(0, it - m.times.begin() - 1));
 }
 
 } // namespace
@@ -107,7 +114,7 @@ std::vector<Violation> checkKeepOuts(const Motion &motion, const std::vector<Mot
   std::vector<Violation> out;
   for (size_t j = 0; j < others.size(); ++j)
     if (auto c = firstConflict(motion, others[j])) {
-      out.push_back(make("collision", robot, -1, c->time,
+      out.push_back(make("collision", robot, stepAt(motion, c->time), c->time,
                          "closer than " + fmt(motion.radius + others[j].radius) + " to keep-out " + std::to_string(j)));
       out.back().other = static_cast<int>(j);
     }
@@ -128,6 +135,10 @@ CheckReport checkSolution(const Instance &inst, const Solution &sol) {
     auto v = checkTrajectory(inst.env, queryOf(inst, static_cast<int>(i)), sol.result[i], static_cast<int>(i));
     for (const auto &x : v)
       wellFormed &= x.kind != "length" && !(x.kind == "state" && x.message == "state is not finite");
+    // Continuous-time motions need non-decreasing, finite knot times.
+    for (double d : sol.result[i].durations)
+      wellFormed &= d >= 0.0;
+    wellFormed &= std::isfinite(sol.result[i].duration());
     rep.violations.insert(rep.violations.end(), v.begin(), v.end());
     rep.cost += sol.result[i].duration();
     rep.makespan = std::max(rep.makespan, sol.result[i].duration());
@@ -139,7 +150,7 @@ CheckReport checkSolution(const Instance &inst, const Solution &sol) {
   for (size_t i = 0; i < motions.size(); ++i)
     for (size_t j = i + 1; j < motions.size(); ++j)
       if (auto c = firstConflict(motions[i], motions[j], 0.0, rep.makespan)) {
-        Violation v = make("collision", static_cast<int>(i), -1, c->time,
+        Violation v = make("collision", static_cast<int>(i), stepAt(motions[i], c->time), c->time,
                            "closer than " + fmt(motions[i].radius + motions[j].radius) + " to robot " +
                                std::to_string(j) + " (min distance " + fmt(c->distance) + ")");
         v.other = static_cast<int>(j);

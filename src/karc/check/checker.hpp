@@ -19,7 +19,8 @@ struct Violation {
   std::string kind; ///< start, goal, length, duration, dynamics, control, state, workspace, obstacle, collision
   int robot = -1;
   int other = -1;    ///< the other robot (collision) or obstacle index (obstacle)
-  int step = -1;     ///< step index k (motion from state k to k+1), or state index
+  int step = -1;     ///< step index k (motion from state k to k+1), or state index; for a
+                     ///< collision, the step of `robot` under way when it begins
   double time = 0.0; ///< seconds from the start
   std::string message;
 };

@@ -10,12 +10,27 @@ namespace karc {
 
 void inputError(const std::string &file, int line, const std::string &field, const std::string &message) {
   std::string s = file;
-  if (line > 0)
-    s += ":" + std::to_string(line);
+  if (line > 0) {
+    s += ':';
+    s += std::to_string(line);
+  }
   s += ": ";
   if (!field.empty())
     s += field + ": ";
-  throw InputError(s + message);
+  s += message;
+  // The message quotes file content; keep it on one line whatever that content is.
+  std::string out;
+  for (char ch : s) {
+    if (ch == '\n')
+      out += "\\n";
+    else if (ch == '\r')
+      out += "\\r";
+    else if (static_cast<unsigned char>(ch) < 0x20)
+      out += ' ';
+    else
+      out += ch;
+  }
+  throw InputError(out);
 }
 
 void writeFileAtomic(const std::string &path, const std::string &content) {

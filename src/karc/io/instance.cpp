@@ -12,7 +12,8 @@ namespace {
 Obstacle parseObstacle(const yaml::Ctx &c, const YAML::Node &n, int dim, const std::string &f) {
   Obstacle o;
   o.line = c.line(n);
-  const std::string type = c.string(c.require(n, "type", f + ".type"), f + ".type");
+  const YAML::Node tn = c.require(n, "type", f + ".type");
+  const std::string type = c.string(tn, f + ".type");
   const YAML::Node cn = c.require(n, "center", f + ".center");
   const Vec center = c.vector(cn, f + ".center");
   if (center.size() != dim)
@@ -35,7 +36,7 @@ Obstacle parseObstacle(const yaml::Ctx &c, const YAML::Node &n, int dim, const s
       c.fail(sn, f + ".size", "radius must be positive");
     o.radius = size[0];
   } else {
-    c.fail(n, f + ".type", "unknown obstacle type '" + type + "' (expected box or sphere)");
+    c.fail(tn, f + ".type", "unknown obstacle type '" + yaml::excerpt(type) + "' (expected box or sphere)");
   }
   return o;
 }
@@ -47,8 +48,10 @@ Instance parseInstance(const std::string &text, const std::string &source) {
   Instance inst;
   inst.source = source;
   const YAML::Node root = yaml::parse(text, source);
+  if (root.IsNull())
+    c.fail(root, "document", "empty file (expected a map with keys environment and robots)");
   if (!root.IsMap())
-    c.fail(root, "", "expected a map with keys environment and robots");
+    c.fail(root, "document", "expected a map with keys environment and robots");
   try {
     if (root["name"])
       inst.name = c.string(root["name"], "name");
@@ -92,7 +95,7 @@ Instance parseInstance(const std::string &text, const std::string &source) {
         std::string known;
         for (const auto &m : modelNames())
           known += (known.empty() ? "" : ", ") + m;
-        c.fail(tn, f + ".type", "unknown model '" + spec.type + "' (known: " + known + ")");
+        c.fail(tn, f + ".type", "unknown model '" + yaml::excerpt(spec.type) + "' (known: " + known + ")");
       }
       if (spec.model->workspaceDim() != inst.env.dim)
         c.fail(tn, f + ".type",
@@ -158,7 +161,7 @@ std::string instanceToYaml(const Instance &inst) {
   std::ostringstream s;
   const int d = inst.env.dim;
   if (!inst.name.empty())
-    s << "name: " << inst.name << "\n";
+    s << "name: " << yaml::quote(inst.name) << "\n";
   s << "environment:\n  min: " << yaml::flow(inst.env.min.head(d)) << "\n  max: " << yaml::flow(inst.env.max.head(d))
     << "\n  obstacles:";
   if (inst.env.obstacles.empty())

@@ -28,8 +28,10 @@ void Solution::updateCost() {
 Solution parseSolution(const std::string &text, const std::string &source, const Instance *inst) {
   const yaml::Ctx c{source};
   const YAML::Node root = yaml::parse(text, source);
+  if (root.IsNull())
+    c.fail(root, "document", "empty file (expected a map with key result)");
   if (!root.IsMap())
-    c.fail(root, "", "expected a map with key result");
+    c.fail(root, "document", "expected a map with key result");
   Solution sol;
   try {
     if (root["planner"])
@@ -96,7 +98,7 @@ Solution loadSolution(const std::string &path, const Instance *inst) {
 
 std::string solutionToYaml(const Solution &sol) {
   std::ostringstream s;
-  s << "planner: " << (sol.planner.empty() ? "unknown" : sol.planner) << "\n";
+  s << "planner: " << yaml::quote(sol.planner.empty() ? "unknown" : sol.planner) << "\n";
   s << "solved: " << (sol.solved ? "true" : "false") << "\n";
   s << "cost: " << formatDouble(sol.cost) << "\nmakespan: " << formatDouble(sol.makespan) << "\nresult:\n";
   for (const auto &t : sol.result) {

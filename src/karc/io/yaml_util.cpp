@@ -1,6 +1,8 @@
 #include "karc/io/yaml_util.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -22,10 +24,10 @@ double Ctx::number(const YAML::Node &n, const std::string &field) const {
   try {
     v = n.as<double>();
   } catch (const YAML::Exception &) {
-    fail(n, field, "expected a number, got '" + n.Scalar() + "'");
+    fail(n, field, "expected a number, got '" + excerpt(n.Scalar()) + "'");
   }
   if (!std::isfinite(v))
-    fail(n, field, "must be a finite number, got '" + n.Scalar() + "'");
+    fail(n, field, "must be a finite number, got '" + excerpt(n.Scalar()) + "'");
   return v;
 }
 
@@ -56,18 +58,48 @@ bool Ctx::boolean(const YAML::Node &n, const std::string &field) const {
 YAML::Node parse(const std::string &text, const std::string &file) {
   try {
     return YAML::Load(text);
-  } catch (const YAML::ParserException &e) {
+  } catch (const YAML::Exception &e) {
     inputError(file, e.mark.line + 1, "", "malformed YAML: " + e.msg);
   }
 }
 
+std::string excerpt(const std::string &s) {
+  constexpr size_t kMax = 40;
+  return s.size() <= kMax ? s : s.substr(0, kMax) + "...";
+}
+
 std::string readFile(const std::string &path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found)
+    inputError(path, 0, "", "no such file");
+  if (st.type() == fs::file_type::directory)
+    inputError(path, 0, "", "is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in)
     inputError(path, 0, "", "cannot read file");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+std::string quote(const std::string &s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (u < 0x20 || u == 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", u);
+      out += b;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
 }
 
 std::string flow(const Vec &v) {

@@ -27,6 +27,11 @@ YAML::Node parse(const std::string &text, const std::string &file);
 /// Read a whole file (InputError when it cannot be read).
 std::string readFile(const std::string &path);
 
+/// A scalar quoted in a message, shortened when long.
+std::string excerpt(const std::string &s);
+
+/// A string as a double-quoted YAML scalar that reads back unchanged.
+std::string quote(const std::string &s);
 /// Emit a vector in flow style with round-trip precision.
 std::string flow(const Vec &v);
 
