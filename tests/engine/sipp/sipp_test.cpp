@@ -110,6 +110,44 @@ TEST(Sipp, StartTimeIsAbsolute) {
   EXPECT_NEAR(r.arrival, 10.0, 1e-9);
 }
 
+TEST(Sipp, WaitsOnlyWhereTheModelCanHoldStill) {
+  // Double integrator: accelerate from rest at A to B, cruise to C, brake to rest at D.
+  // B and C are moving states, so a wait for the keep-out between them must happen at A.
+  const Environment env = box(-1.0, -1.0, 3.0, 1.0);
+  const ModelPtr m = makeModel("double_integrator");
+  Vec a(4), acc(2), coast(2), brake(2);
+  a << 0.0, 0.0, 0.0, 0.0;
+  acc << 2.0, 0.0;
+  coast << 0.0, 0.0;
+  brake << -2.0, 0.0;
+  const std::vector<double> ramp(5, 0.05);
+  const Vec b = integrateControls(*m, a, std::vector<Vec>(5, acc), ramp).states.back();
+  const Vec c = integrateControls(*m, b, std::vector<Vec>(20, coast), std::vector<double>(20, 0.1)).states.back();
+  const Vec d = integrateControls(*m, c, std::vector<Vec>(5, brake), ramp).states.back();
+  const Roadmap rm = buildRoadmap(env, *m, 0.1, {a, b, c, d},
+                                  {{0, 1, std::vector<Vec>(5, acc), ramp},
+                                   {1, 2, std::vector<Vec>(20, coast), std::vector<double>(20, 0.1)},
+                                   {2, 3, std::vector<Vec>(5, brake), ramp}});
+  ASSERT_EQ(rm.numEdges(), 3u);
+  const RobotQuery q{m.get(), 0.1, a, d, 0.2};
+  SippProblem p;
+  p.env = &env;
+  p.roadmap = &rm;
+  p.query = q;
+  EXPECT_NEAR(planSipp(p).arrival, 2.5, 1e-9);
+
+  p.keepOuts.push_back({{0.8, 0.0, 0.0}, 0.1, 0.0, 3.0});
+  const SippResult r = planSipp(p);
+  expectValid(env, q, p, r);
+  // Cruising at 0.5 m/s from x = b[0] (0.25 s after leaving A), the footprint reaches
+  // x = 0.8 - 0.2 at t = 3.
+  const double depart = 3.0 + kSippTimeMargin - 0.25 - (0.6 - kSippSpaceMargin - b[0]) / 0.5;
+  EXPECT_NEAR(r.arrival, depart + 2.5, 1e-9);
+  for (size_t k = 0; k < r.traj.steps(); ++k)
+    if (r.traj.states[k + 1] == r.traj.states[k])
+      EXPECT_EQ(r.traj.states[k], a) << "held still at step " << k;
+}
+
 struct LatticeFixture {
   Environment env = [] {
     Environment e = box(0.0, 0.0, 4.0, 3.0);

@@ -10,6 +10,8 @@ namespace karc {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Longest chain of edges through vertices where the robot cannot wait.
+constexpr size_t kMaxChain = 32;
 
 /// A keep-out as the planner sees it: grown by the margins, radius including the robot's.
 struct Grown {
@@ -94,7 +96,8 @@ struct Node {
   int v, interval;
   double g;      ///< arrival time
   double depart; ///< departure time from the parent
-  int parent, edge;
+  int parent;
+  int chain, length; ///< the edges from the parent: chains[chain, chain + length)
 };
 
 struct Open {
@@ -184,7 +187,16 @@ SippResult planSipp(const SippProblem &problem) {
   for (int v = 0; v < nv; ++v)
     isGoal[static_cast<size_t>(v)] = model.distance(rm.vertex(v), q.goal) <= q.goalTolerance;
 
+  // Vertices where the robot can hold still are SIPP's decision points. Through the others
+  // it drives on without waiting, so an expansion follows chains of edges through them (up
+  // to kMaxChain edges, none of them twice) as if each chain were one edge: its blocked
+  // departures are the union of its edges' shifted by their offsets in the chain.
+  std::vector<char> canWait(static_cast<size_t>(nv));
+  for (int v = 0; v < nv; ++v)
+    canWait[static_cast<size_t>(v)] = model.holdControl(rm.vertex(v)).has_value();
+
   std::vector<Node> nodes;
+  std::vector<int> chains; // node i's edges: chains[nodes[i].chain, + nodes[i].length)
   std::priority_queue<Open> open;
   {
     const auto &iv = intervalsOf(start);
@@ -194,9 +206,70 @@ SippResult planSipp(const SippProblem &problem) {
       return finish("start blocked");
     const int si = static_cast<int>(it - iv.begin());
     best[static_cast<size_t>(start)][static_cast<size_t>(si)] = problem.t0;
-    nodes.push_back({start, si, problem.t0, problem.t0, -1, -1});
+    nodes.push_back({start, si, problem.t0, problem.t0, -1, 0, 0});
     open.push({problem.t0 + heuristic(start), problem.t0, 0});
   }
+
+  std::vector<int> path;                 // the chain being followed
+  std::vector<TimeInterval> pathBlocked; // its blocked departures, unsorted
+  std::vector<char> onPath(static_cast<size_t>(nv));
+  // Successors at vertex y reached by `path`, departing from node `from` no later than windowHi.
+  auto emit = [&](int from, double windowHi, int y, double offset) {
+    const double g = nodes[static_cast<size_t>(from)].g; // nodes grows below
+    std::vector<TimeInterval> sorted;
+    const std::vector<TimeInterval> *blockedSet = &blockedOf(path.front());
+    if (path.size() > 1) {
+      sorted = pathBlocked;
+      std::sort(sorted.begin(), sorted.end(), [](const TimeInterval &a, const TimeInterval &b) { return a.lo < b.lo; });
+      blockedSet = &sorted;
+    }
+    const auto &targets = intervalsOf(y);
+    for (size_t j = 0; j < targets.size(); ++j) {
+      const TimeInterval &J = targets[j];
+      if (J.hi < g + offset)
+        continue;
+      const double lo = std::max(g, J.lo - offset), hi = std::min(windowHi, J.hi - offset);
+      if (lo > hi) {
+        if (J.lo - offset > windowHi)
+          break; // later intervals start later still
+        continue;
+      }
+      const double t = earliestFree(*blockedSet, lo);
+      if (t > hi)
+        continue;
+      const double arrive = t + offset;
+      double &b = best[static_cast<size_t>(y)][j];
+      if (!(arrive < b)) // also false once expanded (NaN)
+        continue;
+      b = arrive;
+      nodes.push_back(
+          {y, static_cast<int>(j), arrive, t, from, static_cast<int>(chains.size()), static_cast<int>(path.size())});
+      chains.insert(chains.end(), path.begin(), path.end());
+      open.push({arrive + heuristic(y), arrive, static_cast<int>(nodes.size()) - 1});
+    }
+  };
+  auto extend = [&](auto &self, int from, double windowHi, int x, double offset) -> void {
+    for (int e : rm.outEdges(x)) {
+      const RoadmapEdge &edge = rm.edge(e);
+      const int y = edge.to;
+      if (!canWait[static_cast<size_t>(y)] && onPath[static_cast<size_t>(y)])
+        continue;
+      const size_t mark = pathBlocked.size();
+      for (const auto &b : blockedOf(e))
+        pathBlocked.push_back({b.lo - offset, b.hi - offset});
+      path.push_back(e);
+      const double reach = offset + edge.duration;
+      if (canWait[static_cast<size_t>(y)] || isGoal[static_cast<size_t>(y)])
+        emit(from, windowHi, y, reach);
+      if (!canWait[static_cast<size_t>(y)] && path.size() < kMaxChain) {
+        onPath[static_cast<size_t>(y)] = 1;
+        self(self, from, windowHi, y, reach);
+        onPath[static_cast<size_t>(y)] = 0;
+      }
+      path.pop_back();
+      pathBlocked.resize(mark);
+    }
+  };
 
   int goalNode = -1;
   while (!open.empty()) {
@@ -215,39 +288,15 @@ SippResult planSipp(const SippProblem &problem) {
       goalNode = top.node;
       break;
     }
-    const bool canWait = model.holdControl(rm.vertex(n.v)).has_value();
-    for (int e : rm.outEdges(n.v)) {
-      const RoadmapEdge &edge = rm.edge(e);
-      const double d = edge.duration;
-      const auto &targets = intervalsOf(edge.to);
-      for (size_t j = 0; j < targets.size(); ++j) {
-        const TimeInterval &J = targets[j];
-        if (J.hi < n.g + d)
-          continue;
-        const double lo = std::max(n.g, J.lo - d);
-        const double hi = canWait ? std::min(here.hi, J.hi - d) : n.g;
-        if (lo > hi) {
-          if (J.lo - d > hi)
-            break; // later intervals start later still
-          continue;
-        }
-        const double t = earliestFree(blockedOf(e), lo);
-        if (t > hi)
-          continue;
-        const double arrive = t + d;
-        double &b = best[static_cast<size_t>(edge.to)][j];
-        if (!(arrive < b)) // also false once expanded (NaN)
-          continue;
-        b = arrive;
-        nodes.push_back({edge.to, static_cast<int>(j), arrive, t, top.node, e});
-        open.push({arrive + heuristic(edge.to), arrive, static_cast<int>(nodes.size()) - 1});
-      }
-    }
+    const bool wait = canWait[static_cast<size_t>(n.v)];
+    onPath[static_cast<size_t>(n.v)] = !wait;
+    extend(extend, top.node, wait ? here.hi : n.g, n.v, 0.0);
+    onPath[static_cast<size_t>(n.v)] = 0;
   }
   if (goalNode < 0)
     return finish("no path");
 
-  // The trajectory: hold still until each departure, then the edge's own states, with the
+  // The trajectory: hold still until each departure, then the edges' own states, with the
   // knot between edges being the roadmap vertex itself.
   std::vector<int> chain;
   for (int i = goalNode; nodes[static_cast<size_t>(i)].parent >= 0; i = nodes[static_cast<size_t>(i)].parent)
@@ -267,14 +316,16 @@ SippResult planSipp(const SippProblem &problem) {
         t += wait / steps;
       }
     }
-    const RoadmapEdge &edge = rm.edge(n.edge);
-    for (size_t k = 0; k < edge.motion.actions.size(); ++k) {
-      traj.actions.push_back(edge.motion.actions[k]);
-      traj.durations.push_back(edge.motion.durations[k]);
-      traj.states.push_back(edge.motion.states[k + 1]);
-      t += edge.motion.durations[k];
+    for (int c = n.chain; c < n.chain + n.length; ++c) {
+      const RoadmapEdge &edge = rm.edge(chains[static_cast<size_t>(c)]);
+      for (size_t k = 0; k < edge.motion.actions.size(); ++k) {
+        traj.actions.push_back(edge.motion.actions[k]);
+        traj.durations.push_back(edge.motion.durations[k]);
+        traj.states.push_back(edge.motion.states[k + 1]);
+        t += edge.motion.durations[k];
+      }
+      traj.states.back() = rm.vertex(edge.to);
     }
-    traj.states.back() = rm.vertex(edge.to);
   }
   res.goalVertex = nodes[static_cast<size_t>(goalNode)].v;
   res.arrival = t;

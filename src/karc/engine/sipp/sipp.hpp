@@ -69,11 +69,15 @@ struct SippResult {
   int goalVertex = -1;
   int expansions = 0;
   double seconds = 0.0;
-  std::string status; ///< "solved", "no path", "start not on the roadmap", "start blocked", "deadline"
+  /// "solved", "no path", "start not on the roadmap", "start blocked", "deadline", or
+  /// "verification failed: ..." (a bug: the search's result did not pass the checker)
+  std::string status;
 };
 
 /// Earliest arrival at a goal vertex whose safe interval is unbounded (a finished robot
-/// stays where it is). Deterministic.
+/// stays where it is). The robot waits only at vertices where Model::holdControl exists;
+/// through the others it drives on, so the search treats chains of edges through them (up
+/// to 32 edges) as single edges. Deterministic.
 SippResult planSipp(const SippProblem &problem);
 
 } // namespace karc
