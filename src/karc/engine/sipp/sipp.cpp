@@ -47,8 +47,8 @@ std::vector<TimeInterval> safeAt(const Eigen::Vector3d &p, const std::vector<Gro
 
 /// Departure times (open intervals, sorted by start) at which the edge's motion overlaps a
 /// keep-out. Inside Euler step j the centre moves linearly, so the relative times at which
-/// it is within r of the centre form one interval (sa, sb) from a quadratic; a departure at
-/// t overlaps iff t + s lies in [t0, t1] for some such s, i.e. t in (t0 - sb, t1 - sa).
+/// it is within r of the centre form one interval (s0, s1) from a quadratic; a departure at
+/// t overlaps iff t + s lies in [t0, t1] for some such s, i.e. t in (t0 - s1, t1 - s0).
 std::vector<TimeInterval> blockedDepartures(const Model &model, const RoadmapEdge &e,
                                             const std::vector<Grown> &keepOuts) {
   std::vector<TimeInterval> out;

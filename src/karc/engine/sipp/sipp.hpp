@@ -4,8 +4,8 @@
 // still where the model can, against keep-outs that are discs/spheres over time intervals
 // (the constraints a K-CBS high level imposes). Departure times are exact: the set of
 // departure times at which an edge's piecewise-linear motion overlaps a keep-out is a
-// union of intervals computed in closed form per Euler step (Sec. IV-B's "earliest
-// arrival time" without discretising time).
+// union of intervals computed in closed form per Euler step, so the earliest collision-free
+// departure needs no discretisation of time.
 #pragma once
 
 #include "karc/check/checker.hpp"
