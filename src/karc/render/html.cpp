@@ -307,6 +307,7 @@ const D = JSON.parse(document.getElementById('karc-data').textContent);
 const $ = (id) => document.getElementById(id);
 const DIM = D.dim;
 const BAD = '#e00000'; // violations
+const TRAIL_ALPHA = 0.75;
 
 // Undo the delta encoding: rows of `dim` fixed-point integers, each relative to the row before.
 function decode(a, dim) {
@@ -361,8 +362,10 @@ const VIEWS = (DIM === 3 ? [['top view (x, y)', 0, 1], ['side view (x, z)', 0, 2
   ([name, a, b]) => {
     const box = document.createElement('div');
     box.className = 'view';
-    const canvas = document.createElement('canvas');
-    box.appendChild(canvas);
+    // Three stacked layers, each redrawn only when it changes: the still picture, the
+    // trails (grown incrementally) and, on top, the robots of the current frame.
+    const [still, trail, canvas] = [0, 1, 2].map(() => box.appendChild(document.createElement('canvas')));
+    trail.style.opacity = TRAIL_ALPHA;
     if (name) {
       const l = document.createElement('div');
       l.className = 'label';
@@ -370,8 +373,7 @@ const VIEWS = (DIM === 3 ? [['top view (x, y)', 0, 1], ['side view (x, z)', 0, 2
       box.appendChild(l);
     }
     $('views').appendChild(box);
-    return { box, canvas, ctx: canvas.getContext('2d'), a, b, top: b === 1,
-      still: document.createElement('canvas'), trail: document.createElement('canvas'), trailT: 0,
+    return { box, canvas, ctx: canvas.getContext('2d'), a, b, top: b === 1, still, trail, trailT: 0,
       k: 1, ox: 0, oy: 0, dpr: 1 };
   });
 
@@ -430,7 +432,10 @@ function drawStill(v) {
       g.arc(X(v, o.c), Y(v, o.c), o.r * v.k, 0, 2 * Math.PI);
     }
     g.fillStyle = '#6b6f76';
+    // Projections of 3D obstacles overlap: translucent, so that depth shows as darker grey.
+    g.globalAlpha = DIM === 3 ? 0.6 : 1;
     g.fill();
+    g.globalAlpha = 1;
     if (hitObstacles.has(j)) {
       g.strokeStyle = BAD;
       g.lineWidth = 3 * dpr;
@@ -553,10 +558,7 @@ function drawFrame() {
   }
   for (const v of VIEWS) {
     const g = v.ctx, dpr = v.dpr;
-    g.drawImage(v.still, 0, 0);
-    g.globalAlpha = 0.75;
-    g.drawImage(v.trail, 0, 0);
-    g.globalAlpha = 1;
+    g.clearRect(0, 0, v.canvas.width, v.canvas.height);
     // Aerial robots: the nearer one on top (lower first from above, farther first from the side).
     const order = DIM === 3 ? R.slice().sort((p, q) => (v.top ? p.pos[2] - q.pos[2] : q.pos[1] - p.pos[1])) : R;
     g.lineWidth = dpr;
@@ -634,14 +636,23 @@ function drawFrame() {
   if (!playing) probe();
 }
 
-// Test hook (docs/viewer.md): the canvas pixel under robot 0's first position.
+// Test hook (docs/viewer.md): the pixel under robot 0's first position, as shown (the
+// three layers composited like the page does).
+const probeCanvas = document.createElement('canvas');
+probeCanvas.width = probeCanvas.height = 1;
 function probe() {
   if (!R.length) return;
   const v = VIEWS[0], r = R[0];
   const p = [r.p[0], r.p[1], r.p[2]];
   const x = Math.round(X(v, p)), y = Math.round(Y(v, p));
-  const px = v.ctx.getImageData(x, y, 1, 1).data;
-  $('probe').textContent = JSON.stringify({ t: now, x, y, rgba: Array.from(px) });
+  const g = probeCanvas.getContext('2d', { willReadFrequently: true });
+  g.globalAlpha = 1;
+  g.drawImage(v.still, x, y, 1, 1, 0, 0, 1, 1);
+  g.globalAlpha = TRAIL_ALPHA;
+  g.drawImage(v.trail, x, y, 1, 1, 0, 0, 1, 1);
+  g.globalAlpha = 1;
+  g.drawImage(v.canvas, x, y, 1, 1, 0, 0, 1, 1);
+  $('probe').textContent = JSON.stringify({ t: now, x, y, rgba: Array.from(g.getImageData(0, 0, 1, 1).data) });
 }
 
 const fmt = (a) => '[' + Array.from(a, (z) => z.toFixed(3)).join(', ') + ']';
