@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace karc {
@@ -16,6 +17,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+std::string readAll(const fs::path &p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 /// Four unicycles on separate lanes driving straight along +x; robot 0 is the slowest,
 /// so at t = 0.5 it still covers its start and at t = 3 it has left it.
@@ -173,6 +179,29 @@ TEST(HtmlViewer, DrawsWhatIsDrawableOfABrokenSolution) {
   EXPECT_EQ(d["violations"].size(), rep.violations.size());
 }
 
+TEST(HtmlViewer, KarcRenderWritesThePage) {
+  const Lanes l = lanes();
+  const fs::path dir = fs::temp_directory_path() / ("karc_html_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "inst.yaml") << instanceToYaml(l.inst);
+  saveSolution(l.sol, (dir / "sol.yaml").string());
+  const auto karc = [&](const std::string &args) {
+    const std::string cmd =
+        "'" + std::string(KARC_BINARY) + "' render " + args + " >'" + (dir / "out.txt").string() + "' 2>&1";
+    const int st = std::system(cmd.c_str());
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  };
+  const std::string in = "'" + (dir / "inst.yaml").string() + "' ";
+  EXPECT_EQ(karc(in + "'" + (dir / "sol.yaml").string() + "' -o '" + (dir / "page.HTML").string() + "'"), 0);
+  const json d = embedded(readAll(dir / "page.HTML"));
+  EXPECT_EQ(d["robots"].size(), 4u);
+  EXPECT_TRUE(d["valid"].get<bool>());
+  // Without a solution there is nothing to play.
+  EXPECT_EQ(karc(in + "-o '" + (dir / "empty.html").string() + "'"), 2);
+  EXPECT_FALSE(fs::exists(dir / "empty.html"));
+  fs::remove_all(dir);
+}
+
 // ---- the page in a real browser ----
 
 std::string findChromium() {
@@ -184,11 +213,6 @@ std::string findChromium() {
         return (fs::path(dir) / "chromium").string();
   }
   return ::access("/usr/bin/chromium", X_OK) == 0 ? "/usr/bin/chromium" : "";
-}
-
-std::string readAll(const fs::path &p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 /// Text content of the first <pre id="ID"> in a dumped DOM.
