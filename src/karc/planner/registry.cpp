@@ -1,6 +1,7 @@
 // The list of planners `karc plan --planner NAME` knows. Each planner file provides a
 // factory; adding a planner adds one line here.
 #include "karc/check/checker.hpp"
+#include "karc/planner/naive/naive.hpp"
 #include "karc/planner/planner.hpp"
 
 #include <functional>
@@ -11,7 +12,10 @@ namespace karc {
 namespace {
 using Factory = std::function<std::unique_ptr<Planner>()>;
 const std::map<std::string, Factory> &factories() {
-  static const std::map<std::string, Factory> f = {};
+  static const std::map<std::string, Factory> f = {
+      {"decoupled-rrt", makeDecoupledRrtPlanner},
+      {"composite-rrt", makeCompositeRrtPlanner},
+  };
   return f;
 }
 } // namespace

@@ -1,0 +1,132 @@
+#include "karc/engine/kinorrt/kinorrt.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <thread>
+
+namespace karc {
+namespace {
+
+Environment field() {
+  Environment env;
+  env.min = {0, 0, 0};
+  env.max = {4, 4, 0};
+  Obstacle o;
+  o.center = {2, 2, 0};
+  o.half = {0.3, 0.8, 0};
+  env.obstacles = {o};
+  return env;
+}
+
+RobotQuery query(const char *model, std::initializer_list<double> start, std::initializer_list<double> goal) {
+  RobotQuery q;
+  q.model = makeModel(model).get();
+  q.radius = q.model->radius();
+  q.start = Eigen::Map<const Vec>(start.begin(), static_cast<Eigen::Index>(start.size()));
+  q.goal = Eigen::Map<const Vec>(goal.begin(), static_cast<Eigen::Index>(goal.size()));
+  return q;
+}
+
+void expectValid(const KinoRrtProblem &p, const KinoRrtResult &r) {
+  ASSERT_TRUE(r.success);
+  ASSERT_EQ(r.trajs.size(), p.robots.size());
+  for (size_t i = 0; i < p.robots.size(); ++i) {
+    for (const auto &v : checkTrajectory(*p.env, p.robots[i], r.trajs[i], static_cast<int>(i), p.t0))
+      ADD_FAILURE() << describe(v);
+    for (double d : r.trajs[i].durations)
+      EXPECT_EQ(d, kMaxStepDuration);
+  }
+}
+
+TEST(KinoRrt, UnicycleAroundAnObstacle) {
+  const Environment env = field();
+  KinoRrtProblem p;
+  p.env = &env;
+  p.robots = {query("unicycle1", {1, 2, 0}, {3, 2, 0})};
+  p.seed = 1;
+  const KinoRrtResult r = planKinoRrt(p);
+  expectValid(p, r);
+  EXPECT_GT(r.iterations, 0);
+}
+
+TEST(KinoRrt, DoubleIntegratorComesToRest) {
+  const Environment env = field();
+  KinoRrtProblem p;
+  p.env = &env;
+  p.robots = {query("double_integrator", {1, 1, 0, 0}, {3, 3, 0, 0})};
+  p.seed = 2;
+  const KinoRrtResult r = planKinoRrt(p);
+  expectValid(p, r);
+}
+
+TEST(KinoRrt, AvoidsAMovingKeepOutAndKeepsItsGoalFree) {
+  Environment env;
+  env.min = {0, 0, 0};
+  env.max = {4, 4, 0};
+  KinoRrtProblem p;
+  p.env = &env;
+  p.robots = {query("unicycle1", {0.5, 2, 0}, {2.5, 2, 0})};
+  // A robot crossing the straight path around t = 2..4 and passing the goal at t = 6..8.
+  Motion k;
+  k.pos = {{1.5, 0.3, 0}, {1.5, 3.7, 0}, {2.5, 3.7, 0}, {2.5, 0.3, 0}};
+  k.times = {1.0, 5.0, 5.5, 9.5};
+  k.radius = 0.28;
+  p.keepOuts = {k};
+  p.seed = 3;
+  const KinoRrtResult r = planKinoRrt(p);
+  expectValid(p, r);
+  const Motion m = motionOf(*p.robots[0].model, r.trajs[0], p.robots[0].radius);
+  EXPECT_TRUE(checkKeepOuts(m, p.keepOuts).empty());
+  // Waiting out the keep-out at the goal means arriving after it has passed there.
+  EXPECT_GT(m.end(), 7.0);
+}
+
+TEST(KinoRrt, CompositeSwapPassesTheChecker) {
+  const Instance inst = loadInstance(KARC_DATA_DIR "/instances/dbcbs/swap2_unicycle_sphere.yaml");
+  KinoRrtProblem p;
+  p.env = &inst.env;
+  for (int i = 0; i < 2; ++i)
+    p.robots.push_back(queryOf(inst, i));
+  p.seed = 4;
+  p.deadline = Deadline(60);
+  const KinoRrtResult r = planKinoRrt(p);
+  expectValid(p, r);
+  Solution sol;
+  sol.result = r.trajs;
+  const CheckReport rep = checkSolution(inst, sol);
+  for (const auto &v : rep.violations)
+    ADD_FAILURE() << describe(v);
+}
+
+TEST(KinoRrt, DeterministicPerSeedAndAcrossThreads) {
+  const Environment env = field();
+  KinoRrtProblem p;
+  p.env = &env;
+  p.robots = {query("unicycle1", {1, 2, 0}, {3, 2, std::numbers::pi / 2})};
+  p.seed = 9;
+  const KinoRrtResult a = planKinoRrt(p), b = planKinoRrt(p);
+  ASSERT_TRUE(a.success && b.success);
+  EXPECT_EQ(a.trajs[0].states, b.trajs[0].states);
+  KinoRrtResult t1, t2;
+  std::thread th1([&] { t1 = planKinoRrt(p); });
+  std::thread th2([&] { t2 = planKinoRrt(p); });
+  th1.join();
+  th2.join();
+  ASSERT_TRUE(t1.success && t2.success);
+  EXPECT_EQ(t1.trajs[0].actions, a.trajs[0].actions);
+  EXPECT_EQ(t2.trajs[0].actions, a.trajs[0].actions);
+}
+
+TEST(KinoRrt, AlreadyAtTheGoal) {
+  const Environment env = field();
+  KinoRrtProblem p;
+  p.env = &env;
+  p.robots = {query("unicycle1", {1, 2, 0}, {1.05, 2, 0})};
+  const KinoRrtResult r = planKinoRrt(p);
+  expectValid(p, r);
+  EXPECT_EQ(r.trajs[0].steps(), 0u);
+}
+
+} // namespace
+} // namespace karc
