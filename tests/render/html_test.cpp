@@ -165,14 +165,22 @@ TEST(HtmlViewer, MarksViolationsWhereTheCheckerFindsThem) {
   EXPECT_TRUE(collision);
 }
 
-TEST(HtmlViewer, DrawsWhatIsDrawableOfABrokenSolution) {
+/// Lanes with every kind of damage the page must survive.
+Lanes brokenLanes() {
   Lanes l = lanes();
   l.sol.result[2].states.resize(10); // too few states: the checker reports "length"
   l.sol.result[1].states[5][0] = std::nan("");
+  l.sol.result[0].durations[3] = std::nan(""); // later times, the cost and the makespan are NaN too
   l.sol.result.pop_back();
+  return l;
+}
+
+TEST(HtmlViewer, DrawsWhatIsDrawableOfABrokenSolution) {
+  const Lanes l = brokenLanes();
   const CheckReport rep = checkSolution(l.inst, l.sol);
   ASSERT_FALSE(rep.valid());
   const json d = embedded(renderHtml(l.inst, l.sol, rep));
+  EXPECT_EQ(d["robots"][0]["n"], 4);
   EXPECT_EQ(d["robots"][1]["n"], 5);
   EXPECT_EQ(d["robots"][2]["n"], 10);
   EXPECT_EQ(d["robots"][3]["n"], 1); // no trajectory: stays at its start
@@ -328,6 +336,20 @@ TEST_F(Browser, QuadrotorPageShowsTopAndSideViews) {
   EXPECT_NE(dom.find("top view (x, y)"), std::string::npos);
   EXPECT_NE(dom.find("side view (x, z)"), std::string::npos);
   EXPECT_NE(dom.find("t = 1.00 s"), std::string::npos);
+}
+
+TEST_F(Browser, BrokenSolutionPageListsViolationsWithoutScriptErrors) {
+  const Lanes l = brokenLanes();
+  const CheckReport rep = checkSolution(l.inst, l.sol);
+  const fs::path page = dir_ / "broken.html";
+  std::ofstream(page) << renderHtml(l.inst, l.sol, rep);
+  const std::string dom = run(page, "t=1", "--dump-dom");
+  EXPECT_EQ(preText(dom, "errors"), "");
+  size_t items = 0;
+  for (size_t at = dom.find("<li"); at != std::string::npos; at = dom.find("<li", at + 1))
+    ++items;
+  EXPECT_EQ(items, rep.violations.size());
+  EXPECT_NE(dom.find("INVALID"), std::string::npos);
 }
 
 } // namespace

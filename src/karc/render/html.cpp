@@ -47,6 +47,10 @@ Trajectory drawablePrefix(const Model &m, const Trajectory *traj, const Vec &sta
 }
 
 void number(std::string &out, double v) {
+  if (!std::isfinite(v)) { // a broken solution's cost or times
+    out += "null";
+    return;
+  }
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.4f", std::round(v * kScale) / kScale);
   std::string s = buf;
@@ -206,7 +210,7 @@ std::string dataJson(const Instance &inst, const Solution &sol, const CheckRepor
          ",\"other\":" + std::to_string(v.other) + ",\"step\":" + std::to_string(v.step) + ",\"time\":";
     number(o, v.time);
     o += ",\"msg\":" + jsonString(describe(v));
-    if (v.robot >= 0 && v.robot < nrobots) {
+    if (v.robot >= 0 && v.robot < nrobots && std::isfinite(v.time)) {
       const Motion &mo = motions[static_cast<size_t>(v.robot)];
       o += ",\"a\":";
       point(o, mo.at(v.time), dim);
@@ -330,7 +334,7 @@ const R = D.robots.map((r, i) => ({
   k: 0, s: 0, pos: [0, 0, 0], yaw: 0, bad: 0,
 }));
 const T = R.reduce((m, r) => Math.max(m, r.t[r.n - 1]), 0);
-const V = D.violations.map((v, j) => Object.assign({ j }, v));
+const V = D.violations.map((v, j) => Object.assign({ j }, v, { time: v.time ?? NaN })); // null: no instant
 
 // Where a robot is at time t, exactly as the checker's Motion::at: step k = last knot
 // with time <= t, linear inside it; before the first knot and after the last it stays put.
@@ -727,7 +731,7 @@ $('title').textContent = D.name || 'karc solution';
 document.title = 'karc: ' + (D.name || 'solution');
 const n = R.length;
 const sum = [n + ' robot' + (n === 1 ? '' : 's'), 'planner ' + (D.planner || '?'),
-  'makespan ' + D.makespan + ' s', 'cost ' + D.cost + ' s'];
+  'makespan ' + (D.makespan ?? '?') + ' s', 'cost ' + (D.cost ?? '?') + ' s'];
 $('summary').textContent = sum.join(' · ') + ' · ';
 const verdict = document.createElement('span');
 verdict.className = D.valid ? 'ok' : 'bad';
