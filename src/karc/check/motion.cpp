@@ -43,26 +43,48 @@ Motion motionOf(const Model &model, const Trajectory &traj, double radius, doubl
 
 namespace {
 
-/// Walk the merged knots of a and b over [from, to]; visit(t0, t1, d0, d1) gets the
-/// relative position b - a at both ends of each interval. Stops when visit returns true.
-template <class Visit> void forEachInterval(const Motion &a, const Motion &b, double from, double to, Visit visit) {
+/// Motion::at(t) for non-decreasing t: `k` (no greater than the upper bound of t in
+/// m.times) moves forward instead of a binary search per call; same arithmetic, same result.
+Eigen::Vector3d atFrom(const Motion &m, size_t &k, double t) {
+  if (t <= m.times.front())
+    return m.pos.front();
+  if (t >= m.times.back())
+    return m.pos.back();
+  while (m.times[k] <= t)
+    ++k;
+  const double t0 = m.times[k - 1], t1 = m.times[k];
+  const double s = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
+  return m.pos[k - 1] + s * (m.pos[k] - m.pos[k - 1]);
+}
+
+/// The time span two motions are compared over: [lo, hi] within [from, to], or the single
+/// instant lo == hi when neither moves inside [from, to].
+struct Window {
+  double lo, hi;
+};
+Window windowOf(const Motion &a, const Motion &b, double from, double to) {
   const double lo = std::max(from, std::min(a.start(), b.start()));
   const double hi = std::min(to, std::max(a.end(), b.end()));
-  if (hi < lo) {
-    const double t = std::clamp(lo, from, to);
-    visit(t, t, b.at(t) - a.at(t), b.at(t) - a.at(t));
-    return;
-  }
-  size_t i = static_cast<size_t>(std::upper_bound(a.times.begin(), a.times.end(), lo) - a.times.begin());
-  size_t j = static_cast<size_t>(std::upper_bound(b.times.begin(), b.times.end(), lo) - b.times.begin());
-  double t = lo;
-  Eigen::Vector3d d = b.at(t) - a.at(t);
-  if (lo == hi) {
+  if (hi >= lo)
+    return {lo, hi};
+  const double t = lo < from ? from : (to < lo ? to : lo); // lo clamped to [from, to]
+  return {t, t};
+}
+
+/// Walk the merged knots of a and b over the window; visit(t0, t1, d0, d1) gets the
+/// relative position b - a at both ends of each interval. Stops when visit returns true.
+template <class Visit> void forEachInterval(const Motion &a, const Motion &b, Window w, Visit visit) {
+  size_t i = static_cast<size_t>(std::upper_bound(a.times.begin(), a.times.end(), w.lo) - a.times.begin());
+  size_t j = static_cast<size_t>(std::upper_bound(b.times.begin(), b.times.end(), w.lo) - b.times.begin());
+  size_t ha = i, hb = j;
+  double t = w.lo;
+  Eigen::Vector3d d = atFrom(b, hb, t) - atFrom(a, ha, t);
+  if (w.lo == w.hi) {
     visit(t, t, d, d);
     return;
   }
-  while (t < hi) {
-    double next = hi;
+  while (t < w.hi) {
+    double next = w.hi;
     if (i < a.times.size())
       next = std::min(next, a.times[i]);
     if (j < b.times.size())
@@ -74,7 +96,7 @@ template <class Visit> void forEachInterval(const Motion &a, const Motion &b, do
         ++j;
       continue;
     }
-    const Eigen::Vector3d dn = b.at(next) - a.at(next);
+    const Eigen::Vector3d dn = atFrom(b, hb, next) - atFrom(a, ha, next);
     if (visit(t, next, d, dn))
       return;
     t = next;
@@ -82,19 +104,30 @@ template <class Visit> void forEachInterval(const Motion &a, const Motion &b, do
   }
 }
 
-bool boundsApart(const Motion &a, const Motion &b, double limit) {
-  const Eigen::AlignedBox3d ba = a.bounds(), bb = b.bounds();
-  return ba.exteriorDistance(bb) > limit;
+/// Bounds of where m is during the window: its ends and the knots in between.
+Eigen::AlignedBox3d windowBounds(const Motion &m, Window w) {
+  Eigen::AlignedBox3d box(m.at(w.lo));
+  box.extend(m.at(w.hi));
+  const auto first = std::upper_bound(m.times.begin(), m.times.end(), w.lo);
+  const auto last = std::lower_bound(first, m.times.end(), w.hi);
+  for (auto it = first; it < last; ++it)
+    box.extend(m.pos[static_cast<size_t>(it - m.times.begin())]);
+  return box;
+}
+
+bool boundsApart(const Motion &a, const Motion &b, Window w, double limit) {
+  return windowBounds(a, w).exteriorDistance(windowBounds(b, w)) > limit;
 }
 
 } // namespace
 
 std::optional<Conflict> firstConflict(const Motion &a, const Motion &b, double from, double to, double slack) {
   const double limit = a.radius + b.radius - slack;
-  if (boundsApart(a, b, limit))
+  const Window w = windowOf(a, b, from, to);
+  if (boundsApart(a, b, w, limit))
     return std::nullopt;
   std::optional<Conflict> out;
-  forEachInterval(a, b, from, to, [&](double t0, double t1, const Eigen::Vector3d &d0, const Eigen::Vector3d &d1) {
+  forEachInterval(a, b, w, [&](double t0, double t1, const Eigen::Vector3d &d0, const Eigen::Vector3d &d1) {
     const Approach ap = closestApproach(d0, d1, limit);
     if (ap.firstBelow < 0)
       return false;
@@ -125,10 +158,11 @@ std::optional<Conflict> firstConflict(const std::vector<Motion> &motions, double
 
 double minClearance(const Motion &a, const Motion &b, double from, double to) {
   double best = std::numeric_limits<double>::infinity();
-  forEachInterval(a, b, from, to, [&](double, double, const Eigen::Vector3d &d0, const Eigen::Vector3d &d1) {
-    best = std::min(best, closestApproach(d0, d1, 0.0).minDistance);
-    return false;
-  });
+  forEachInterval(a, b, windowOf(a, b, from, to),
+                  [&](double, double, const Eigen::Vector3d &d0, const Eigen::Vector3d &d1) {
+                    best = std::min(best, closestApproach(d0, d1, 0.0).minDistance);
+                    return false;
+                  });
   return best - a.radius - b.radius;
 }
 
