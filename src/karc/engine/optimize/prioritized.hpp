@@ -1,0 +1,40 @@
+// Prioritised trajectory optimisation (K-ARC paper, Sec. IV-C, first solver of the
+// hierarchy; also the `prioritized-opt` planner): robots in a priority order, each by
+// the free-time optimiser (Eq. 2) warm-started from its guide, with the trajectories of
+// the robots before it as moving keep-outs.
+#pragma once
+
+#include "karc/engine/optimize/optimizer.hpp"
+
+#include <string>
+#include <vector>
+
+namespace karc {
+
+struct PrioritizedProblem {
+  const Environment *env = nullptr;
+  std::vector<RobotQuery> robots;
+  std::vector<std::vector<Vec>> warm; ///< warm-start states per robot
+  std::vector<int> steps;             ///< optimiser steps T per robot
+  std::vector<double> warmDt;         ///< warm-start dt per robot (0: optimiser default)
+  double t0 = 0.0;                    ///< absolute start time of every robot
+  std::vector<Motion> keepOuts;       ///< fixed trajectories of robots outside the group
+  std::vector<int> order;             ///< priority order (indices into robots)
+  double margin = 0.02;
+  Deadline deadline = Deadline::never();
+};
+
+struct PrioritizedResult {
+  bool success = false;
+  std::vector<Trajectory> trajs; ///< per robot (in the problem's robot order)
+  int failedRobot = -1;
+  std::string status;
+  int optimizations = 0;
+};
+
+/// Last instant at which `m` comes closer than `clearance` to the point p (-inf if never).
+double lastTimeNear(const Motion &m, const Eigen::Vector3d &p, double clearance);
+
+PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p);
+
+} // namespace karc

@@ -1,0 +1,698 @@
+// K-ARC: Kinodynamic Adaptive Robot Coordination.
+// Implements the K-ARC paper's Algorithm 1 (segment-by-segment construction) and
+// Algorithm 2 (SolveSubProblem with a solver hierarchy and subproblem adaptation).
+//
+// Timing (left open by the paper): segments are solved in synchronous *windows*. All
+// robots start a window at the same instant t0 from the states they reached; the window
+// ends when its slowest robot reaches its sub-goal region. A robot that arrives earlier
+// holds still for the rest of the window when its model can (Model::holdControl, e.g.
+// any unicycle1 state, or a second-order state at rest); otherwise its window trajectory
+// is re-optimised with the window's duration fixed (dt = D/T). This keeps every window
+// valid in continuous time on its own, so that conflict search and subproblems only ever
+// look at one window [t0, t0 + D], and the concatenation of windows is valid as a whole.
+// Adapting a subproblem (Alg. 2 line 10) merges the window with the previous one (start
+// at the previous segment's start) and with the next segment (goal at its sub-goal).
+#include "karc/planner/karc/karc.hpp"
+
+#include "karc/check/checker.hpp"
+#include "karc/engine/guide/guide.hpp"
+#include "karc/engine/kinorrt/kinorrt.hpp"
+#include "karc/engine/optimize/optimizer.hpp"
+#include "karc/engine/optimize/prioritized.hpp"
+#include "karc/util/deadline.hpp"
+#include "karc/util/parallel.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <set>
+
+namespace karc {
+
+namespace {
+
+/// Target length of one path segment when --segments is not given (see docs/karc.md).
+constexpr double kSegmentLength = 2.0;
+/// Priority orders tried per batch; fixed so that the answer does not depend on --threads.
+constexpr int kOrderBatch = 4;
+constexpr int kMaxOrders = 8;
+
+void append(Trajectory &a, const Trajectory &b) {
+  if (a.states.empty()) {
+    a = b;
+    return;
+  }
+  a.states.insert(a.states.end(), b.states.begin() + 1, b.states.end());
+  a.actions.insert(a.actions.end(), b.actions.begin(), b.actions.end());
+  a.durations.insert(a.durations.end(), b.durations.begin(), b.durations.end());
+}
+
+Trajectory standing(const Vec &x) {
+  Trajectory t;
+  t.states.push_back(x);
+  return t;
+}
+
+/// One synchronous window: segments s..e (0-based, inclusive), every robot from
+/// start[i] at time t0.
+struct Window {
+  int s = 0, e = 0;
+  double t0 = 0.0;
+  std::vector<Vec> start;
+  std::vector<Trajectory> traj;
+  std::vector<std::set<int>> groups; ///< robots whose conflicts were resolved together
+  double duration() const {
+    double d = 0;
+    for (const auto &t : traj)
+      d = std::max(d, t.duration());
+    return d;
+  }
+};
+
+class Run {
+public:
+  Run(const Instance &inst, const PlanOptions &opts)
+      : inst_(inst), opts_(opts), deadline_(std::max(0.05, opts.timeLimit - 0.25)),
+        threads_(resolveThreads(opts.threads)), n_(static_cast<int>(inst.robots.size())) {
+    localTol_ = 1.5 * inst.goalTolerance;
+  }
+
+  PlanResult go() {
+    PlanResult res;
+    res.solution.result.resize(static_cast<size_t>(n_));
+    bool ok = planGuides() && construct();
+    if (ok)
+      for (int i = 0; i < n_; ++i)
+        for (const auto &w : done_)
+          append(res.solution.result[static_cast<size_t>(i)], w.traj[static_cast<size_t>(i)]);
+    res.solution.solved = ok;
+    res.stats = stats();
+    finalizeResult(inst_, "karc", clock_.seconds(), res);
+    if (!res.solution.solved)
+      res.solution.result.clear();
+    return res;
+  }
+
+private:
+  // --- Alg. 1 lines 2-10: guide paths and their segmentation --------------------------
+  bool planGuides() {
+    const Stopwatch sw;
+    guides_.assign(static_cast<size_t>(n_), GuidePath{});
+    std::vector<int> ok(static_cast<size_t>(n_), 0);
+    parallelFor(n_, threads_, [&](int i) {
+      GuideOptions g;
+      g.seed = opts_.seed * 7919u + static_cast<unsigned>(i);
+      g.deadline = deadline_.sub(std::max(2.0, 0.2 * opts_.timeLimit));
+      if (auto p = planGuide(inst_.env, queryOf(inst_, i), g)) {
+        guides_[static_cast<size_t>(i)] = std::move(*p);
+        ok[static_cast<size_t>(i)] = 1;
+      }
+    });
+    phase_["guide"] += sw.seconds();
+    for (int i = 0; i < n_; ++i)
+      if (!ok[static_cast<size_t>(i)]) {
+        log("no guide path for robot " + std::to_string(i));
+        failure_ = "no guide path for robot " + std::to_string(i);
+        return false;
+      }
+    double maxLen = 0;
+    for (const auto &g : guides_)
+      maxLen = std::max(maxLen, g.length);
+    m_ =
+        opts_.segments > 0 ? opts_.segments : std::clamp(static_cast<int>(std::lround(maxLen / kSegmentLength)), 1, 32);
+    // Sub-goal j of robot i is the guide state at arc length j L_i / m.
+    sub_.assign(static_cast<size_t>(n_), std::vector<size_t>(static_cast<size_t>(m_) + 1, 0));
+    for (int i = 0; i < n_; ++i) {
+      const auto pos = guides_[static_cast<size_t>(i)].positions();
+      std::vector<double> arc(pos.size(), 0.0);
+      for (size_t k = 1; k < pos.size(); ++k)
+        arc[k] = arc[k - 1] + (pos[k] - pos[k - 1]).norm();
+      auto &idx = sub_[static_cast<size_t>(i)];
+      for (int j = 1; j < m_; ++j) {
+        const double target = arc.back() * j / m_;
+        idx[static_cast<size_t>(j)] =
+            static_cast<size_t>(std::lower_bound(arc.begin(), arc.end(), target) - arc.begin());
+        idx[static_cast<size_t>(j)] = std::max(idx[static_cast<size_t>(j)], idx[static_cast<size_t>(j) - 1]);
+      }
+      idx[static_cast<size_t>(m_)] = pos.size() - 1;
+    }
+    separateSubgoals();
+    log("guides: " + std::to_string(n_) + " robots, m = " + std::to_string(m_) + " segments");
+    return true;
+  }
+
+  /// Robots hold their sub-goal states at the end of a window, so the sub-goals of one
+  /// segment must be apart like starts and goals are. Equal-length cuts often put them on
+  /// top of each other (two robots swapping on a lane meet in the middle): slide a
+  /// clashing sub-goal along its guide, nearest free state first.
+  void separateSubgoals() {
+    int moved = 0;
+    for (int j = 1; j < m_; ++j) {
+      std::vector<Eigen::Vector3d> placed;
+      std::vector<double> radii;
+      for (int i = 0; i < n_; ++i) {
+        const auto &g = guides_[static_cast<size_t>(i)];
+        auto &idx = sub_[static_cast<size_t>(i)];
+        const double r = inst_.robots[static_cast<size_t>(i)].radius;
+        const auto free = [&](size_t k) {
+          const Eigen::Vector3d p = inst_.robots[static_cast<size_t>(i)].model->position(g.states[k]);
+          for (size_t a = 0; a < placed.size(); ++a)
+            if ((p - placed[a]).norm() < r + radii[a] + 0.1)
+              return false;
+          return true;
+        };
+        const size_t lo = idx[static_cast<size_t>(j) - 1], hi = idx[static_cast<size_t>(j) + 1];
+        size_t best = idx[static_cast<size_t>(j)];
+        if (!free(best))
+          for (size_t d = 1; d <= hi - lo; ++d) {
+            if (best + d < hi && free(best + d)) {
+              best += d;
+              break;
+            }
+            if (best >= lo + d + 1 && free(best - d)) {
+              best -= d;
+              break;
+            }
+          }
+        moved += best != idx[static_cast<size_t>(j)];
+        idx[static_cast<size_t>(j)] = best;
+        placed.push_back(inst_.robots[static_cast<size_t>(i)].model->position(g.states[best]));
+        radii.push_back(r);
+      }
+    }
+    subgoalsMoved_ = moved;
+  }
+
+  bool isFinal(const Window &w) const { return w.e == m_ - 1; }
+
+  /// Goal and tolerance of robot i at the end of segment e.
+  RobotQuery query(int i, const Vec &start, int e) const {
+    RobotQuery q = queryOf(inst_, i);
+    q.start = start;
+    if (e < m_ - 1) {
+      q.goal = guides_[static_cast<size_t>(i)].states[sub_[static_cast<size_t>(i)][static_cast<size_t>(e) + 1]];
+      q.goalTolerance = localTol_;
+    }
+    return q;
+  }
+
+  /// Guide states of robot i over segments s..e, starting from `start`.
+  std::vector<Vec> warm(int i, const Vec &start, int s, int e) const {
+    const auto &g = guides_[static_cast<size_t>(i)].states;
+    const auto &idx = sub_[static_cast<size_t>(i)];
+    std::vector<Vec> w(g.begin() + static_cast<long>(idx[static_cast<size_t>(s)]),
+                       g.begin() + static_cast<long>(idx[static_cast<size_t>(e) + 1]) + 1);
+    if (w.size() < 2)
+      w.push_back(w.back());
+    w.front() = start;
+    return w;
+  }
+
+  int stepsFor(int i, size_t warmSize) const {
+    const int guideSteps = static_cast<int>(warmSize) - 1;
+    const int slack = inst_.robots[static_cast<size_t>(i)].model->stateDim() > 3 ? 12 : 4;
+    return std::max(8, static_cast<int>(std::ceil(1.3 * guideSteps)) + slack);
+  }
+
+  /// Alg. 1 lines 14-15: one robot's trajectory over the window by the optimiser
+  /// (warm-started from the kinematic segment), kinodynamic RRT as a fallback.
+  std::optional<Trajectory> planSingle(int i, double t0, const Vec &start, int s, int e) {
+    const RobotQuery q = query(i, start, e);
+    OptimizeProblem op;
+    op.env = &inst_.env;
+    op.query = q;
+    op.warmStates = warm(i, start, s, e);
+    op.steps = stepsFor(i, op.warmStates.size());
+    op.t0 = t0;
+    op.deadline = deadline_.sub(5.0);
+    OptimizeResult r = optimizeTrajectory(op);
+    ++optimizations_;
+    if (r.success)
+      return std::move(r.traj);
+    op.steps *= 2;
+    r = optimizeTrajectory(op);
+    ++optimizations_;
+    if (r.success)
+      return std::move(r.traj);
+    KinoRrtProblem kp;
+    kp.env = &inst_.env;
+    kp.robots = {q};
+    kp.t0 = t0;
+    kp.goalMustStayFree = false;
+    kp.seed = opts_.seed * 31u + static_cast<unsigned>(i) * 7u + static_cast<unsigned>(e);
+    kp.deadline = deadline_.sub(3.0);
+    KinoRrtResult k = planKinoRrt(kp);
+    if (k.success)
+      return std::move(k.trajs.front());
+    return std::nullopt;
+  }
+
+  // --- Timing: make every robot's window trajectory last exactly the window -----------
+  bool pad(Window &w) {
+    if (isFinal(w))
+      return true; // finished robots stay at their goals
+    const Stopwatch sw;
+    const double D = w.duration();
+    bool ok = true;
+    for (int i = 0; i < n_ && ok; ++i) {
+      Trajectory &t = w.traj[static_cast<size_t>(i)];
+      const Model &model = *inst_.robots[static_cast<size_t>(i)].model;
+      const double gap = D - t.duration();
+      if (gap <= 1e-9)
+        continue;
+      if (auto u = model.holdControl(t.states.back())) {
+        const int k = static_cast<int>(std::ceil(gap / kMaxStepDuration - 1e-9));
+        for (int s = 0; s < k; ++s)
+          t.push(model, *u, gap / k);
+        ++holds_;
+        continue;
+      }
+      ok = resolveFixed(w, i, D);
+    }
+    phase_["timing"] += sw.seconds();
+    return ok;
+  }
+
+  /// Re-optimise robot i over the window with its duration fixed to D.
+  bool resolveFixed(Window &w, int i, double D) {
+    Trajectory &t = w.traj[static_cast<size_t>(i)];
+    for (double stretch : {1.0, 1.5}) {
+      OptimizeProblem op;
+      op.env = &inst_.env;
+      op.query = query(i, w.start[static_cast<size_t>(i)], w.e);
+      op.steps = static_cast<int>(std::ceil(stretch * D / kMaxStepDuration - 1e-9));
+      op.dtMin = op.dtMax = D / op.steps;
+      op.warmStates = t.states;
+      op.t0 = w.t0;
+      op.deadline = deadline_.sub(5.0);
+      ++optimizations_;
+      ++resolves_;
+      OptimizeResult r = optimizeTrajectory(op);
+      if (r.success) {
+        t = std::move(r.traj);
+        return true;
+      }
+    }
+    log("could not stretch robot " + std::to_string(i) + " to the window duration");
+    return false;
+  }
+
+  std::vector<Motion> motions(const Window &w) const {
+    std::vector<Motion> ms;
+    for (int i = 0; i < n_; ++i)
+      ms.push_back(motionOf(*inst_.robots[static_cast<size_t>(i)].model, w.traj[static_cast<size_t>(i)],
+                            inst_.robots[static_cast<size_t>(i)].radius, w.t0));
+    return ms;
+  }
+
+  // --- Alg. 1 lines 11-25 ----------------------------------------------------------------
+  bool construct() {
+    Window w;
+    w.s = w.e = 0;
+    w.t0 = 0.0;
+    for (const auto &r : inst_.robots)
+      w.start.push_back(r.start);
+    while (true) {
+      if (!planWindow(w) || !resolveConflicts(w))
+        return false;
+      const int nextS = w.e + 1;
+      const double nextT = w.t0 + w.duration();
+      std::vector<Vec> nextStart;
+      for (const auto &t : w.traj)
+        nextStart.push_back(t.states.back());
+      const bool last = isFinal(w);
+      log("segment " + std::to_string(w.s) + (w.e > w.s ? "-" + std::to_string(w.e) : "") + ": t0 " + fmt(w.t0) +
+          " s, duration " + fmt(w.duration()) + " s, " + std::to_string(w.groups.size()) + " subproblems");
+      done_.push_back(std::move(w));
+      if (last)
+        return true;
+      w = Window{};
+      w.s = w.e = nextS;
+      w.t0 = nextT;
+      w.start = std::move(nextStart);
+    }
+  }
+
+  /// Alg. 1 lines 13-17: every robot on its own, in parallel.
+  bool planWindow(Window &w) {
+    const Stopwatch sw;
+    w.traj.assign(static_cast<size_t>(n_), Trajectory{});
+    std::vector<int> failed(static_cast<size_t>(n_), 0);
+    parallelFor(n_, threads_, [&](int i) {
+      if (auto t = planSingle(i, w.t0, w.start[static_cast<size_t>(i)], w.s, w.e))
+        w.traj[static_cast<size_t>(i)] = std::move(*t);
+      else {
+        w.traj[static_cast<size_t>(i)] = standing(w.start[static_cast<size_t>(i)]);
+        failed[static_cast<size_t>(i)] = 1;
+      }
+    });
+    phase_["optimize"] += sw.seconds();
+    for (int i = 0; i < n_; ++i)
+      if (failed[static_cast<size_t>(i)]) {
+        // No single-robot trajectory: solve it as a subproblem of its own.
+        log("robot " + std::to_string(i) + " has no trajectory for segment " + std::to_string(w.e));
+        if (!resolve(w, {i}))
+          return false;
+      }
+    return true;
+  }
+
+  /// Alg. 1 lines 18-25 for one window: repeat until conflict-free.
+  bool resolveConflicts(Window &w) {
+    if (!pad(w))
+      return false;
+    for (int iter = 0;; ++iter) {
+      if (deadline_.expired()) {
+        failure_ = "time limit";
+        return false;
+      }
+      const Stopwatch sw;
+      const auto ms = motions(w);
+      const double to = isFinal(w) ? 1e300 : w.t0 + w.duration();
+      const auto c = firstConflict(ms, w.t0, to);
+      phase_["conflicts"] += sw.seconds();
+      if (!c)
+        return true;
+      ++conflicts_;
+      std::set<int> group = {c->a, c->b};
+      // Merge robots whose earlier resolutions in this window involve these robots.
+      for (bool grew = true; grew;) {
+        grew = false;
+        for (const auto &g : w.groups)
+          if (std::any_of(g.begin(), g.end(), [&](int r) { return group.count(r); }))
+            for (int r : g)
+              grew |= group.insert(r).second;
+      }
+      log("conflict robots " + std::to_string(c->a) + "," + std::to_string(c->b) + " at t=" + fmt(c->time) +
+          ": subproblem of " + std::to_string(group.size()) + " robots");
+      if (!resolve(w, group))
+        return false;
+    }
+  }
+
+  // --- Alg. 2: SolveSubProblem --------------------------------------------------------------
+  bool resolve(Window &w, std::set<int> group) {
+    const Stopwatch sw;
+    double scale = 1.0;
+    int adaptations = 0;
+    while (!deadline_.expired()) {
+      std::vector<int> members(group.begin(), group.end());
+      const bool hopeless = goalsClash(w, members);
+      if (hopeless)
+        log("  sub-goals of the subproblem overlap: adapting at once");
+      if (const int level = hopeless ? -1 : solveSubproblem(w, members, scale); level >= 0) {
+        w.groups.push_back(group);
+        ++solvedBy_[static_cast<size_t>(level)];
+        ++adaptHist_[std::min(adaptations, 9)];
+        phase_["subproblems"] += sw.seconds();
+        log("  solved by " + std::string(kLevelNames[level]) + " after " + std::to_string(adaptations) +
+            " adaptations (" + fmt(sw.seconds()) + " s)");
+        return pad(w);
+      }
+      // Alg. 2 line 10: widen the subproblem; when it spans the whole problem, retry
+      // with larger budgets until the time limit.
+      if (!adapt(w, group))
+        scale *= 2.0;
+      ++adaptations;
+      ++adaptations_;
+      log("  adapted to segments " + std::to_string(w.s) + "-" + std::to_string(w.e) + ", " +
+          std::to_string(group.size()) + " robots, budget x" + fmt(scale));
+    }
+    phase_["subproblems"] += sw.seconds();
+    failure_ = "time limit";
+    return false;
+  }
+
+  /// True when the group's goal regions cannot all be reached without overlapping each
+  /// other or a robot outside the group that stands at its window end (every robot holds
+  /// its end state until the window is over, so such a subproblem has no solution).
+  bool goalsClash(const Window &w, const std::vector<int> &members) const {
+    std::vector<Eigen::Vector3d> goal;
+    std::vector<double> slack;
+    for (int i : members) {
+      const RobotQuery q = query(i, w.start[static_cast<size_t>(i)], w.e);
+      goal.push_back(q.model->position(q.goal));
+      slack.push_back(0.5 * q.goalTolerance);
+    }
+    const auto radius = [&](int i) { return inst_.robots[static_cast<size_t>(i)].radius; };
+    for (size_t a = 0; a < members.size(); ++a) {
+      for (size_t b = a + 1; b < members.size(); ++b)
+        if ((goal[a] - goal[b]).norm() < radius(members[a]) + radius(members[b]) - slack[a] - slack[b])
+          return true;
+      for (int c = 0; c < n_; ++c) {
+        if (std::find(members.begin(), members.end(), c) != members.end())
+          continue;
+        const Eigen::Vector3d pc =
+            inst_.robots[static_cast<size_t>(c)].model->position(w.traj[static_cast<size_t>(c)].states.back());
+        if ((goal[a] - pc).norm() < radius(members[a]) + radius(c) - slack[a])
+          return true;
+      }
+    }
+    return false;
+  }
+
+  static constexpr const char *kLevelNames[3] = {"prioritized-opt", "decoupled-rrt", "composite-rrt"};
+
+  /// Try the solver hierarchy on `members`; returns the level that solved it, or -1.
+  int solveSubproblem(Window &w, const std::vector<int> &members, double scale) {
+    ++subproblems_;
+    const size_t k = members.size();
+    std::vector<Motion> keepOuts;
+    const auto ms = motions(w);
+    for (int i = 0; i < n_; ++i)
+      if (std::find(members.begin(), members.end(), i) == members.end())
+        keepOuts.push_back(ms[static_cast<size_t>(i)]);
+    std::vector<RobotQuery> qs;
+    for (int i : members)
+      qs.push_back(query(i, w.start[static_cast<size_t>(i)], w.e));
+    const unsigned seed = opts_.seed * 1000003u + static_cast<unsigned>(subproblems_);
+
+    // Level 1: prioritised trajectory optimisation over several priority orders,
+    // warm-started from a group guide (robots kinematically apart on a common clock).
+    {
+      PrioritizedProblem pp;
+      pp.env = &inst_.env;
+      pp.robots = qs;
+      pp.t0 = w.t0;
+      pp.keepOuts = keepOuts;
+      GuideOptions go;
+      go.seed = seed;
+      go.deadline = deadline_.sub(0.5 * scale);
+      std::optional<std::vector<GuidePath>> gg;
+      if (k > 1)
+        gg = planGroupGuide(inst_.env, qs, go);
+      for (size_t a = 0; a < k; ++a) {
+        const int i = members[a];
+        pp.warm.push_back(gg ? (*gg)[a].states : warm(i, w.start[static_cast<size_t>(i)], w.s, w.e));
+        pp.warm.back().front() = w.start[static_cast<size_t>(i)];
+        pp.steps.push_back(stepsFor(i, pp.warm.back().size()));
+      }
+      const auto orders = priorityOrders(k);
+      const Deadline levelDeadline = deadline_.sub((1.0 + 0.5 * static_cast<double>(k)) * scale);
+      for (size_t b = 0; b < orders.size() && !levelDeadline.expired(); b += kOrderBatch) {
+        const size_t nb = std::min<size_t>(kOrderBatch, orders.size() - b);
+        std::vector<PrioritizedResult> rs(nb);
+        parallelFor(static_cast<int>(nb), threads_, [&](int o) {
+          PrioritizedProblem p = pp;
+          p.order = orders[b + static_cast<size_t>(o)];
+          p.deadline = levelDeadline;
+          rs[static_cast<size_t>(o)] = prioritizedOptimize(p);
+        });
+        for (auto &r : rs) {
+          optimizations_ += r.optimizations;
+          if (!r.success)
+            log("    prioritized order failed: " + r.status);
+          if (r.success) {
+            for (size_t a = 0; a < k; ++a)
+              w.traj[static_cast<size_t>(members[a])] = std::move(r.trajs[a]);
+            return 0;
+          }
+        }
+      }
+    }
+    // Level 2: decoupled kinodynamic RRT, robots in priority order with the earlier
+    // ones as moving obstacles.
+    {
+      const Deadline levelDeadline = deadline_.sub(2.0 * scale * static_cast<double>(k));
+      for (const auto &order : {identity(k), reversed(k)}) {
+        std::vector<Motion> ko = keepOuts;
+        std::vector<Trajectory> out(k);
+        bool ok = true;
+        for (size_t a : order) {
+          KinoRrtProblem kp;
+          kp.env = &inst_.env;
+          kp.robots = {qs[a]};
+          kp.t0 = w.t0;
+          kp.keepOuts = ko;
+          kp.seed = seed + static_cast<unsigned>(a);
+          kp.deadline = levelDeadline;
+          KinoRrtResult r = planKinoRrt(kp);
+          if (!r.success) {
+            ok = false;
+            break;
+          }
+          ko.push_back(motionOf(*qs[a].model, r.trajs.front(), qs[a].radius, w.t0));
+          out[a] = std::move(r.trajs.front());
+        }
+        if (ok) {
+          for (size_t a = 0; a < k; ++a)
+            w.traj[static_cast<size_t>(members[a])] = std::move(out[a]);
+          return 1;
+        }
+        if (levelDeadline.expired())
+          break;
+      }
+    }
+    // Level 3: composite kinodynamic RRT in the product space of the group.
+    if (k > 1) {
+      KinoRrtProblem kp;
+      kp.env = &inst_.env;
+      kp.robots = qs;
+      kp.t0 = w.t0;
+      kp.keepOuts = keepOuts;
+      kp.seed = seed;
+      kp.deadline = deadline_.sub(4.0 * scale * static_cast<double>(k));
+      KinoRrtResult r = planKinoRrt(kp);
+      if (r.success) {
+        for (size_t a = 0; a < k; ++a)
+          w.traj[static_cast<size_t>(members[a])] = std::move(r.trajs[a]);
+        return 2;
+      }
+    }
+    return -1;
+  }
+
+  /// Alg. 2 line 10: start at the previous segment's start, goal at the next segment's
+  /// sub-goal. Returns false when the window already spans the whole problem.
+  bool adapt(Window &w, std::set<int> &group) {
+    bool changed = false;
+    if (!done_.empty()) {
+      Window prev = std::move(done_.back());
+      done_.pop_back();
+      for (int i = 0; i < n_; ++i)
+        append(prev.traj[static_cast<size_t>(i)], w.traj[static_cast<size_t>(i)]);
+      prev.e = w.e;
+      prev.groups.insert(prev.groups.end(), w.groups.begin(), w.groups.end());
+      w = std::move(prev);
+      changed = true;
+    }
+    if (w.e < m_ - 1) {
+      ++w.e;
+      // Robots outside the group continue to their new sub-goal from where they are.
+      std::vector<int> failed(static_cast<size_t>(n_), 0);
+      parallelFor(n_, threads_, [&](int i) {
+        if (group.count(i))
+          return;
+        Trajectory &t = w.traj[static_cast<size_t>(i)];
+        if (auto more = planSingle(i, w.t0 + t.duration(), t.states.back(), w.e, w.e))
+          append(t, *more);
+        else
+          failed[static_cast<size_t>(i)] = 1;
+      });
+      for (int i = 0; i < n_; ++i)
+        if (failed[static_cast<size_t>(i)])
+          group.insert(i);
+      changed = true;
+    }
+    return changed;
+  }
+
+  static std::vector<size_t> identity(size_t k) {
+    std::vector<size_t> v(k);
+    std::iota(v.begin(), v.end(), 0);
+    return v;
+  }
+  static std::vector<size_t> reversed(size_t k) {
+    auto v = identity(k);
+    std::reverse(v.begin(), v.end());
+    return v;
+  }
+  /// All permutations for small groups, else rotations of the identity and its reverse.
+  static std::vector<std::vector<int>> priorityOrders(size_t k) {
+    std::vector<std::vector<int>> out;
+    std::vector<int> v(k);
+    std::iota(v.begin(), v.end(), 0);
+    if (k <= 3) {
+      do
+        out.push_back(v);
+      while (std::next_permutation(v.begin(), v.end()));
+      return out;
+    }
+    for (size_t r = 0; r < k && out.size() < kMaxOrders; ++r) {
+      std::vector<int> o(k);
+      for (size_t a = 0; a < k; ++a)
+        o[a] = v[(a + r) % k];
+      out.push_back(o);
+      std::reverse(o.begin(), o.end());
+      out.push_back(o);
+    }
+    out.resize(std::min<size_t>(out.size(), kMaxOrders));
+    return out;
+  }
+
+  nlohmann::json stats() const {
+    nlohmann::json s;
+    s["segments"] = m_;
+    s["subgoals_moved"] = subgoalsMoved_;
+    s["threads"] = threads_;
+    s["conflicts_found"] = conflicts_;
+    s["subproblems_attempted"] = subproblems_;
+    s["solved_by"] = {
+        {"prioritized-opt", solvedBy_[0]}, {"decoupled-rrt", solvedBy_[1]}, {"composite-rrt", solvedBy_[2]}};
+    s["conflicts_resolved"] = solvedBy_[0] + solvedBy_[1] + solvedBy_[2];
+    s["adaptations"] = adaptations_;
+    s["solved_after_adaptations"] = adaptHist_;
+    s["optimizations"] = optimizations_;
+    s["holds"] = holds_;
+    s["fixed_duration_resolves"] = resolves_;
+    s["phases"] = phase_;
+    if (!failure_.empty())
+      s["failure"] = failure_;
+    return s;
+  }
+
+  static std::string fmt(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+  }
+  void log(const std::string &s) const {
+    if (opts_.verbose)
+      std::cout << "[karc " << fmt(clock_.seconds()) << " s] " << s << "\n" << std::flush;
+  }
+
+  const Instance &inst_;
+  const PlanOptions opts_;
+  const Stopwatch clock_;
+  const Deadline deadline_;
+  const int threads_;
+  const int n_;
+  double localTol_ = 0.3;
+  int m_ = 1;
+  std::vector<GuidePath> guides_;
+  std::vector<std::vector<size_t>> sub_;
+  std::vector<Window> done_;
+  std::string failure_;
+  int subgoalsMoved_ = 0;
+  int conflicts_ = 0, subproblems_ = 0, adaptations_ = 0, optimizations_ = 0, holds_ = 0, resolves_ = 0;
+  std::array<int, 3> solvedBy_{};
+  std::vector<int> adaptHist_ = std::vector<int>(10, 0);
+  std::map<std::string, double> phase_;
+};
+
+class KarcPlanner final : public Planner {
+public:
+  std::string name() const override { return "karc"; }
+  PlanResult solve(const Instance &inst, const PlanOptions &opts) override { return Run(inst, opts).go(); }
+};
+
+} // namespace
+
+std::unique_ptr<Planner> makeKarcPlanner() { return std::make_unique<KarcPlanner>(); }
+
+} // namespace karc

@@ -1,0 +1,89 @@
+// `prioritized-opt`: robots in priority order, each by the free-time trajectory
+// optimiser (K-ARC paper Eq. 2) warm-started from its kinematic guide path, with the
+// trajectories of the robots before it as moving keep-outs (engine/optimize/prioritized).
+// A finished robot stays at its goal, so a robot may only arrive there once every
+// earlier robot has passed that spot; prioritizedOptimize lengthens its duration for that.
+// Orders tried while time remains: index order, reverse, then seeded shuffles.
+#include "karc/planner/naive/prioritized_opt.hpp"
+
+#include "karc/engine/guide/guide.hpp"
+#include "karc/engine/optimize/prioritized.hpp"
+#include "karc/util/deadline.hpp"
+#include "karc/util/parallel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+namespace karc {
+
+namespace {
+
+class PrioritizedOptPlanner final : public Planner {
+public:
+  std::string name() const override { return "prioritized-opt"; }
+
+  PlanResult solve(const Instance &inst, const PlanOptions &opts) override {
+    const Stopwatch clock;
+    const Deadline deadline(std::max(0.05, opts.timeLimit - 0.25));
+    const int n = static_cast<int>(inst.robots.size());
+    PlanResult res;
+    std::vector<std::optional<GuidePath>> guides(static_cast<size_t>(n));
+    parallelFor(n, resolveThreads(opts.threads), [&](int i) {
+      GuideOptions g;
+      g.seed = opts.seed * 7919u + static_cast<unsigned>(i);
+      g.deadline = deadline.sub(std::max(2.0, 0.2 * opts.timeLimit));
+      guides[static_cast<size_t>(i)] = planGuide(inst.env, queryOf(inst, i), g);
+    });
+    const double guideTime = clock.seconds();
+    PrioritizedProblem p;
+    p.env = &inst.env;
+    bool haveGuides = true;
+    for (int i = 0; i < n; ++i) {
+      p.robots.push_back(queryOf(inst, i));
+      if (!guides[static_cast<size_t>(i)]) {
+        haveGuides = false;
+        break;
+      }
+      p.warm.push_back(guides[static_cast<size_t>(i)]->states);
+      const int slack = inst.robots[static_cast<size_t>(i)].model->stateDim() > 3 ? 12 : 4;
+      p.steps.push_back(std::max(8, static_cast<int>(std::ceil(1.3 * (p.warm.back().size() - 1))) + slack));
+    }
+    int attempts = 0, optimizations = 0;
+    std::string lastStatus = haveGuides ? "" : "no guide path";
+    std::mt19937 rng(opts.seed);
+    std::vector<int> order(static_cast<size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    while (haveGuides && !deadline.expired()) {
+      if (attempts == 1)
+        std::reverse(order.begin(), order.end());
+      else if (attempts > 1)
+        std::shuffle(order.begin(), order.end(), rng);
+      ++attempts;
+      p.order = order;
+      p.deadline = deadline;
+      PrioritizedResult r = prioritizedOptimize(p);
+      optimizations += r.optimizations;
+      lastStatus = r.status;
+      if (r.success) {
+        res.solution.result = std::move(r.trajs);
+        res.solution.solved = true;
+        break;
+      }
+    }
+    res.stats["phases"] = {{"guide", guideTime}, {"optimize", clock.seconds() - guideTime}};
+    res.stats["orders_tried"] = attempts;
+    res.stats["optimizations"] = optimizations;
+    if (!res.solution.solved)
+      res.stats["failure"] = lastStatus;
+    finalizeResult(inst, name(), clock.seconds(), res);
+    return res;
+  }
+};
+
+} // namespace
+
+std::unique_ptr<Planner> makePrioritizedOptPlanner() { return std::make_unique<PrioritizedOptPlanner>(); }
+
+} // namespace karc

@@ -1,0 +1,89 @@
+// K-ARC end to end: real scenarios, every answer judged by the checker.
+#include "karc/check/checker.hpp"
+#include "karc/io/instance.hpp"
+#include "karc/planner/planner.hpp"
+#include "karc/scenario/scenarios.hpp"
+
+#include <gtest/gtest.h>
+
+namespace karc {
+namespace {
+
+PlanResult plan(const Instance &inst, unsigned seed = 1, int threads = 2, int segments = 0) {
+  auto planner = makePlanner("karc");
+  EXPECT_NE(planner, nullptr);
+  PlanOptions o;
+  o.timeLimit = 300;
+  o.seed = seed;
+  o.threads = threads;
+  o.segments = segments;
+  return planner->solve(inst, o);
+}
+
+void expectSolved(const Instance &inst, const PlanResult &r) {
+  ASSERT_TRUE(r.solution.solved) << r.stats.dump();
+  const CheckReport rep = checkSolution(inst, r.solution);
+  EXPECT_TRUE(rep.valid()) << (rep.valid() ? "" : describe(rep.violations.front()));
+  EXPECT_EQ(r.solution.result.size(), inst.robots.size());
+  EXPECT_NEAR(r.solution.cost, rep.cost, 1e-9);
+}
+
+TEST(Karc, OpenCross2) {
+  const Instance inst = makeScenario("open-cross", 2, "unicycle1");
+  expectSolved(inst, plan(inst));
+}
+
+TEST(Karc, OpenCross4) {
+  const Instance inst = makeScenario("open-cross", 4, "unicycle1");
+  const PlanResult r = plan(inst);
+  expectSolved(inst, r);
+  EXPECT_GE(r.stats["conflicts_found"].get<int>(), 1);
+}
+
+TEST(Karc, OpenCross4SecondOrderUnicycle) {
+  const Instance inst = makeScenario("open-cross", 4, "unicycle2");
+  expectSolved(inst, plan(inst));
+}
+
+TEST(Karc, ClutteredCross4) {
+  const Instance inst = makeScenario("cluttered-cross", 4, "unicycle1");
+  expectSolved(inst, plan(inst));
+}
+
+TEST(Karc, QuadrotorSwap2) {
+  const Instance inst = makeScenario("quadrotor-cross", 2, "quadrotor");
+  expectSolved(inst, plan(inst));
+}
+
+// Two robots swap through a corridor too narrow to pass in. Cut into three segments,
+// the first ends with both robots inside the corridor; the second segment's subproblem
+// (pass each other inside it) has no solution, so K-ARC must widen it (Alg. 2 line 10).
+TEST(Karc, CorridorSwapNeedsAdaptation) {
+  const Instance inst = parseInstance(R"(
+environment:
+  min: [0, 0]
+  max: [7, 3]
+  obstacles:
+    - {type: box, center: [3.5, 0.5], size: [3, 1]}
+    - {type: box, center: [3.5, 2.5], size: [3, 1]}
+robots:
+  - {type: unicycle1, start: [0.8, 1.5, 0], goal: [6.2, 1.5, 0]}
+  - {type: unicycle1, start: [6.2, 1.5, 3.14159], goal: [0.8, 1.5, 3.14159]}
+)",
+                                      "corridor");
+  const PlanResult r = plan(inst, 1, 2, 3);
+  expectSolved(inst, r);
+  EXPECT_GE(r.stats["adaptations"].get<int>(), 1);
+}
+
+TEST(Karc, SameSeedSameAnswerWithOneAndTwoThreads) {
+  const Instance inst = makeScenario("open-cross", 4, "unicycle1");
+  const PlanResult a = plan(inst, 7, 1);
+  const PlanResult b = plan(inst, 7, 2);
+  ASSERT_TRUE(a.solution.solved);
+  ASSERT_TRUE(b.solution.solved);
+  EXPECT_EQ(solutionToYaml(a.solution), solutionToYaml(b.solution));
+}
+
+} // namespace
+} // namespace karc
