@@ -75,12 +75,13 @@ OptimizeProblem segment(const char *model, const Environment &env, Eigen::Vector
   }
   p.warmDt = dt;
   if (crossing) {
-    // Crosses the segment's midpoint perpendicularly, 0.4 s after the warm start passes it.
+    // Crosses the segment's midpoint perpendicularly 1.5 s before the warm start gets there:
+    // the warm start comes within about 0.6 of it; slowing down or swerving clears it.
     const Eigen::Vector3d mid = 0.5 * (a + b);
     Eigen::Vector3d side(-dir.y(), dir.x(), 0.0);
     Motion other;
     other.radius = m.radius();
-    const double v = 0.4, tc = 0.5 * T * dt + 0.4;
+    const double v = 0.4, tc = 0.5 * T * dt - 1.5;
     for (int k = 0; k <= 100; ++k) {
       const double t = 0.1 * k;
       other.times.push_back(t);

@@ -10,9 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <tuple>
 
@@ -176,27 +176,33 @@ struct Context {
   double obstacleClearance = 0.0;   ///< sd(p_k) required at knots
   std::vector<double> keepOutSpeed; ///< max speed of each keep-out motion
   std::vector<Motion> motions;      ///< keep-outs as the NLP sees them
-  /// Pairs already constrained: (kind, knot, source, sub).
-  std::set<std::tuple<int, int, int, int>> present;
+  /// Rows already present, (kind, knot, source, sub) -> index in obstacleRows/clearanceRows.
+  std::map<std::tuple<int, int, int, int>, size_t> present;
 };
 
 enum Kind { KObstacle, KMoving, KPostEnd, KTimed };
 
+double need(const ClearanceRow &r, double dt) { return std::sqrt(r.base * r.base + r.rate * r.rate * dt * dt); }
+
+// Every clearance row asks the knots for sqrt(D^2 + (L/2)^2) where a straight relative motion
+// of length L between two knots must stay D apart: a segment whose ends are that far from a
+// point (or convex set) keeps D from it everywhere.
+
 ObstacleRow obstacleRow(const Context &c, int k, int o) { return {k, o, c.obstacleClearance}; }
 
 ClearanceRow movingRow(const Context &c, int k, int j) {
+  // Relative motion between knots: L <= (v_i + v_j) dt (straight when the keep-out has no
+  // knot inside the step; the exact check and strengthen() cover the other case).
   ClearanceRow r;
   r.knot = k;
   r.motion = j;
-  // Between knots both footprints drift by at most (v_i + v_j) dt / 2 from the nearest knot.
   r.base = c.p.query.radius + c.motions[static_cast<size_t>(j)].radius + c.p.margin;
   r.rate = 0.5 * (c.vmax + c.keepOutSpeed[static_cast<size_t>(j)]);
   return r;
 }
 
 ClearanceRow postEndRow(const Context &c, int j, int i) {
-  // After x_T the robot stays put while keep-out j goes on: clear its knot i by half the
-  // longer adjacent segment so that the segments in between are clear too.
+  // After x_T the robot stays put while keep-out j goes on along its segments.
   const Motion &mo = c.motions[static_cast<size_t>(j)];
   double seg = 0.0;
   if (i > 0)
@@ -206,11 +212,13 @@ ClearanceRow postEndRow(const Context &c, int j, int i) {
   ClearanceRow r;
   r.knot = c.T;
   r.point = mo.pos[static_cast<size_t>(i)];
-  r.base = c.p.query.radius + mo.radius + c.p.margin + 0.5 * seg;
+  const double d = c.p.query.radius + mo.radius + c.p.margin;
+  r.base = std::sqrt(d * d + 0.25 * seg * seg);
   return r;
 }
 
 ClearanceRow timedRow(const Context &c, int k, int j) {
+  // A fixed disc: the relative motion is the robot's own straight step, L <= v_i dt.
   const TimedKeepOut &t = c.p.timedKeepOuts[static_cast<size_t>(j)];
   ClearanceRow r;
   r.knot = k;
@@ -220,14 +228,18 @@ ClearanceRow timedRow(const Context &c, int k, int j) {
   return r;
 }
 
-/// Adds every pair the states xs (at step dt) come within `slack` of violating; with dtLo/dtHi
-/// the keep-out times are matched over that range of step durations. Returns the count added.
-int addPairs(Context &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo, double dtHi, double slack,
-             int dilation) {
+/// Adds every row the states xs come within `slack` of violating; keep-out times are matched
+/// over step durations [dtLo, dtHi]. Returns the number added.
+int addRows(Context &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo, double dtHi, double slack, int dilation) {
   int added = 0;
   const auto &obs = c.p.env->obstacles;
   const double t0 = c.p.t0;
-  auto mark = [&](int kind, int k, int src, int sub) { return c.present.insert({kind, k, src, sub}).second; };
+  auto addClearance = [&](std::tuple<int, int, int, int> key, const ClearanceRow &r) {
+    if (c.present.try_emplace(key, s.clearanceRows.size()).second) {
+      s.clearanceRows.push_back(r);
+      ++added;
+    }
+  };
   for (size_t o = 0; o < obs.size(); ++o) {
     std::vector<bool> near(static_cast<size_t>(c.T + 1), false);
     for (int k = 1; k <= c.T; ++k)
@@ -237,7 +249,7 @@ int addPairs(Context &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo, d
       bool use = false;
       for (int d = -dilation; d <= dilation && !use; ++d)
         use = k + d >= 1 && k + d <= c.T && near[static_cast<size_t>(k + d)];
-      if (use && mark(KObstacle, k, static_cast<int>(o), 0)) {
+      if (use && c.present.try_emplace({KObstacle, k, static_cast<int>(o), 0}, s.obstacleRows.size()).second) {
         s.obstacleRows.push_back(obstacleRow(c, k, static_cast<int>(o)));
         ++added;
       }
@@ -245,41 +257,53 @@ int addPairs(Context &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo, d
   }
   for (size_t j = 0; j < c.motions.size(); ++j) {
     const Motion &mo = c.motions[j];
+    const int ji = static_cast<int>(j);
     for (int k = 1; k <= c.T; ++k) {
-      const ClearanceRow r = movingRow(c, k, static_cast<int>(j));
+      const ClearanceRow r = movingRow(c, k, ji);
       const double d = distanceDuring(mo, c.model.position(xs[static_cast<size_t>(k)]), t0 + k * dtLo, t0 + k * dtHi);
-      if (d < r.base + r.rate * dtHi + slack && mark(KMoving, k, static_cast<int>(j), 0)) {
-        s.clearanceRows.push_back(r);
-        ++added;
-      }
+      if (d < need(r, dtHi) + slack)
+        addClearance({KMoving, k, ji, 0}, r);
     }
     const Eigen::Vector3d pT = c.model.position(xs.back());
     for (size_t i = 0; i < mo.pos.size(); ++i) {
       if (mo.times[i] < t0 + c.T * dtLo)
         continue;
-      const ClearanceRow r = postEndRow(c, static_cast<int>(j), static_cast<int>(i));
-      if ((pT - r.point).norm() < r.base + slack && mark(KPostEnd, c.T, static_cast<int>(j), static_cast<int>(i))) {
-        s.clearanceRows.push_back(r);
-        ++added;
-      }
+      const ClearanceRow r = postEndRow(c, ji, static_cast<int>(i));
+      if ((pT - r.point).norm() < r.base + slack)
+        addClearance({KPostEnd, c.T, ji, static_cast<int>(i)}, r);
     }
   }
   for (size_t j = 0; j < c.p.timedKeepOuts.size(); ++j) {
     const TimedKeepOut &t = c.p.timedKeepOuts[j];
     for (int k = 1; k <= c.T; ++k) {
-      // Knot k's step [t_k - dt, t_k + dt] can overlap [t.t0, t.t1]; after the end the robot stays.
+      // Knot k's steps [t_k - dt, t_k + dt] can overlap [t.t0, t.t1]; after the end the robot stays.
       const double lo = t0 + k * dtLo - dtHi, hi = k == c.T ? 1e300 : t0 + k * dtHi + dtHi;
       if (hi < t.t0 || lo > t.t1)
         continue;
       const ClearanceRow r = timedRow(c, k, static_cast<int>(j));
-      const double d = (c.model.position(xs[static_cast<size_t>(k)]) - t.center).norm();
-      if (d < r.base + r.rate * dtHi + slack && mark(KTimed, k, static_cast<int>(j), 0)) {
-        s.clearanceRows.push_back(r);
-        ++added;
-      }
+      if ((c.model.position(xs[static_cast<size_t>(k)]) - t.center).norm() < need(r, dtHi) + slack)
+        addClearance({KTimed, k, static_cast<int>(j), 0}, r);
     }
   }
   return added;
+}
+
+/// A conflict with a moving keep-out between knots k and k+1 that the knot rows did not
+/// prevent (the keep-out turned inside the step): ask both knots for the missing distance more.
+int strengthen(Context &c, NlpSetup &s, int keepOut, double time, double distance, double dt) {
+  const int k = std::clamp(static_cast<int>(std::floor((time - c.p.t0) / dt)), 0, c.T - 1);
+  const double deficit = c.p.query.radius + c.motions[static_cast<size_t>(keepOut)].radius - distance + c.p.margin;
+  int changed = 0;
+  for (int knot : {k, k + 1}) {
+    if (knot < 1)
+      continue;
+    auto [it, fresh] = c.present.try_emplace({KMoving, knot, keepOut, 0}, s.clearanceRows.size());
+    if (fresh)
+      s.clearanceRows.push_back(movingRow(c, knot, keepOut));
+    s.clearanceRows[it->second].base += deficit;
+    ++changed;
+  }
+  return changed;
 }
 
 /// checkTrajectory plus continuous-time clearance from the keep-outs from t0 on (the robot's
@@ -369,6 +393,11 @@ SolveOutcome solve(NlpSetup setup, const OptimizeProblem &p) {
     o->SetIntegerValue("max_iter", std::max(1, p.maxIterations));
     o->SetNumericValue("max_cpu_time", std::max(1e-3, p.deadline.remaining()));
     o->SetStringValue("hessian_approximation", raw->setup().exactHessian ? "exact" : "limited-memory");
+    // MUMPS: a workspace estimate +5% instead of +1000% (allocating and touching it dominated
+    // small factorisations; IPOPT retries with more on MUMPS's out-of-memory code) and no
+    // MUMPS scaling (IPOPT scales the problem already).
+    o->SetIntegerValue("mumps_mem_percent", 5);
+    o->SetIntegerValue("mumps_scaling", 0);
     const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
     out.status = returnName(st);
     out.z = raw->solution();
@@ -473,7 +502,7 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
 
   const double dtLo = std::max(p.dtMin, (1 - kTimeWindow) * warmDt);
   const double dtHi = std::min(p.dtMax, (1 + kTimeWindow) * warmDt);
-  addPairs(c, s, xs, dtLo, dtHi, kWarmSlack, kWarmDilation);
+  addRows(c, s, xs, dtLo, dtHi, kWarmSlack, kWarmDilation);
 
   s.initial.assign(static_cast<size_t>((c.T + 1) * c.n + c.T * c.m + 1), 0.0);
   for (int k = 0; k <= c.T; ++k)
@@ -515,11 +544,19 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
       last = out.status + "; replay ends outside the goal region: " + v.message;
     else
       last = out.status + "; " + describe(v);
-    if (out.deadlineHit)
+    // More rows only help a converged solve whose result the exact check finds too close.
+    const bool converged = out.status == "Solve_Succeeded" || out.status == "Solved_To_Acceptable_Level";
+    const bool clearance = std::all_of(
+        viol.begin(), viol.end(), [](const Violation &x) { return x.kind == "obstacle" || x.kind == "collision"; });
+    if (out.deadlineHit || !converged || !clearance)
       return finish(last);
     // Safety pass: constrain what the solution came close to and solve again from it.
-    const std::vector<Vec> ys = unwrap(model, traj.states, p.query.start);
-    if (addPairs(c, s, ys, dt, dt, kSafetySlack, 1) == 0)
+    int changed = addRows(c, s, unwrap(model, traj.states, p.query.start), dt, dt, kSafetySlack, 1);
+    const Motion me = motionOf(model, traj, p.query.radius, p.t0);
+    for (size_t j = 0; j < p.keepOuts.size(); ++j)
+      if (auto cf = firstConflict(me, p.keepOuts[j], p.t0); cf && cf->time < p.t0 + c.T * dt)
+        changed += strengthen(c, s, static_cast<int>(j), cf->time, cf->distance, dt);
+    if (changed == 0)
       return finish(last);
     s.initial = out.z;
   }

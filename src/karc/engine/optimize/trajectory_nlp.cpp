@@ -282,6 +282,34 @@ void TrajectoryNlp::clearanceCentre(const ClearanceRow &r, double dt, Eigen::Vec
     w = (mo.pos[j] - mo.pos[j - 1]) / span;
 }
 
+TrajectoryNlp::Clearance TrajectoryNlp::clearance(const ClearanceRow &r, const Eigen::Vector3d &p, double dt) const {
+  // g = |p - c(dt)| - need(dt), need = sqrt(base^2 + rate^2 dt^2), dc/ddt = k w. The distance
+  // (not its square) keeps a unit gradient however deep a warm start sits inside the disc.
+  Eigen::Vector3d c, w;
+  clearanceCentre(r, dt, c, w);
+  const Eigen::Vector3d d = p - c, kw = r.knot * w;
+  const double len = d.norm();
+  const double need = std::sqrt(r.base * r.base + r.rate * r.rate * dt * dt);
+  const double needD = r.rate * r.rate * dt / need, needDD = r.rate * r.rate * r.base * r.base / (need * need * need);
+  Clearance out;
+  out.value = len - need;
+  out.dp.setZero();
+  out.hpp.setZero();
+  out.hpdt.setZero();
+  if (len > 1e-9) {
+    out.dp = d / len;
+    for (int a = 0; a < wd_; ++a)
+      for (int b = 0; b < wd_; ++b)
+        out.hpp(a, b) = ((a == b ? 1.0 : 0.0) - out.dp[a] * out.dp[b]) / len;
+  } else {
+    out.dp[0] = 1.0; // at the centre any direction leads out
+  }
+  out.ddt = -out.dp.dot(kw) - needD;
+  out.hpdt = -out.hpp * kw;
+  out.hdtdt = kw.dot(out.hpp * kw) - needDD;
+  return out;
+}
+
 bool TrajectoryNlp::get_nlp_info(Ipopt::Index &n, Ipopt::Index &m, Ipopt::Index &nnz_jac_g, Ipopt::Index &nnz_h_lag,
                                  IndexStyleEnum &index_style) {
   n = nz_;
@@ -368,12 +396,9 @@ bool TrajectoryNlp::eval_g(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::In
     g[obstacleRow0_ + static_cast<int>(r)] = obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)],
                                                               position(x, row.knot), wd_, grad, hess);
   }
-  Eigen::Vector3d c, w;
   for (size_t r = 0; r < setup_.clearanceRows.size(); ++r) {
     const auto &row = setup_.clearanceRows[r];
-    clearanceCentre(row, dt, c, w);
-    const double need = row.base + row.rate * dt;
-    g[clearanceRow0_ + static_cast<int>(r)] = (position(x, row.knot) - c).squaredNorm() - need * need;
+    g[clearanceRow0_ + static_cast<int>(r)] = clearance(row, position(x, row.knot), dt).value;
   }
   return true;
 }
@@ -422,14 +447,11 @@ bool TrajectoryNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt
     for (int a = 0; a < wd_; ++a)
       values[e++] = grad[a];
   }
-  Eigen::Vector3d c, w;
   for (const auto &row : setup_.clearanceRows) {
-    clearanceCentre(row, dt, c, w);
-    const Eigen::Vector3d d = position(x, row.knot) - c;
+    const Clearance cl = clearance(row, position(x, row.knot), dt);
     for (int a = 0; a < wd_; ++a)
-      values[e++] = 2.0 * d[a];
-    // d/ddt: the centre moves with velocity w at t0 + k dt.
-    values[e++] = -2.0 * d.dot(w) * row.knot - 2.0 * row.rate * (row.base + row.rate * dt);
+      values[e++] = cl.dp[a];
+    values[e++] = cl.ddt;
   }
   return true;
 }
@@ -505,16 +527,15 @@ bool TrajectoryNlp::eval_h(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::Nu
     obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)], position(x, row.knot), wd_, grad, hess);
     addPosition(row.knot, lambda[obstacleRow0_ + static_cast<int>(r)] * hess);
   }
-  Eigen::Vector3d c, w;
   for (size_t r = 0; r < setup_.clearanceRows.size(); ++r) {
     const auto &row = setup_.clearanceRows[r];
     const double l = lambda[clearanceRow0_ + static_cast<int>(r)];
-    clearanceCentre(row, dt, c, w);
-    addPosition(row.knot, 2.0 * l * Eigen::Matrix3d::Identity());
+    const Clearance cl = clearance(row, position(x, row.knot), dt);
+    addPosition(row.knot, l * cl.hpp);
     const auto &dp = dtPosHess_[static_cast<size_t>(row.knot)];
     for (int a = 0; a < wd_; ++a)
-      values[dp[static_cast<size_t>(a)]] -= 2.0 * l * row.knot * w[a];
-    values[dtdtHess_] += l * (2.0 * row.knot * row.knot * w.squaredNorm() - 2.0 * row.rate * row.rate);
+      values[dp[static_cast<size_t>(a)]] += l * cl.hpdt[a];
+    values[dtdtHess_] += l * cl.hdtdt;
   }
   return true;
 }

@@ -5,7 +5,7 @@
 //   dynamics   x_{k+1} - x_k - f(x_k, S v_k) dt = 0                    (T n rows)
 //   goal       |x_T - goal|^2 <= goalRadius^2                          (1 row)
 //   obstacles  sd_o(p_k) >= minDistance                                 (ObstacleRow)
-//   clearance  |p_k - c_k(dt)|^2 - (base + rate dt)^2 >= 0              (ClearanceRow)
+//   clearance  |p_k - c_k(dt)| - sqrt(base^2 + (rate dt)^2) >= 0        (ClearanceRow)
 // where c_k(dt) is a keep-out Motion at t0 + k dt or a fixed point.
 #pragma once
 
@@ -25,7 +25,7 @@ struct ObstacleRow {
   double minDistance = 0.0;
 };
 
-/// |p_k - c|^2 >= (base + rate dt)^2, c = motions[motion].at(t0 + k dt), or `point` when motion < 0.
+/// |p_k - c| >= sqrt(base^2 + (rate dt)^2), c = motions[motion].at(t0 + k dt), or `point` when motion < 0.
 struct ClearanceRow {
   int knot = 0;
   int motion = -1;
@@ -113,6 +113,13 @@ private:
   Eigen::Vector3d position(const double *z, int k) const;
   /// Keep-out centre and its velocity at t0 + k dt (velocity 0 outside the motion).
   void clearanceCentre(const ClearanceRow &r, double dt, Eigen::Vector3d &c, Eigen::Vector3d &w) const;
+  /// A clearance row's value with its first and second derivatives in (p_k, dt).
+  struct Clearance {
+    double value, ddt, hdtdt;
+    Eigen::Vector3d dp, hpdt;
+    Eigen::Matrix3d hpp;
+  };
+  Clearance clearance(const ClearanceRow &r, const Eigen::Vector3d &p, double dt) const;
   void buildStructure();
 
   NlpSetup setup_;
