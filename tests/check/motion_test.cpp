@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 namespace karc {
 namespace {
 
@@ -33,6 +35,90 @@ TEST(Motion, FinishedRobotStaysAtItsLastState) {
   c = firstConflict(a, b2);
   ASSERT_TRUE(c.has_value());
   EXPECT_GT(c->time, 1.0);
+}
+
+TEST(Motion, WindowLimitsTheSearch) {
+  const Motion a = line({0, 0, 0}, {2, 0, 0}, 0, 1, 0.2);
+  const Motion b = line({2, 0, 0}, {0, 0, 0}, 0, 1, 0.2);
+  // Overlapping while |2 - 4t| < 0.4, i.e. t in (0.4, 0.6).
+  EXPECT_FALSE(firstConflict(a, b, 0.0, 0.39).has_value());
+  EXPECT_FALSE(firstConflict(a, b, 0.61, 1.0).has_value());
+  auto c = firstConflict(a, b, 0.5, 0.55);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_DOUBLE_EQ(c->time, 0.5);
+  c = firstConflict(a, b, 0.45, 0.45); // a single instant
+  ASSERT_TRUE(c.has_value());
+  EXPECT_DOUBLE_EQ(c->time, 0.45);
+}
+
+TEST(Motion, WindowsOutsideBothMotionsSeeTheirEnds) {
+  // Both finished by t = 1, ending 0.3 apart (radii 0.2): they overlap forever after.
+  const Motion a = line({0, 0, 0}, {1, 0, 0}, 0, 1, 0.2);
+  const Motion b = line({1.3, 2, 0}, {1.3, 0, 0}, 0, 1, 0.2);
+  auto c = firstConflict(a, b, 5.0, 6.0);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->time, 5.0);
+  // Before either starts they are at their first knots, far apart.
+  const Motion late = line({1.3, 2, 0}, {1.3, 0, 0}, 10, 11, 0.2);
+  EXPECT_FALSE(firstConflict(a, late, 0.0, 9.0).has_value());
+  EXPECT_TRUE(firstConflict(a, late, 0.0, 11.0).has_value());
+}
+
+TEST(Motion, RepeatedKnotTimesAreWalkedThrough) {
+  Motion a;
+  a.pos = {{0, 0, 0}, {1, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  a.times = {0, 1, 1, 2};
+  a.radius = 0.1;
+  const Motion b = line({1.5, 1, 0}, {1.5, -1, 0}, 0, 2, 0.1);
+  // b crosses y = 0 at t = 1; a is at x = 1 then: 0.5 apart. At t = 1.5 a is at 1.5, b at y = -0.5.
+  EXPECT_FALSE(firstConflict(a, b).has_value());
+  EXPECT_NEAR(minClearance(a, b), std::sqrt(0.125) - 0.2, 1e-12);
+}
+
+TEST(Motion, FirstConflictAgreesWithDenseSampling) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(0, 1);
+  auto random = [&] {
+    Motion m;
+    m.radius = 0.1 + 0.2 * u(rng);
+    double t = u(rng);
+    Eigen::Vector3d p(3 * u(rng), 3 * u(rng), 0);
+    for (int k = 0; k < 8; ++k) {
+      m.times.push_back(t);
+      m.pos.push_back(p);
+      t += 0.05 + 0.3 * u(rng);
+      p += Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, 0);
+    }
+    return m;
+  };
+  int conflicts = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Motion a = random(), b = random();
+    const double limit = a.radius + b.radius;
+    const auto c = firstConflict(a, b, 0.0, 4.0);
+    double sampledFirst = -1, sampledMin = 1e300;
+    // Conflicts are reported from the first knot of either motion on (both stand still before).
+    for (double t = std::min(a.start(), b.start()); t <= 4.0; t += 1e-4) {
+      const double d = (a.at(t) - b.at(t)).norm();
+      sampledMin = std::min(sampledMin, d);
+      if (sampledFirst < 0 && d < limit - 1e-6)
+        sampledFirst = t;
+    }
+    EXPECT_LE(minClearance(a, b, 0.0, 4.0), sampledMin - limit + 1e-12);
+    EXPECT_GE(minClearance(a, b, 0.0, 4.0), sampledMin - limit - 1e-3);
+    if (sampledFirst >= 0) {
+      ASSERT_TRUE(c.has_value()) << trial;
+      EXPECT_LE(c->time, sampledFirst + 1e-12);
+      ++conflicts;
+    }
+    if (c) {
+      EXPECT_LE((a.at(c->time) - b.at(c->time)).norm(), limit + 1e-9) << trial;
+      if (c->time > std::max(0.0, std::min(a.start(), b.start())) + 1e-4) // not overlapping from the outset
+        EXPECT_GE((a.at(c->time - 1e-4) - b.at(c->time - 1e-4)).norm(), limit - 1e-3) << trial;
+    }
+  }
+  EXPECT_GT(conflicts, 20); // the sample exercises both outcomes
+  EXPECT_LT(conflicts, 280);
 }
 
 } // namespace

@@ -35,7 +35,8 @@ struct Conflict {
 };
 
 /// First instant in [from, to] at which the two footprints are closer than
-/// ra + rb - slack, if any.
+/// ra + rb - slack, if any; never before the earlier of the two first knots (both stand
+/// still until then, so an overlap there is reported at that knot or at `from`).
 std::optional<Conflict> firstConflict(const Motion &a, const Motion &b, double from = -1e300, double to = 1e300,
                                       double slack = 1e-9);
 /// The earliest conflict among all pairs (ties broken by the lowest pair), if any.
