@@ -223,7 +223,7 @@ TEST_F(CliCheck, ProblemModelsAndGeometry) {
       {"long_model", replace(kInstance, "type: unicycle1", "type: " + std::string(5000, 'x')), 9, "robots[0].type",
        "..."},
       {"start_in_obstacle", replace(kInstance, "start: [1, 1, 0]", "start: [2, 2, 0]"), 9, "robots[0].start",
-       "collides with obstacle 0 (line 5)"},
+       "collides with obstacle 0 (environment.obstacles[0] at line 5)"},
       {"goal_in_obstacle", replace(kInstance, "goal: [1.2, 1, 0]", "goal: [2, 1.6, 0]"), 9, "robots[0].goal",
        "collides with obstacle 0"},
       {"start_outside", replace(kInstance, "start: [1, 1, 0]", "start: [3.5, 1, 0]"), 9, "robots[0].start",

@@ -67,11 +67,14 @@ const std::set<std::string> kUnknownModel = {"bugtrap",
 // Known models but not a valid problem: "file:line: field" and what the message must name.
 const std::map<std::string, std::pair<std::string, std::string>> kInvalid = {
     {"alcove_unicycle",
-     {"alcove_unicycle.yaml:16: robots[0].start: ", "robot 0 (radius 0.28) collides with obstacle 0 (line 5)"}},
+     {"alcove_unicycle.yaml:16: robots[0].start: ",
+      "robot 0 (radius 0.28) collides with obstacle 0 (environment.obstacles[0] at line 5)"}},
     {"at_goal_unicycle",
-     {"at_goal_unicycle.yaml:13: robots[0].start: ", "robot 0 (radius 0.28) collides with obstacle 0 (line 5)"}},
+     {"at_goal_unicycle.yaml:13: robots[0].start: ",
+      "robot 0 (radius 0.28) collides with obstacle 0 (environment.obstacles[0] at line 5)"}},
     {"gen_p10_n16_0",
-     {"gen_p10_n16_0.yaml:77: robots[2].start: ", "robot 2 (radius 0.28) collides with obstacle 4 (line 37)"}},
+     {"gen_p10_n16_0.yaml:77: robots[2].start: ",
+      "robot 2 (radius 0.28) collides with obstacle 4 (environment.obstacles[4] at line 37)"}},
     {"infeasible_0", {"infeasible_0.yaml:11: robots[1].goal: ", "robot 1 overlaps robot 0"}}};
 
 TEST(Instance, EveryDbcbsFileLoadsOrIsRejectedForAKnownReason) {

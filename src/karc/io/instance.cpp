@@ -142,11 +142,12 @@ void validateInstance(const Instance &inst) {
       if (!inst.env.inside(p))
         inputError(inst.source, r.line, f, "position is outside the workspace");
       if (int o = inst.env.collidingObstacle(p, r.radius); o >= 0)
-        inputError(
-            inst.source, r.line, f,
-            "robot " + std::to_string(i) + " (radius " + formatDouble(r.radius) + ") collides with obstacle " +
-                std::to_string(o) +
-                (inst.env.obstacles[o].line ? " (line " + std::to_string(inst.env.obstacles[o].line) + ")" : ""));
+        inputError(inst.source, r.line, f,
+                   "robot " + std::to_string(i) + " (radius " + formatDouble(r.radius) + ") collides with obstacle " +
+                       std::to_string(o) +
+                       (inst.env.obstacles[o].line ? " (environment.obstacles[" + std::to_string(o) + "] at line " +
+                                                         std::to_string(inst.env.obstacles[o].line) + ")"
+                                                   : ""));
       for (size_t j = 0; j < i; ++j) {
         const auto &q = inst.robots[j];
         const Eigen::Vector3d pj = q.model->position(isStart ? q.start : q.goal);
