@@ -118,6 +118,30 @@ TEST(KinoRrt, DeterministicPerSeedAndAcrossThreads) {
   EXPECT_EQ(t2.trajs[0].actions, a.trajs[0].actions);
 }
 
+TEST(KinoRrt, GoalBlockedForeverFails) {
+  const Environment env = field();
+  KinoRrtProblem p;
+  p.env = &env;
+  p.robots = {query("unicycle1", {1, 1, 0}, {3, 1, 0})};
+  // An earlier robot that ends next to the goal and stays there.
+  Motion k;
+  k.pos = {{3, 3.5, 0}, {3.2, 1.2, 0}};
+  k.times = {0, 12};
+  k.radius = 0.28;
+  p.keepOuts = {k};
+  p.deadline = Deadline(5);
+  const KinoRrtResult r = planKinoRrt(p);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.iterations, 0);
+  // Without the stay-free requirement the robot may arrive before the keep-out does.
+  p.goalMustStayFree = false;
+  p.deadline = Deadline(60);
+  const KinoRrtResult free = planKinoRrt(p);
+  expectValid(p, free);
+  const Motion m = motionOf(*p.robots[0].model, free.trajs[0], p.robots[0].radius);
+  EXPECT_FALSE(firstConflict(m, k, 0, m.end()));
+}
+
 TEST(KinoRrt, AlreadyAtTheGoal) {
   const Environment env = field();
   KinoRrtProblem p;

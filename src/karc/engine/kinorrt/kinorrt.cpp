@@ -492,6 +492,19 @@ bool validStart(const Layout &l) {
   return true;
 }
 
+/// With goalMustStayFree, a keep-out that ends (and so stays forever) closer to a robot's goal
+/// region than the two footprints allow makes the goal unreachable: no need to search.
+bool goalBlockedForever(const Layout &l) {
+  const KinoRrtProblem &p = *l.pb;
+  if (!p.goalMustStayFree)
+    return false;
+  for (const auto &q : p.robots)
+    for (const auto &k : p.keepOuts)
+      if ((k.pos.back() - q.model->position(q.goal)).norm() + q.goalTolerance < q.radius + k.radius)
+        return true;
+  return false;
+}
+
 /// Replay the path's controls with Model::step from the starts: the same arithmetic as the
 /// propagator, so the states agree bit for bit.
 std::vector<Trajectory> replay(const Layout &l, oc::PathControl &path) {
@@ -533,7 +546,7 @@ KinoRrtResult planKinoRrt(const KinoRrtProblem &problem) {
   static std::once_flag quiet;
   std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
   const Layout layout(problem);
-  if (problem.robots.empty() || !validStart(layout)) {
+  if (problem.robots.empty() || !validStart(layout) || goalBlockedForever(layout)) {
     res.seconds = clock.seconds();
     return res;
   }

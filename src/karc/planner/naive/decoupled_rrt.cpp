@@ -3,7 +3,7 @@
 // the earlier robots' trajectories as moving keep-outs. A finished robot stays at its goal,
 // so it may only end there when no earlier robot passes that spot later (goalMustStayFree):
 // the classic trap of prioritised planning, and the reason for retrying other orders (the
-// robot that failed goes first) while time remains.
+// robot that failed goes first) while time remains, each attempt with half the time left.
 #include "karc/engine/kinorrt/kinorrt.hpp"
 #include "karc/planner/naive/naive.hpp"
 #include "karc/util/deadline.hpp"
@@ -34,6 +34,8 @@ public:
     double rrtSeconds = 0.0;
     while (!deadline.expired()) {
       tried.insert(order);
+      // Half of what is left per attempt, so that other orders still get a chance.
+      const Deadline attempt = deadline.sub(deadline.remaining() / 2);
       std::vector<Trajectory> trajs(n);
       std::vector<Motion> keepOuts;
       int failed = -1;
@@ -45,8 +47,8 @@ public:
         p.keepOuts = keepOuts;
         p.goalMustStayFree = true;
         p.seed = opts.seed + 7919u * static_cast<unsigned>(attempts) + 104729u * static_cast<unsigned>(i);
-        // An equal share of what is left for each robot still to plan in this order.
-        p.deadline = deadline.sub(deadline.remaining() / static_cast<double>(n - k));
+        // An equal share of the attempt's time left for each robot still to plan.
+        p.deadline = attempt.sub(attempt.remaining() / static_cast<double>(n - k));
         const KinoRrtResult r = planKinoRrt(p);
         iterations += r.iterations;
         rrtSeconds += r.seconds;
