@@ -82,7 +82,8 @@ TEST(Karc, SameSeedSameAnswerWithOneAndTwoThreads) {
   const PlanResult b = plan(inst, 7, 2);
   ASSERT_TRUE(a.solution.solved);
   ASSERT_TRUE(b.solution.solved);
-  EXPECT_EQ(solutionToYaml(a.solution), solutionToYaml(b.solution));
+  EXPECT_TRUE(solutionToYaml(a.solution) == solutionToYaml(b.solution))
+      << "cost " << a.solution.cost << " vs " << b.solution.cost;
 }
 
 } // namespace

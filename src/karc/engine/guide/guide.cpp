@@ -160,7 +160,7 @@ private:
 std::vector<Config> rrtConnect(const Group &g, const Config &start, const Config &goal, unsigned seed,
                                const Deadline &deadline) {
   static std::once_flag quiet;
-  std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
+  std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
   const int n = static_cast<int>(g.size()) * g.dim;
   auto space = std::make_shared<ob::RealVectorStateSpace>(n);
   ob::RealVectorBounds bounds(n);

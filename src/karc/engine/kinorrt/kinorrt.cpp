@@ -544,7 +544,7 @@ KinoRrtResult planKinoRrt(const KinoRrtProblem &problem) {
   const Stopwatch clock;
   KinoRrtResult res;
   static std::once_flag quiet;
-  std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
+  std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
   const Layout layout(problem);
   if (problem.robots.empty() || !validStart(layout) || goalBlockedForever(layout)) {
     res.seconds = clock.seconds();

@@ -17,6 +17,37 @@ double lastTimeNear(const Motion &m, const Eigen::Vector3d &p, double clearance)
   return -std::numeric_limits<double>::infinity();
 }
 
+namespace {
+
+/// Push warm-start positions off the keep-outs they run through (timed as the warm start
+/// is, dt per state), sideways to the right of the direction of travel where the
+/// approach is head-on: a warm start straight through a moving robot leaves IPOPT at a
+/// symmetric point with no side to choose.
+void sidestep(const Model &model, double radius, double t0, double dt, double margin,
+              const std::vector<Motion> &keepOuts, std::vector<Vec> &warm) {
+  const int d = model.workspaceDim();
+  for (size_t k = 1; k + 1 < warm.size(); ++k) {
+    Eigen::Vector3d p = model.position(warm[k]);
+    const Eigen::Vector3d dir = model.position(warm[k + 1]) - model.position(warm[k - 1]);
+    for (const auto &m : keepOuts) {
+      const Eigen::Vector3d q = m.at(t0 + static_cast<double>(k) * dt);
+      const double need = radius + m.radius + 2 * margin;
+      Eigen::Vector3d off = p - q;
+      if (off.norm() >= need)
+        continue;
+      Eigen::Vector3d side = off;
+      if (dir.norm() > 1e-9)
+        side -= off.dot(dir.normalized()) * dir.normalized();
+      if (side.norm() < 0.2 * need) // head-on: keep right
+        side = dir.norm() > 1e-9 ? Eigen::Vector3d(dir.y(), -dir.x(), 0.0) : Eigen::Vector3d::UnitY();
+      p = q + side.normalized() * need;
+    }
+    warm[k].head(d) = p.head(d);
+  }
+}
+
+} // namespace
+
 PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
   PrioritizedResult res;
   const size_t n = p.robots.size();
@@ -31,6 +62,7 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
     op.t0 = p.t0;
     op.warmStates = p.warm[static_cast<size_t>(i)];
     op.warmDt = p.warmDt.empty() ? 0.0 : p.warmDt[static_cast<size_t>(i)];
+    sidestep(*q.model, q.radius, p.t0, op.warmDt > 0 ? op.warmDt : kMaxStepDuration, p.margin, keepOuts, op.warmStates);
     op.keepOuts = keepOuts;
     op.margin = p.margin;
     op.deadline = p.deadline;
@@ -38,12 +70,18 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
     // robot ahead of it has passed that spot: lengthen its duration where needed.
     const Eigen::Vector3d g = q.model->position(q.goal);
     double arriveAfter = -std::numeric_limits<double>::infinity();
-    for (const auto &m : keepOuts)
-      arriveAfter = std::max(arriveAfter, lastTimeNear(m, g, q.radius + m.radius + q.goalTolerance + p.margin));
-    if (std::isinf(arriveAfter) && arriveAfter > 0) {
-      res.failedRobot = i;
-      res.status = "goal of robot " + std::to_string(i) + " is occupied for ever";
-      return res;
+    for (const auto &m : keepOuts) {
+      double t = lastTimeNear(m, g, q.radius + m.radius + q.goalTolerance + p.margin);
+      if (std::isinf(t) && t > 0) {
+        // It ends near the goal: some spot of the goal region must stay clear of it.
+        if ((m.pos.back() - g).norm() < q.radius + m.radius + p.margin - 0.9 * q.goalTolerance) {
+          res.failedRobot = i;
+          res.status = "goal of robot " + std::to_string(i) + " is occupied for ever";
+          return res;
+        }
+        t = m.end();
+      }
+      arriveAfter = std::max(arriveAfter, t);
     }
     if (arriveAfter > p.t0) {
       const double need = arriveAfter - p.t0 + 0.1;
@@ -52,6 +90,13 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
     }
     ++res.optimizations;
     OptimizeResult r = optimizeTrajectory(op);
+    if (!r.success && !keepOuts.empty() && !p.deadline.expired()) {
+      // Giving way may take longer than the guide's pace allows: twice the steps.
+      op.steps *= 2;
+      op.dtMin = std::min(op.dtMin, kMaxStepDuration / 4);
+      ++res.optimizations;
+      r = optimizeTrajectory(op);
+    }
     if (!r.success) {
       res.failedRobot = i;
       res.status = "robot " + std::to_string(i) + ": " + r.status;

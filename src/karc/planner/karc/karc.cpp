@@ -279,25 +279,33 @@ private:
   }
 
   /// Re-optimise robot i over the window with its duration fixed to D.
+  /// The others' current window motions are keep-outs, so that stretching does not
+  /// undo a resolved conflict; failing that, it is stretched alone and the conflict
+  /// search takes over.
   bool resolveFixed(Window &w, int i, double D) {
     Trajectory &t = w.traj[static_cast<size_t>(i)];
-    for (double stretch : {1.0, 1.5}) {
-      OptimizeProblem op;
-      op.env = &inst_.env;
-      op.query = query(i, w.start[static_cast<size_t>(i)], w.e);
-      op.steps = static_cast<int>(std::ceil(stretch * D / kMaxStepDuration - 1e-9));
-      op.dtMin = op.dtMax = D / op.steps;
-      op.warmStates = t.states;
-      op.t0 = w.t0;
-      op.deadline = deadline_.sub(5.0);
-      ++optimizations_;
-      ++resolves_;
-      OptimizeResult r = optimizeTrajectory(op);
-      if (r.success) {
-        t = std::move(r.traj);
-        return true;
+    std::vector<Motion> others = motions(w);
+    others.erase(others.begin() + i);
+    for (const bool avoid : {true, false})
+      for (double stretch : {1.0, 1.5}) {
+        OptimizeProblem op;
+        if (avoid)
+          op.keepOuts = others;
+        op.env = &inst_.env;
+        op.query = query(i, w.start[static_cast<size_t>(i)], w.e);
+        op.steps = static_cast<int>(std::ceil(stretch * D / kMaxStepDuration - 1e-9));
+        op.dtMin = op.dtMax = D / op.steps;
+        op.warmStates = t.states;
+        op.t0 = w.t0;
+        op.deadline = deadline_.sub(5.0);
+        ++optimizations_;
+        ++resolves_;
+        OptimizeResult r = optimizeTrajectory(op);
+        if (r.success) {
+          t = std::move(r.traj);
+          return true;
+        }
       }
-    }
     log("could not stretch robot " + std::to_string(i) + " to the window duration");
     return false;
   }
@@ -493,7 +501,9 @@ private:
         pp.steps.push_back(stepsFor(i, pp.warm.back().size()));
       }
       const auto orders = priorityOrders(k);
-      const Deadline levelDeadline = deadline_.sub((1.0 + 0.5 * static_cast<double>(k)) * scale);
+      // The optimiser's iteration limit, not this budget, is what normally ends a failing
+      // order, so that the answer does not depend on timing (or on --threads).
+      const Deadline levelDeadline = deadline_.sub(15.0 * (1.0 + 0.5 * static_cast<double>(k)) * scale);
       for (size_t b = 0; b < orders.size() && !levelDeadline.expired(); b += kOrderBatch) {
         const size_t nb = std::min<size_t>(kOrderBatch, orders.size() - b);
         std::vector<PrioritizedResult> rs(nb);
@@ -518,7 +528,7 @@ private:
     // Level 2: decoupled kinodynamic RRT, robots in priority order with the earlier
     // ones as moving obstacles.
     {
-      const Deadline levelDeadline = deadline_.sub(2.0 * scale * static_cast<double>(k));
+      const Deadline levelDeadline = deadline_.sub(1.0 * scale * static_cast<double>(k));
       for (const auto &order : {identity(k), reversed(k)}) {
         std::vector<Motion> ko = keepOuts;
         std::vector<Trajectory> out(k);
@@ -556,7 +566,7 @@ private:
       kp.t0 = w.t0;
       kp.keepOuts = keepOuts;
       kp.seed = seed;
-      kp.deadline = deadline_.sub(4.0 * scale * static_cast<double>(k));
+      kp.deadline = deadline_.sub(2.0 * scale * static_cast<double>(k));
       KinoRrtResult r = planKinoRrt(kp);
       if (r.success) {
         for (size_t a = 0; a < k; ++a)

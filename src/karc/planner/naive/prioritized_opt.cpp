@@ -66,6 +66,8 @@ public:
       PrioritizedResult r = prioritizedOptimize(p);
       optimizations += r.optimizations;
       lastStatus = r.status;
+      if (!r.success && attempts <= 3)
+        res.stats["first_failures"].push_back(r.status);
       if (r.success) {
         res.solution.result = std::move(r.trajs);
         res.solution.solved = true;
