@@ -1,6 +1,9 @@
 // optimizeTrajectory on 50-step segments (docs/optimizer.md): unicycle1 among five boxes,
 // unicycle2 and the quadrotor, each alone and with one other robot crossing, warm-started
-// from a straight, guide-like path at cruise speed. Counter "ok" is the success rate.
+// from a straight, guide-like path at cruise speed, with IPOPT's exact Hessian (1) or L-BFGS
+// (0). Counters: ok = success rate, iters = IPOPT iterations, mumps = share of the
+// factorisations that fell back to MUMPS.
+#include "karc/engine/optimize/mumps_shim.hpp"
 #include "karc/engine/optimize/optimizer.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
 
@@ -96,6 +99,7 @@ void run(benchmark::State &state, const OptimizeProblem &p) {
   detail::SolverOptions options;
   options.exactHessian = state.range(0) != 0;
   int ok = 0, runs = 0, iterations = 0;
+  const detail::ShimCounts before = detail::shimCounts();
   for (auto _ : state) {
     const OptimizeResult r = detail::optimizeTrajectory(p, options);
     ok += r.success;
@@ -105,6 +109,11 @@ void run(benchmark::State &state, const OptimizeProblem &p) {
   }
   state.counters["ok"] = static_cast<double>(ok) / runs;
   state.counters["iters"] = static_cast<double>(iterations) / runs;
+  // Share of the KKT factorisations that KktSolver refused and MUMPS did.
+  const detail::ShimCounts after = detail::shimCounts();
+  const double kkt = static_cast<double>(after.kktFactorisations - before.kktFactorisations);
+  const double mumps = static_cast<double>(after.mumpsFactorisations - before.mumpsFactorisations);
+  state.counters["mumps"] = kkt + mumps > 0 ? mumps / (kkt + mumps) : 0.0;
 }
 
 void BM_Unicycle1Boxes(benchmark::State &state) {

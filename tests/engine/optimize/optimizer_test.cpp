@@ -1,6 +1,6 @@
 #include "karc/engine/optimize/optimizer.hpp"
 
-#include "karc/engine/optimize/mumps_lock.hpp"
+#include "karc/engine/optimize/mumps_shim.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
 
 #include <gtest/gtest.h>
@@ -313,7 +313,7 @@ TEST(OptimizerNlp, DerivativesDoubleIntegrator) { checkDerivatives("double_integ
 TEST(OptimizerNlp, DerivativesQuadrotor) { checkDerivatives("quadrotor", 3); }
 
 TEST(Optimizer, ConcurrentSolvesMatchSequentialOnes) {
-  ASSERT_TRUE(detail::mumpsCallsSerialised());
+  ASSERT_TRUE(detail::shimActive());
   const Environment boxes = fiveBoxes(), open3 = world(3, 5);
   const Model &quad = *makeModel("quadrotor");
   std::vector<OptimizeProblem> ps = {
@@ -324,7 +324,7 @@ TEST(Optimizer, ConcurrentSolvesMatchSequentialOnes) {
   std::vector<OptimizeResult> seq;
   for (const auto &p : ps)
     seq.push_back(optimizeTrajectory(p));
-  const long before = detail::mumpsCallCount();
+  const detail::ShimCounts before = detail::shimCounts();
   std::vector<OptimizeResult> par(ps.size());
   std::vector<std::thread> threads;
   for (size_t t = 0; t < 2; ++t)
@@ -334,7 +334,10 @@ TEST(Optimizer, ConcurrentSolvesMatchSequentialOnes) {
     });
   for (auto &th : threads)
     th.join();
-  EXPECT_GT(detail::mumpsCallCount(), before);
+  // Each solve starts and ends MUMPS (IPOPT's solver object), factorises with KktSolver.
+  const detail::ShimCounts after = detail::shimCounts();
+  EXPECT_GT(after.mumpsCalls, before.mumpsCalls);
+  EXPECT_GT(after.kktFactorisations, before.kktFactorisations);
   for (size_t i = 0; i < ps.size(); ++i) {
     EXPECT_TRUE(seq[i].success) << i << ": " << seq[i].status;
     EXPECT_EQ(seq[i].status, par[i].status);

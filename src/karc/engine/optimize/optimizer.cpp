@@ -3,7 +3,7 @@
 // safety passes that add the constraints the check shows missing.
 #include "karc/engine/optimize/optimizer.hpp"
 
-#include "karc/engine/optimize/mumps_lock.hpp"
+#include "karc/engine/optimize/mumps_shim.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
 
 #include <coin/IpIpoptApplication.hpp>
@@ -14,6 +14,7 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <thread>
 #include <tuple>
 
 namespace karc {
@@ -369,10 +370,10 @@ struct SolveOutcome {
 
 SolveOutcome solve(NlpSetup setup, const OptimizeProblem &p) {
   SolveOutcome out;
-  // Without the MUMPS wrapper the whole application (whose constructor and destructor call
-  // MUMPS too) must run under the lock.
+  // Without the shim the whole application (whose constructor and destructor call MUMPS
+  // too) must run under the lock.
   std::unique_lock<std::mutex> whole;
-  if (!detail::mumpsCallsSerialised())
+  if (!detail::shimActive())
     whole = std::unique_lock<std::mutex>(detail::solverMutex());
   try {
     auto *raw = new detail::TrajectoryNlp(std::move(setup), p.deadline);
@@ -391,13 +392,18 @@ SolveOutcome solve(NlpSetup setup, const OptimizeProblem &p) {
     o->SetNumericValue("constr_viol_tol", 1e-6);
     o->SetNumericValue("acceptable_constr_viol_tol", 1e-6);
     o->SetIntegerValue("max_iter", std::max(1, p.maxIterations));
-    o->SetNumericValue("max_cpu_time", std::max(1e-3, p.deadline.remaining()));
+    // The deadline is wall-clock time, checked every iteration by intermediate_callback.
+    // IPOPT 3.11 measures max_cpu_time over the whole process (all threads), so here it is
+    // only a backstop that cannot fire before the deadline.
+    const double cores = std::max(1U, std::thread::hardware_concurrency());
+    o->SetNumericValue("max_cpu_time", std::min(1e6, p.deadline.remaining() * cores + 1.0));
     o->SetStringValue("hessian_approximation", raw->setup().exactHessian ? "exact" : "limited-memory");
     // MUMPS: a workspace estimate +5% instead of +1000% (allocating and touching it dominated
     // small factorisations; IPOPT retries with more on MUMPS's out-of-memory code) and no
     // MUMPS scaling (IPOPT scales the problem already).
     o->SetIntegerValue("mumps_mem_percent", 5);
     o->SetIntegerValue("mumps_scaling", 0);
+    const detail::KktHint hint(raw->numConstraints());
     const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
     out.status = returnName(st);
     out.z = raw->solution();
