@@ -191,6 +191,32 @@ TEST(Optimizer, GoalInsideAnObstacleFails) {
   EXPECT_FALSE(r.status.empty());
 }
 
+TEST(Optimizer, EdgeCases) {
+  const Environment env = world(2, 5);
+  // One step, a single warm state, a keep-out that is one knot far away.
+  auto p = problem(env, "unicycle1", vec({1, 1, 0}), vec({1.04, 1, 0}), 1);
+  p.warmStates = {vec({1, 1, 0})};
+  Motion parked;
+  parked.pos = {{4, 4, 0}};
+  parked.times = {0.0};
+  parked.radius = 0.3;
+  p.keepOuts = {parked};
+  expectValid(p, optimizeTrajectory(p));
+  // Already at the goal.
+  auto q = problem(env, "unicycle2", vec({2, 2, 0, 0, 0}), vec({2, 2, 0, 0, 0}), 10);
+  expectValid(q, optimizeTrajectory(q));
+  // Invalid inputs are reported, not thrown.
+  auto bad = p;
+  bad.keepOuts = {Motion{}};
+  EXPECT_NE(optimizeTrajectory(bad).status.find("invalid problem"), std::string::npos);
+  bad = p;
+  bad.query.goal = vec({1, 1});
+  EXPECT_NE(optimizeTrajectory(bad).status.find("invalid problem"), std::string::npos);
+  bad = p;
+  bad.dtMax = 0.2;
+  EXPECT_NE(optimizeTrajectory(bad).status.find("invalid problem"), std::string::npos);
+}
+
 TEST(Optimizer, ExpiredDeadlineFailsCleanly) {
   const Environment env = world(2, 5);
   auto p = problem(env, "unicycle1", vec({1, 1, 0}), vec({3, 2, 0}), 60);
@@ -198,6 +224,16 @@ TEST(Optimizer, ExpiredDeadlineFailsCleanly) {
   const auto r = optimizeTrajectory(p);
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.status.find("deadline"), std::string::npos) << r.status;
+  // A deadline passing during the solve stops IPOPT; the result is still checked.
+  const Environment env3 = world(3, 5);
+  const Model &quad = *makeModel("quadrotor");
+  auto q = problem(env3, "quadrotor", quad.restState({1, 1, 1}, 0), quad.restState({4, 3, 2}, 0), 100);
+  q.deadline = Deadline(0.002);
+  const auto rq = optimizeTrajectory(q);
+  if (!rq.success)
+    EXPECT_TRUE(rq.status.find("User_Requested_Stop") != std::string::npos ||
+                rq.status.find("deadline") != std::string::npos)
+        << rq.status;
 }
 
 /// eval_jac_g against central differences of eval_g, eval_h against central differences of

@@ -350,13 +350,17 @@ std::optional<std::string> invalid(const OptimizeProblem &p) {
     return "environment and model are required";
   if (p.steps < 1)
     return "steps must be positive";
-  if (p.query.start.size() != m->stateDim() || p.query.goal.size() != m->stateDim())
-    return "start or goal of wrong dimension";
+  if (p.query.start.size() != m->stateDim() || p.query.goal.size() != m->stateDim() || !p.query.start.allFinite() ||
+      !p.query.goal.allFinite())
+    return "start or goal of wrong dimension or not finite";
   if (!(p.dtMin > 0.0 && p.dtMin <= p.dtMax && p.dtMax <= kMaxStepDuration))
     return "need 0 < dtMin <= dtMax <= " + fmt(kMaxStepDuration);
   for (const Vec &x : p.warmStates)
     if (x.size() != m->stateDim() || !x.allFinite())
       return "warm state of wrong dimension or not finite";
+  for (const Motion &k : p.keepOuts)
+    if (k.pos.empty() || k.pos.size() != k.times.size() || !std::is_sorted(k.times.begin(), k.times.end()))
+      return "keep-out motion without knots or with unsorted times";
   return std::nullopt;
 }
 
