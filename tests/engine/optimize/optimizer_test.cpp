@@ -230,10 +230,11 @@ TEST(Optimizer, ExpiredDeadlineFailsCleanly) {
   auto q = problem(env3, "quadrotor", quad.restState({1, 1, 1}, 0), quad.restState({4, 3, 2}, 0), 100);
   q.deadline = Deadline(0.002);
   const auto rq = optimizeTrajectory(q);
-  if (!rq.success)
+  if (!rq.success) {
     EXPECT_TRUE(rq.status.find("User_Requested_Stop") != std::string::npos ||
                 rq.status.find("deadline") != std::string::npos)
         << rq.status;
+  }
 }
 
 /// eval_jac_g against central differences of eval_g, eval_h against central differences of
