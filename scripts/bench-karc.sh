@@ -17,7 +17,7 @@ while [[ $# -gt 0 && "$1" == --* ]]; do
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
-karc=./build/karc
+karc=${KARC:-./build/karc}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 median() { sort -g | awk '{a[NR]=$1} END {if (NR==0) {print "-"; exit} if (NR%2) print a[(NR+1)/2]; else print (a[NR/2]+a[NR/2+1])/2}'; }
