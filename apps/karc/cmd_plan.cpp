@@ -25,7 +25,7 @@ void addPlanCommand(CLI::App &app, Runner &run) {
   sub->add_option("--planner", o->planner, "planner: " + names)->capture_default_str();
   sub->add_option("--time-limit", o->plan.timeLimit, "wall-clock limit in seconds")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(0.001, 1e7));
   sub->add_option("--seed", o->plan.seed, "random seed")->capture_default_str();
   sub->add_option("--threads", o->plan.threads, "worker threads (0: all cores)")
       ->capture_default_str()
