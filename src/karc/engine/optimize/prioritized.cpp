@@ -88,11 +88,17 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
       op.steps = std::max(op.steps, static_cast<int>(std::ceil(need / kMaxStepDuration)) + 1);
       op.dtMin = std::min(kMaxStepDuration, need / op.steps);
     }
+    if (op.steps > kMaxPrioritizedSteps) {
+      // IPOPT iterations on larger problems outlast the deadlines; leave those to the RRTs.
+      res.failedRobot = i;
+      res.status = "robot " + std::to_string(i) + " would need " + std::to_string(op.steps) + " steps";
+      return res;
+    }
     ++res.optimizations;
     OptimizeResult r = optimizeTrajectory(op);
     if (!r.success && !keepOuts.empty() && !p.deadline.expired()) {
       // Giving way may take longer than the guide's pace allows: twice the steps.
-      op.steps *= 2;
+      op.steps = std::min(2 * op.steps, kMaxPrioritizedSteps);
       op.dtMin = std::min(op.dtMin, kMaxStepDuration / 4);
       ++res.optimizations;
       r = optimizeTrajectory(op);

@@ -11,6 +11,9 @@
 
 namespace karc {
 
+/// Largest optimiser problem (steps per robot) a priority order attempts.
+inline constexpr int kMaxPrioritizedSteps = 600;
+
 struct PrioritizedProblem {
   const Environment *env = nullptr;
   std::vector<RobotQuery> robots;
