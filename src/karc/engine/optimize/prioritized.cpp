@@ -48,6 +48,12 @@ void sidestep(const Model &model, double radius, double t0, double dt, double ma
 
 } // namespace
 
+int stepsForWarmStart(const Model &model, size_t warmStates) {
+  const int guideSteps = static_cast<int>(warmStates) - 1;
+  const int slack = model.stateDim() > 3 ? 12 : 4;
+  return std::max(8, static_cast<int>(std::ceil(1.3 * guideSteps)) + slack);
+}
+
 PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
   PrioritizedResult res;
   const size_t n = p.robots.size();

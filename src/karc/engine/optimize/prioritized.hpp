@@ -35,6 +35,10 @@ struct PrioritizedResult {
   int optimizations = 0;
 };
 
+/// Optimiser steps T for a warm start of `warmStates` states at the guide's pace: 30% more
+/// time plus slack to accelerate (more for models with velocity states), at least 8.
+int stepsForWarmStart(const Model &model, size_t warmStates);
+
 /// Last instant at which `m` comes closer than `clearance` to the point p (-inf if never).
 double lastTimeNear(const Motion &m, const Eigen::Vector3d &p, double clearance);
 

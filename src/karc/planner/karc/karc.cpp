@@ -214,9 +214,7 @@ private:
   }
 
   int stepsFor(int i, size_t warmSize) const {
-    const int guideSteps = static_cast<int>(warmSize) - 1;
-    const int slack = inst_.robots[static_cast<size_t>(i)].model->stateDim() > 3 ? 12 : 4;
-    return std::max(8, static_cast<int>(std::ceil(1.3 * guideSteps)) + slack);
+    return stepsForWarmStart(*inst_.robots[static_cast<size_t>(i)].model, warmSize);
   }
 
   /// Alg. 1 lines 14-15: one robot's trajectory over the window by the optimiser

@@ -47,8 +47,7 @@ public:
         break;
       }
       p.warm.push_back(guides[static_cast<size_t>(i)]->states);
-      const int slack = inst.robots[static_cast<size_t>(i)].model->stateDim() > 3 ? 12 : 4;
-      p.steps.push_back(std::max(8, static_cast<int>(std::ceil(1.3 * (p.warm.back().size() - 1))) + slack));
+      p.steps.push_back(stepsForWarmStart(*inst.robots[static_cast<size_t>(i)].model, p.warm.back().size()));
     }
     int attempts = 0, optimizations = 0;
     std::string lastStatus = haveGuides ? "" : "no guide path";
