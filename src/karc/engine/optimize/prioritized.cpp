@@ -1,7 +1,11 @@
 #include "karc/engine/optimize/prioritized.hpp"
 
+#include "karc/engine/guide/corridor.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace karc {
 
@@ -46,6 +50,53 @@ void sidestep(const Model &model, double radius, double t0, double dt, double ma
   }
 }
 
+/// The corridor search steps this many optimiser steps at a time (a coarser grid in
+/// space and time: 8 times fewer search states for the same corridor).
+constexpr int kCorridorStep = 2;
+
+/// Whether the warm start, timed at dt per state from t0, runs into a keep-out.
+bool warmStartCollides(const Model &model, double radius, double t0, double dt, const std::vector<Vec> &warm,
+                       const std::vector<Motion> &keepOuts) {
+  Motion w;
+  w.radius = radius;
+  for (size_t k = 0; k < warm.size(); ++k) {
+    w.pos.push_back(model.position(warm[k]));
+    w.times.push_back(t0 + static_cast<double>(k) * dt);
+  }
+  return std::any_of(keepOuts.begin(), keepOuts.end(),
+                     [&](const Motion &m) { return firstConflict(w, m).has_value(); });
+}
+
+/// A warm start that keeps clear of the keep-outs in time (engine/guide/corridor), along
+/// the given one; nullopt (and the search's status in `why`) when it finds none.
+std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const RobotQuery &q, double t0,
+                                               const std::vector<Vec> &warm, const std::vector<Motion> &keepOuts,
+                                               const Deadline &deadline, std::string &why) {
+  CorridorProblem cp;
+  cp.env = &env;
+  cp.query = q;
+  for (const Vec &x : warm)
+    cp.path.push_back(q.model->position(x));
+  cp.t0 = t0;
+  cp.dt = kCorridorStep * kMaxStepDuration;
+  cp.keepOuts = keepOuts;
+  cp.width = 4.0 * q.radius;
+  cp.maxSteps = kMaxPrioritizedSteps / kCorridorStep;
+  cp.deadline = deadline;
+  CorridorResult r = planCorridor(cp);
+  why = r.status;
+  if (!r.success)
+    return std::nullopt;
+  // On the optimiser's clock: kCorridorStep states per search step (angles the short way).
+  std::vector<Vec> out{r.states.front()};
+  for (size_t k = 1; k < r.states.size(); ++k) {
+    const Vec d = q.model->difference(r.states[k], r.states[k - 1]);
+    for (int s = 1; s <= kCorridorStep; ++s)
+      out.push_back(r.states[k - 1] + d * (static_cast<double>(s) / kCorridorStep));
+  }
+  return out;
+}
+
 } // namespace
 
 int stepsForWarmStart(const Model &model, size_t warmStates) {
@@ -68,15 +119,37 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
     op.t0 = p.t0;
     op.warmStates = p.warm[static_cast<size_t>(i)];
     op.warmDt = p.warmDt.empty() ? 0.0 : p.warmDt[static_cast<size_t>(i)];
-    sidestep(*q.model, q.radius, p.t0, op.warmDt > 0 ? op.warmDt : kMaxStepDuration, p.margin, keepOuts, op.warmStates);
+    const double warmDt = op.warmDt > 0 ? op.warmDt : kMaxStepDuration;
+    bool timed = false;
+    if (warmStartCollides(*q.model, q.radius, p.t0, warmDt, op.warmStates, keepOuts)) {
+      std::string why;
+      auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.deadline, why);
+      if (w) {
+        op.warmStates = std::move(*w);
+        // On the search's clock: with dt fixed the keep-outs are where the search saw them.
+        op.warmDt = op.dtMin = op.dtMax = kMaxStepDuration;
+        op.steps = static_cast<int>(op.warmStates.size()) - 1;
+        timed = true;
+        ++res.timedWarmStarts;
+      } else if (why == "deadline") {
+        sidestep(*q.model, q.radius, p.t0, warmDt, p.margin, keepOuts, op.warmStates);
+      } else {
+        // No timed path in the corridor: the optimiser, local to the same corridor, would
+        // only spend its iterations finding that out.
+        res.failedRobot = i;
+        res.status = "robot " + std::to_string(i) + ": timed warm start: " + why;
+        return res;
+      }
+    }
     op.keepOuts = keepOuts;
     op.margin = p.margin;
     op.deadline = p.deadline;
     // A robot that has finished stays at its goal, so it must not arrive before the last
-    // robot ahead of it has passed that spot: lengthen its duration where needed.
+    // robot ahead of it has passed that spot: lengthen its duration where needed (a timed
+    // warm start already arrives late enough).
     const Eigen::Vector3d g = q.model->position(q.goal);
     double arriveAfter = -std::numeric_limits<double>::infinity();
-    for (const auto &m : keepOuts) {
+    for (const auto &m : timed ? std::vector<Motion>{} : keepOuts) {
       double t = lastTimeNear(m, g, q.radius + m.radius + q.goalTolerance + p.margin);
       if (std::isinf(t) && t > 0) {
         // It ends near the goal: some spot of the goal region must stay clear of it.
@@ -104,8 +177,15 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
     OptimizeResult r = optimizeTrajectory(op);
     if (!r.success && !keepOuts.empty() && !p.deadline.expired()) {
       // Giving way may take longer than the guide's pace allows: twice the steps.
-      op.steps = std::min(2 * op.steps, kMaxPrioritizedSteps);
-      op.dtMin = std::min(op.dtMin, kMaxStepDuration / 4);
+      if (timed) {
+        // Half as much time again, waiting at the end of the timed warm start.
+        const int more = std::min(op.steps / 2, kMaxPrioritizedSteps - op.steps);
+        op.warmStates.insert(op.warmStates.end(), static_cast<size_t>(more), op.warmStates.back());
+        op.steps += more;
+      } else {
+        op.steps = std::min(2 * op.steps, kMaxPrioritizedSteps);
+        op.dtMin = std::min(op.dtMin, kMaxStepDuration / 4);
+      }
       ++res.optimizations;
       r = optimizeTrajectory(op);
     }

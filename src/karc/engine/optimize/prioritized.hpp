@@ -33,6 +33,7 @@ struct PrioritizedResult {
   int failedRobot = -1;
   std::string status;
   int optimizations = 0;
+  int timedWarmStarts = 0; ///< warm starts replaced by a corridor search (engine/guide/corridor)
 };
 
 /// Optimiser steps T for a warm start of `warmStates` states at the guide's pace: 30% more

@@ -147,23 +147,40 @@ private:
   }
 
   /// Robots hold their sub-goal states at the end of a window, so the sub-goals of one
-  /// segment must be apart like starts and goals are. Equal-length cuts often put them on
-  /// top of each other (two robots swapping on a lane meet in the middle): slide a
-  /// clashing sub-goal along its guide, nearest free state first.
+  /// segment must be apart like starts and goals are, and a robot holding at its sub-goal
+  /// must not stand on the path another robot has to take in the same segment (in a
+  /// crossing that would lock the robots in for the rest of the window). Equal-length cuts
+  /// often do both (two robots swapping on a lane meet in the middle; lanes of a crossing
+  /// pass next to each other's cuts): slide a clashing sub-goal along its guide, nearest
+  /// free state first, within the neighbouring sub-goals.
   void separateSubgoals() {
+    const auto cuts = sub_; // equal-length cuts: the segment pieces others must travel
+    std::vector<std::vector<Eigen::Vector3d>> pos;
+    for (const auto &g : guides_)
+      pos.push_back(g.positions());
     int moved = 0;
     for (int j = 1; j < m_; ++j) {
       std::vector<Eigen::Vector3d> placed;
       std::vector<double> radii;
       for (int i = 0; i < n_; ++i) {
-        const auto &g = guides_[static_cast<size_t>(i)];
         auto &idx = sub_[static_cast<size_t>(i)];
         const double r = inst_.robots[static_cast<size_t>(i)].radius;
+        const auto &pi = pos[static_cast<size_t>(i)];
         const auto free = [&](size_t k) {
-          const Eigen::Vector3d p = inst_.robots[static_cast<size_t>(i)].model->position(g.states[k]);
+          const Eigen::Vector3d &p = pi[k];
           for (size_t a = 0; a < placed.size(); ++a)
             if ((p - placed[a]).norm() < r + radii[a] + 0.1)
               return false;
+          for (int o = 0; o < n_; ++o) {
+            if (o == i)
+              continue;
+            const double need = r + inst_.robots[static_cast<size_t>(o)].radius + localTol_ + 0.05;
+            const auto &po = pos[static_cast<size_t>(o)];
+            const auto &co = cuts[static_cast<size_t>(o)];
+            for (size_t q = co[static_cast<size_t>(j) - 1]; q <= co[static_cast<size_t>(j)]; ++q)
+              if ((p - po[q]).squaredNorm() < need * need)
+                return false;
+          }
           return true;
         };
         const size_t lo = idx[static_cast<size_t>(j) - 1], hi = idx[static_cast<size_t>(j) + 1];
@@ -181,7 +198,7 @@ private:
           }
         moved += best != idx[static_cast<size_t>(j)];
         idx[static_cast<size_t>(j)] = best;
-        placed.push_back(inst_.robots[static_cast<size_t>(i)].model->position(g.states[best]));
+        placed.push_back(pi[best]);
         radii.push_back(r);
       }
     }

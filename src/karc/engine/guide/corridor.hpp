@@ -1,0 +1,48 @@
+// Timed guide among moving robots: space-time A* on a grid restricted to a corridor
+// around a reference path (Silver's cooperative pathfinding, "Cooperative Pathfinding",
+// AIIDE 2005, with waiting; restricted to a corridor like path-velocity decomposition,
+// Kant & Zucker 1986, but free to step aside). Kinematic only: the result is a warm start
+// for the trajectory optimiser that already keeps clear of the other robots in time, which
+// a path with the right shape but the wrong timing does not give it.
+#pragma once
+
+#include "karc/check/checker.hpp"
+#include "karc/check/motion.hpp"
+#include "karc/geometry/environment.hpp"
+#include "karc/util/deadline.hpp"
+
+#include <string>
+#include <vector>
+
+namespace karc {
+
+struct CorridorProblem {
+  const Environment *env = nullptr;
+  RobotQuery query;                      ///< model, radius, start and goal are used
+  std::vector<Eigen::Vector3d> path;     ///< reference path of the footprint centre, start to goal
+  double t0 = 0.0;                       ///< absolute time of the start
+  double dt = kMaxStepDuration;          ///< time step of the result
+  std::vector<Motion> keepOuts;          ///< other robots (stay at their last position afterwards)
+  double margin = 0.05;                  ///< clearance beyond the radii, covers motion between steps
+  double width = 0.8;                    ///< the corridor: points this close to the path
+  int maxSteps = 600;                    ///< horizon in steps
+  Deadline deadline = Deadline::never();
+};
+
+struct CorridorResult {
+  bool success = false;
+  /// One model state per step (moving states with the finite-difference velocity where the
+  /// model has velocities): front() is query.start, back() is at the goal position and the
+  /// goal stays clear of every keep-out from then on.
+  std::vector<Vec> states;
+  int expansions = 0;
+  std::string status; ///< "solved", "no path", "goal occupied for ever", "deadline"
+};
+
+/// Earliest-arrival timed path on a grid of cell maxSpeed dt / sqrt(dim) (a diagonal step
+/// is at most the model's top speed), moves to the 8 (26 in 3D) neighbours or waiting,
+/// cells inside the corridor, the workspace and clear of obstacles, and at every step
+/// clear of every keep-out at that instant. Deterministic.
+CorridorResult planCorridor(const CorridorProblem &p);
+
+} // namespace karc
