@@ -40,6 +40,15 @@ TEST(Karc, OpenCross4) {
   EXPECT_GE(r.stats["conflicts_found"].get<int>(), 1);
 }
 
+// Sixteen robots through one crossing: the subproblems are solved by the prioritised
+// level with timed corridor warm starts (engine/guide/corridor) in a few seconds.
+TEST(Karc, OpenCross16) {
+  const Instance inst = makeScenario("open-cross", 16, "unicycle1");
+  const PlanResult r = plan(inst);
+  expectSolved(inst, r);
+  EXPECT_GE(r.stats["solved_by"]["prioritized-opt"].get<int>(), 1);
+}
+
 TEST(Karc, OpenCross4SecondOrderUnicycle) {
   const Instance inst = makeScenario("open-cross", 4, "unicycle2");
   expectSolved(inst, plan(inst));

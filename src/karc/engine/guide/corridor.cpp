@@ -43,16 +43,15 @@ struct StateKey {
   bool operator==(const StateKey &o) const { return cell == o.cell && k == o.k; }
 };
 struct StateKeyHash {
-  size_t operator()(const StateKey &s) const {
-    return std::hash<std::int64_t>()(s.cell * 1000003 + s.k);
-  }
+  size_t operator()(const StateKey &s) const { return std::hash<std::int64_t>()(s.cell * 1000003 + s.k); }
 };
 
 class Search {
 public:
   explicit Search(const CorridorProblem &p)
-      : p_(p), model_(*p.query.model), dim_(p.env->dim), r_(p.query.radius),
-        start_(model_.position(p.query.start)), goal_(model_.position(p.query.goal)) {
+      : p_(p), model_(*p.query.model), dim_(p.env->dim), r_(p.query.radius), start_(model_.position(p.query.start)),
+        goal_(model_.position(p.query.goal)) {
+    // At cruise speed, so that the optimiser has room to turn and accelerate.
     const double vcap = std::min(model_.maxSpeed(), 2.0 * model_.cruiseSpeed());
     // Moves of up to two cells (Euclidean) per step: full speed along the axes.
     cell_ = 0.5 * vcap * p.dt;
@@ -87,7 +86,7 @@ public:
     for (size_t m : near_) {
       const Motion &mo = p_.keepOuts[m];
       if ((mo.pos.back() - goal_).norm() < r_ + mo.radius + p_.margin - reach_) {
-        res.status = "goal occupied for ever";
+        res.status = kGoalTaken;
         return res;
       }
     }
@@ -98,13 +97,23 @@ public:
       if (!seen.insert({cell, k}).second)
         return;
       nodes_.push_back({cell, k, parent});
-      open.push({{k + dist_.at(cell), -k}, static_cast<int>(nodes_.size()) - 1});
+      open.push({{std::max(k + dist_.at(cell), waitUntil_), -k}, static_cast<int>(nodes_.size()) - 1});
     };
     staticDistances();
     if (!dist_.count(pack({0, 0, 0}))) {
       res.status = "no path";
       return res;
     }
+    // No goal cell is free for good before this step: a bound for the heuristic.
+    double firstFree = std::numeric_limits<double>::infinity();
+    for (const auto &[key, d] : dist_)
+      if (d == 0)
+        firstFree = std::min(firstFree, freeAfter(key, at(unpack(key))));
+    if (firstFree == std::numeric_limits<double>::infinity()) {
+      res.status = kGoalTaken;
+      return res;
+    }
+    waitUntil_ = std::max(0, static_cast<int>(std::ceil((firstFree - p_.t0) / p_.dt - 1e-9)));
     push(pack({0, 0, 0}), 0, -1);
     while (!open.empty()) {
       const int ni = open.top().second;
@@ -243,7 +252,8 @@ private:
     const size_t n = raw.size();
     std::vector<Eigen::Vector3d> pos = raw;
     for (size_t k = 1; k + 1 < n; ++k) {
-      const size_t lo = k >= 2 ? k - 2 : 0, hi = std::min(n - 1, k + 2);
+      const size_t w = std::min<size_t>({2, k, n - 1 - k}); // symmetric: no drift at the ends
+      const size_t lo = k - w, hi = k + w;
       Eigen::Vector3d s = Eigen::Vector3d::Zero();
       for (size_t j = lo; j <= hi; ++j)
         s += raw[j];
@@ -278,6 +288,7 @@ private:
   double reach_ = 0.05; ///< the goal region of the search
   std::unordered_map<std::int64_t, double> freeAfter_;
   std::unordered_map<std::int64_t, int> dist_;
+  int waitUntil_ = 0;
   std::vector<Eigen::Vector3d> path_;
   std::vector<size_t> near_;
   std::vector<Node> nodes_;

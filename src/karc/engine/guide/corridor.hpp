@@ -16,16 +16,19 @@
 
 namespace karc {
 
+/// CorridorResult::status when another robot stays in the goal region for good.
+inline constexpr const char *kGoalTaken = "goal occupied for ever";
+
 struct CorridorProblem {
   const Environment *env = nullptr;
-  RobotQuery query;                      ///< model, radius, start and goal are used
-  std::vector<Eigen::Vector3d> path;     ///< reference path of the footprint centre, start to goal
-  double t0 = 0.0;                       ///< absolute time of the start
-  double dt = kMaxStepDuration;          ///< time step of the result
-  std::vector<Motion> keepOuts;          ///< other robots (stay at their last position afterwards)
-  double margin = 0.05;                  ///< clearance beyond the radii, covers motion between steps
-  double width = 0.8;                    ///< the corridor: points this close to the path
-  int maxSteps = 600;                    ///< horizon in steps
+  RobotQuery query;                  ///< model, radius, start and goal are used
+  std::vector<Eigen::Vector3d> path; ///< reference path of the footprint centre, start to goal
+  double t0 = 0.0;                   ///< absolute time of the start
+  double dt = kMaxStepDuration;      ///< time step of the result
+  std::vector<Motion> keepOuts;      ///< other robots (stay at their last position afterwards)
+  double margin = 0.05;              ///< clearance beyond the radii, covers motion between steps
+  double width = 0.8;                ///< the corridor: points this close to the path
+  int maxSteps = 600;                ///< horizon in steps
   Deadline deadline = Deadline::never();
 };
 
@@ -36,7 +39,7 @@ struct CorridorResult {
   /// goal stays clear of every keep-out from then on.
   std::vector<Vec> states;
   int expansions = 0;
-  std::string status; ///< "solved", "no path", "goal occupied for ever", "deadline"
+  std::string status; ///< "solved", "no path", kGoalTaken or "deadline"
 };
 
 /// Earliest-arrival timed path on a grid of cell maxSpeed dt / sqrt(dim) (a diagonal step

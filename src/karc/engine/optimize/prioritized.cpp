@@ -54,19 +54,6 @@ void sidestep(const Model &model, double radius, double t0, double dt, double ma
 /// space and time: 8 times fewer search states for the same corridor).
 constexpr int kCorridorStep = 2;
 
-/// Whether the warm start, timed at dt per state from t0, runs into a keep-out.
-bool warmStartCollides(const Model &model, double radius, double t0, double dt, const std::vector<Vec> &warm,
-                       const std::vector<Motion> &keepOuts) {
-  Motion w;
-  w.radius = radius;
-  for (size_t k = 0; k < warm.size(); ++k) {
-    w.pos.push_back(model.position(warm[k]));
-    w.times.push_back(t0 + static_cast<double>(k) * dt);
-  }
-  return std::any_of(keepOuts.begin(), keepOuts.end(),
-                     [&](const Motion &m) { return firstConflict(w, m).has_value(); });
-}
-
 /// A warm start that keeps clear of the keep-outs in time (engine/guide/corridor), along
 /// the given one; nullopt (and the search's status in `why`) when it finds none.
 std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const RobotQuery &q, double t0,
@@ -121,7 +108,9 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
     op.warmDt = p.warmDt.empty() ? 0.0 : p.warmDt[static_cast<size_t>(i)];
     const double warmDt = op.warmDt > 0 ? op.warmDt : kMaxStepDuration;
     bool timed = false;
-    if (warmStartCollides(*q.model, q.radius, p.t0, warmDt, op.warmStates, keepOuts)) {
+    // Among other robots the warm start is timed around them: the optimiser's own timing
+    // of a guide (stretched to its step count) runs into them where the guide's did not.
+    if (!keepOuts.empty()) {
       std::string why;
       auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.deadline, why);
       if (w) {
@@ -191,7 +180,7 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
     }
     if (!r.success) {
       res.failedRobot = i;
-      res.status = "robot " + std::to_string(i) + ": " + r.status;
+      res.status = "robot " + std::to_string(i) + " (" + (timed ? "timed" : "guide") + " warm start): " + r.status;
       return res;
     }
     keepOuts.push_back(motionOf(*q.model, r.traj, q.radius, p.t0));

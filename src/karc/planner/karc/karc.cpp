@@ -15,6 +15,7 @@
 #include "karc/planner/karc/karc.hpp"
 
 #include "karc/check/checker.hpp"
+#include "karc/engine/guide/corridor.hpp"
 #include "karc/engine/guide/guide.hpp"
 #include "karc/engine/kinorrt/kinorrt.hpp"
 #include "karc/engine/optimize/optimizer.hpp"
@@ -37,7 +38,9 @@ namespace karc {
 namespace {
 
 /// Target length of one path segment when --segments is not given (see docs/karc.md).
-constexpr double kSegmentLength = 2.0;
+constexpr double kSegmentLength = 3.5;
+/// Upper bound of the sub-goal tolerance (m, state distance).
+constexpr double kMaxLocalTolerance = 0.3;
 /// Priority orders tried per batch; fixed so that the answer does not depend on --threads.
 constexpr int kOrderBatch = 4;
 constexpr int kMaxOrders = 8;
@@ -79,7 +82,9 @@ public:
   Run(const Instance &inst, const PlanOptions &opts)
       : inst_(inst), opts_(opts), deadline_(std::max(0.05, opts.timeLimit - 0.25)),
         threads_(resolveThreads(opts.threads)), n_(static_cast<int>(inst.robots.size())) {
-    localTol_ = 1.5 * inst.goalTolerance;
+    // A sub-goal region loose enough for the optimiser, tight enough that robots holding
+    // at the sub-goals of one segment stay apart (docs/karc.md).
+    localTol_ = std::min(1.5 * inst.goalTolerance, kMaxLocalTolerance);
   }
 
   PlanResult go() {
@@ -519,6 +524,7 @@ private:
       // The optimiser's iteration limit, not this budget, is what normally ends a failing
       // order, so that the answer does not depend on timing (or on --threads).
       const Deadline levelDeadline = deadline_.sub(15.0 * (1.0 + 0.5 * static_cast<double>(k)) * scale);
+      bool goalTaken = true; // every order found a goal region taken for good
       for (size_t b = 0; b < orders.size() && !levelDeadline.expired(); b += kOrderBatch) {
         const size_t nb = std::min<size_t>(kOrderBatch, orders.size() - b);
         std::vector<PrioritizedResult> rs(nb);
@@ -532,12 +538,19 @@ private:
           optimizations_ += r.optimizations;
           if (!r.success)
             log("    prioritized order failed: " + r.status);
+          goalTaken = goalTaken && !r.success && r.status.find(kGoalTaken) != std::string::npos;
           if (r.success) {
             for (size_t a = 0; a < k; ++a)
               w.traj[static_cast<size_t>(members[a])] = std::move(r.trajs[a]);
             return 0;
           }
         }
+      }
+      if (goalTaken) {
+        // A robot outside the group stands in a goal region until the window ends: no
+        // solver can do better, adapt at once.
+        log("    a goal region stays occupied: adapting at once");
+        return -1;
       }
     }
     // Level 2: decoupled kinodynamic RRT, robots in priority order with the earlier

@@ -1,0 +1,123 @@
+#include "karc/engine/guide/corridor.hpp"
+
+#include <gtest/gtest.h>
+
+namespace karc {
+namespace {
+
+Environment openEnv(double side) {
+  Environment env;
+  env.min = {0, 0, 0};
+  env.max = {side, side, 0};
+  return env;
+}
+
+/// A robot of radius 0.28 driving straight from a to b at `speed`, starting at time 0.
+Motion straight(const Eigen::Vector3d &a, const Eigen::Vector3d &b, double speed) {
+  Motion m;
+  m.radius = 0.28;
+  const int steps = static_cast<int>(std::ceil((b - a).norm() / (speed * 0.1)));
+  for (int k = 0; k <= steps; ++k) {
+    m.pos.push_back(a + (b - a) * (static_cast<double>(k) / steps));
+    m.times.push_back(0.1 * k);
+  }
+  return m;
+}
+
+struct Fixture {
+  ModelPtr model = makeModel("unicycle1");
+  Environment env = openEnv(6);
+  CorridorProblem problem(const Eigen::Vector3d &from, const Eigen::Vector3d &to, double yaw) {
+    CorridorProblem p;
+    p.env = &env;
+    p.query.model = model.get();
+    p.query.radius = model->radius();
+    p.query.start = model->restState(from, yaw);
+    p.query.goal = model->restState(to, yaw);
+    p.query.goalTolerance = 0.2;
+    p.path = {from, to};
+    p.dt = 0.2;
+    return p;
+  }
+};
+
+/// Starts at the start, ends near the goal, no faster than the model's top speed, and at
+/// every step (and half way through it) clear of every keep-out.
+void expectSound(const CorridorProblem &p, const CorridorResult &r) {
+  ASSERT_TRUE(r.success) << r.status;
+  const Model &m = *p.query.model;
+  EXPECT_EQ(r.states.front(), p.query.start);
+  EXPECT_LE((m.position(r.states.back()) - m.position(p.query.goal)).norm(), 0.1 + 1e-9);
+  for (size_t k = 0; k + 1 < r.states.size(); ++k) {
+    const Eigen::Vector3d a = m.position(r.states[k]), b = m.position(r.states[k + 1]);
+    EXPECT_LE((b - a).norm(), m.maxSpeed() * p.dt + 1e-9) << "step " << k;
+    for (const Motion &o : p.keepOuts)
+      for (double s : {0.0, 0.5, 1.0})
+        EXPECT_GE(((1 - s) * a + s * b - o.at(p.t0 + (static_cast<double>(k) + s) * p.dt)).norm(),
+                  p.query.radius + o.radius)
+            << "step " << k;
+  }
+}
+
+TEST(Corridor, StraightWithoutKeepOuts) {
+  Fixture f;
+  const CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
+  const CorridorResult r = planCorridor(p);
+  expectSound(p, r);
+  // Along the axis at full speed: 4 m at 0.5 m/s in 0.2 s steps, give or take the goal region.
+  EXPECT_LE(r.states.size(), 41u);
+}
+
+TEST(Corridor, StepsAsideForAHeadOnRobot) {
+  Fixture f;
+  CorridorProblem p = f.problem({5, 3, 0}, {1, 3, 0}, M_PI);
+  p.keepOuts = {straight({1, 3, 0}, {5, 3, 0}, 0.4)};
+  const CorridorResult r = planCorridor(p);
+  expectSound(p, r);
+  double side = 0;
+  for (const Vec &x : r.states)
+    side = std::max(side, std::abs(x[1] - 3.0));
+  EXPECT_GT(side, 0.5); // the two lanes' footprints cannot overlap
+}
+
+TEST(Corridor, WaitsForACrossingRobot) {
+  Fixture f;
+  CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
+  p.width = 0.3; // too narrow to dodge
+  p.keepOuts = {straight({3, 1, 0}, {3, 5, 0}, 0.5)};
+  const CorridorResult r = planCorridor(p);
+  expectSound(p, r);
+}
+
+TEST(Corridor, GoalTakenForGood) {
+  Fixture f;
+  CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
+  p.keepOuts = {straight({5, 1, 0}, {5, 3.1, 0}, 0.5)};
+  const CorridorResult r = planCorridor(p);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, kGoalTaken);
+}
+
+TEST(Corridor, NoPathPastARobotParkedInANarrowCorridor) {
+  Fixture f;
+  CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
+  p.width = 0.3;
+  p.maxSteps = 100;
+  p.keepOuts = {straight({3, 1, 0}, {3, 3, 0}, 0.5)};
+  const CorridorResult r = planCorridor(p);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, "no path");
+}
+
+TEST(Corridor, Deterministic) {
+  Fixture f;
+  CorridorProblem p = f.problem({5, 3, 0}, {1, 3, 0}, M_PI);
+  p.keepOuts = {straight({1, 3, 0}, {5, 3, 0}, 0.4), straight({3, 1, 0}, {3, 5, 0}, 0.5)};
+  const CorridorResult a = planCorridor(p), b = planCorridor(p);
+  ASSERT_TRUE(a.success) << a.status;
+  EXPECT_EQ(a.states, b.states);
+  EXPECT_EQ(a.expansions, b.expansions);
+}
+
+} // namespace
+} // namespace karc
