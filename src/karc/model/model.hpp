@@ -51,6 +51,9 @@ public:
 
   /// The control that keeps x exactly in place (f(x, u) == 0 bit for bit), if any.
   virtual std::optional<Vec> holdControl(const Vec &x) const = 0;
+  /// State components that must be exactly zero for holdControl to exist (velocities,
+  /// rates, tilt); empty where every state can be held.
+  virtual std::vector<int> restIndices() const { return {}; }
   /// A state at position p with heading yaw (where the model has one), at rest.
   virtual Vec restState(const Eigen::Vector3d &p, double yaw) const = 0;
   /// Heading of a state (0 where the model has none).

@@ -93,6 +93,7 @@ public:
       return Vec::Zero(2);
     return std::nullopt;
   }
+  std::vector<int> restIndices() const override { return {3, 4}; }
   Vec restState(const Eigen::Vector3d &p, double yaw) const override { return vec({p.x(), p.y(), yaw, 0.0, 0.0}); }
   double heading(const Vec &x) const override { return x[2]; }
   double maxTurnRate() const override { return xhi_[4]; }
@@ -129,6 +130,7 @@ public:
       return Vec::Zero(2);
     return std::nullopt;
   }
+  std::vector<int> restIndices() const override { return {2, 3}; }
   Vec restState(const Eigen::Vector3d &p, double) const override { return vec({p.x(), p.y(), 0.0, 0.0}); }
   Vec movingState(const Eigen::Vector3d &p, double, const Eigen::Vector3d &v, double) const override {
     return vec({p.x(), p.y(), v.x(), v.y()});
@@ -195,6 +197,7 @@ public:
       return vec({kMass * kG, 0.0, 0.0, 0.0});
     return std::nullopt;
   }
+  std::vector<int> restIndices() const override { return {3, 4, 6, 7, 8, 9, 10, 11}; }
   Vec restState(const Eigen::Vector3d &p, double yaw) const override {
     Vec x = Vec::Zero(12);
     x.head<3>() = p;

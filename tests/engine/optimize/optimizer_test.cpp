@@ -59,7 +59,8 @@ OptimizeProblem problem(const Environment &env, const char *model, Vec start, Ve
   return p;
 }
 
-/// What success promises: the checker passes, T+1 states, equal durations, Euler bit for bit.
+/// What success promises: the checker passes, T+1 states, equal durations, Euler bit for
+/// bit (with restAtEnd the last state's rest components are snapped to zero: within 1e-7).
 void expectValid(const OptimizeProblem &p, const OptimizeResult &r) {
   ASSERT_TRUE(r.success) << r.status;
   const auto v = checkTrajectory(*p.env, p.query, r.traj, 0, p.t0);
@@ -68,7 +69,11 @@ void expectValid(const OptimizeProblem &p, const OptimizeResult &r) {
   const Model &m = *p.query.model;
   for (size_t k = 0; k < r.traj.actions.size(); ++k) {
     EXPECT_EQ(r.traj.durations[k], r.dt);
-    EXPECT_TRUE(r.traj.states[k + 1] == m.step(r.traj.states[k], r.traj.actions[k], r.dt)) << "step " << k;
+    const Vec next = m.step(r.traj.states[k], r.traj.actions[k], r.dt);
+    if (p.restAtEnd && k + 1 == r.traj.actions.size())
+      EXPECT_LT((r.traj.states[k + 1] - next).cwiseAbs().maxCoeff(), 1e-7);
+    else
+      EXPECT_TRUE(r.traj.states[k + 1] == next) << "step " << k;
   }
   EXPECT_GE(r.dt, p.dtMin);
   EXPECT_LE(r.dt, p.dtMax);
@@ -104,6 +109,24 @@ TEST(Optimizer, Unicycle2RestToRest) {
   const auto p = problem(env, "unicycle2", vec({1, 1, 0, 0, 0}), vec({3, 2, 0, 0, 0}), 100);
   const auto r = optimizeTrajectory(p);
   expectValid(p, r);
+}
+
+// With restAtEnd the last state is exactly at rest, so the model can hold it (K-ARC pads
+// its window ends with hold steps); without it the goal region lets the robot arrive moving.
+TEST(Optimizer, RestAtEndCanBeHeld) {
+  const Environment env = world(3, 5);
+  for (const char *name : {"unicycle2", "double_integrator", "quadrotor"}) {
+    const Model &m = *makeModel(name);
+    const int d = m.workspaceDim();
+    const Eigen::Vector3d a(1, 1, d == 3 ? 1 : 0), b(3, 2, d == 3 ? 1 : 0);
+    const Environment &e = d == 3 ? env : world(2, 5);
+    auto p = problem(e, name, m.restState(a, 0), m.restState(b, 0), 60);
+    p.query.goalTolerance = 0.3;
+    p.restAtEnd = true;
+    const auto r = optimizeTrajectory(p);
+    expectValid(p, r);
+    EXPECT_TRUE(m.holdControl(r.traj.states.back()).has_value()) << name;
+  }
 }
 
 TEST(Optimizer, DoubleIntegrator) {

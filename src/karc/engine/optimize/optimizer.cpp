@@ -500,6 +500,8 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
     if (std::isfinite(s.stateUpper[i]))
       s.stateUpper[i] -= kBoundShrink * std::max(1.0, std::abs(s.stateUpper[i]));
   }
+  if (p.restAtEnd)
+    s.zeroAtEnd = model.restIndices();
   s.obstacles = &p.env->obstacles;
   c.motions = p.keepOuts;
   s.motions = &c.motions;
@@ -541,6 +543,12 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
       Vec u = Eigen::Map<const Vec>(out.z.data() + (c.T + 1) * c.n + k * c.m, c.m).cwiseProduct(s.controlScale);
       traj.push(model, model.clampControl(u), dt);
     }
+    if (p.restAtEnd)
+      // The replay leaves rounding residue where the NLP has exact zeros; well inside the
+      // checker's dynamics tolerance, and then the model can hold the state exactly.
+      for (int i : model.restIndices())
+        if (std::abs(traj.states.back()[i]) < 1e-7)
+          traj.states.back()[i] = 0.0;
     res.traj = traj;
     res.dt = dt;
     res.objective = out.objective;

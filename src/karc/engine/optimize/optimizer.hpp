@@ -26,17 +26,17 @@ struct TimedKeepOut {
 
 struct OptimizeProblem {
   const Environment *env = nullptr;
-  RobotQuery query;         ///< model, radius, start, goal, goal tolerance
-  int steps = 50;           ///< T: number of controls
-  double t0 = 0.0;          ///< absolute time of x_0 (keep-outs are in absolute time)
-  double dtMin = 0.01;      ///< dtMin == dtMax fixes the duration
+  RobotQuery query;    ///< model, radius, start, goal, goal tolerance
+  int steps = 50;      ///< T: number of controls
+  double t0 = 0.0;     ///< absolute time of x_0 (keep-outs are in absolute time)
+  double dtMin = 0.01; ///< dtMin == dtMax fixes the duration
   double dtMax = kMaxStepDuration;
-  double beta = 1.0;        ///< control effort weight
+  double beta = 1.0; ///< control effort weight
   /// Warm start: states (T+1 of them, or any number: resampled to T+1) and optional
   /// controls (T) and dt. Typically the time-parameterised guide path.
   std::vector<Vec> warmStates;
   std::vector<Vec> warmControls;
-  double warmDt = 0.0;      ///< 0: from the warm states' own timing or dtMax
+  double warmDt = 0.0; ///< 0: from the warm states' own timing or dtMax
   /// Other robots' fixed trajectories to keep clear of (Motion::radius is theirs).
   std::vector<Motion> keepOuts;
   std::vector<TimedKeepOut> timedKeepOuts;
@@ -44,17 +44,21 @@ struct OptimizeProblem {
   /// that the checker's exact continuous-time tests pass.
   double margin = 0.02;
   int maxIterations = 300;
+  /// End exactly at rest (Model::restIndices of x_T zero), so that the model can hold the
+  /// last state (Model::holdControl). The replay's rounding residue in those components
+  /// (below 1e-7) is set to zero: the last step is then Euler to within 1e-7, not bit for bit.
+  bool restAtEnd = false;
   Deadline deadline = Deadline::never();
 };
 
 struct OptimizeResult {
   /// True only when the trajectory passes checkTrajectory and checkKeepOuts.
   bool success = false;
-  Trajectory traj;      ///< T+1 states, T controls, T equal durations
+  Trajectory traj; ///< T+1 states, T controls, T equal durations
   double dt = 0.0;
   double objective = 0.0;
   int iterations = 0;
-  std::string status;   ///< IPOPT's status or the checker's first complaint
+  std::string status; ///< IPOPT's status or the checker's first complaint
   double seconds = 0.0;
 };
 

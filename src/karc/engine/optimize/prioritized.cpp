@@ -132,6 +132,7 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
     }
     op.keepOuts = keepOuts;
     op.margin = p.margin;
+    op.restAtEnd = p.restAtEnd;
     op.deadline = p.deadline;
     // A robot that has finished stays at its goal, so it must not arrive before the last
     // robot ahead of it has passed that spot: lengthen its duration where needed (a timed

@@ -24,6 +24,7 @@ struct PrioritizedProblem {
   std::vector<Motion> keepOuts;       ///< fixed trajectories of robots outside the group
   std::vector<int> order;             ///< priority order (indices into robots)
   double margin = 0.02;
+  bool restAtEnd = false; ///< every robot ends at rest (OptimizeProblem::restAtEnd)
   Deadline deadline = Deadline::never();
 };
 

@@ -330,6 +330,8 @@ bool TrajectoryNlp::get_bounds_info(Ipopt::Index, Ipopt::Number *x_l, Ipopt::Num
       x_l[stateIndex(k) + i] = ipoptBound(setup_.stateLower[i]);
       x_u[stateIndex(k) + i] = ipoptBound(setup_.stateUpper[i]);
     }
+  for (int i : setup_.zeroAtEnd)
+    x_l[stateIndex(T) + i] = x_u[stateIndex(T) + i] = 0.0;
   const Model &mo = *setup_.model;
   for (int k = 0; k < T; ++k)
     for (int c = 0; c < m_; ++c) {

@@ -42,6 +42,7 @@ struct NlpSetup {
   double goalRadius = 0.0;    ///< |x_T - goal| <= goalRadius
   Vec controlScale;           ///< S
   Vec stateLower, stateUpper; ///< model bounds intersected with the workspace (+-inf allowed)
+  std::vector<int> zeroAtEnd; ///< components of x_T fixed to 0 (OptimizeProblem::restAtEnd)
   const std::vector<Obstacle> *obstacles = nullptr;
   const std::vector<Motion> *motions = nullptr;
   std::vector<ObstacleRow> obstacleRows;

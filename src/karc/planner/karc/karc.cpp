@@ -212,16 +212,20 @@ private:
 
   bool isFinal(const Window &w) const { return w.e == m_ - 1; }
 
-  /// Goal and tolerance of robot i at the end of segment e.
+  /// Goal and tolerance of robot i at the end of segment e. Sub-goals are at rest: every
+  /// robot must be able to hold its window end until the window is over.
   RobotQuery query(int i, const Vec &start, int e) const {
     RobotQuery q = queryOf(inst_, i);
     q.start = start;
     if (e < m_ - 1) {
-      q.goal = guides_[static_cast<size_t>(i)].states[sub_[static_cast<size_t>(i)][static_cast<size_t>(e) + 1]];
+      const Vec &g = guides_[static_cast<size_t>(i)].states[sub_[static_cast<size_t>(i)][static_cast<size_t>(e) + 1]];
+      q.goal = q.model->restState(q.model->position(g), q.model->heading(g));
       q.goalTolerance = localTol_;
     }
     return q;
   }
+  /// Window ends before the last segment are held (synchronous windows), so they are at rest.
+  bool restAt(int e) const { return e < m_ - 1; }
 
   /// Guide states of robot i over segments s..e, starting from `start`.
   std::vector<Vec> warm(int i, const Vec &start, int s, int e) const {
@@ -249,6 +253,7 @@ private:
     op.warmStates = warm(i, start, s, e);
     op.steps = stepsFor(i, op.warmStates.size());
     op.t0 = t0;
+    op.restAtEnd = restAt(e);
     op.deadline = deadline_.sub(5.0);
     OptimizeResult r = optimizeTrajectory(op);
     ++optimizations_;
@@ -317,6 +322,7 @@ private:
         op.dtMin = op.dtMax = D / op.steps;
         op.warmStates = t.states;
         op.t0 = w.t0;
+        op.restAtEnd = restAt(w.e);
         op.deadline = deadline_.sub(5.0);
         ++optimizations_;
         ++resolves_;
@@ -508,6 +514,7 @@ private:
       pp.robots = qs;
       pp.t0 = w.t0;
       pp.keepOuts = keepOuts;
+      pp.restAtEnd = restAt(w.e);
       GuideOptions go;
       go.seed = seed;
       go.deadline = deadline_.sub(0.5 * scale);
@@ -536,6 +543,7 @@ private:
         });
         for (auto &r : rs) {
           optimizations_ += r.optimizations;
+          timedWarmStarts_ += r.timedWarmStarts;
           if (!r.success)
             log("    prioritized order failed: " + r.status);
           goalTaken = goalTaken && !r.success && r.status.find(kGoalTaken) != std::string::npos;
@@ -686,6 +694,7 @@ private:
     s["adaptations"] = adaptations_;
     s["solved_after_adaptations"] = adaptHist_;
     s["optimizations"] = optimizations_;
+    s["timed_warm_starts"] = timedWarmStarts_;
     s["holds"] = holds_;
     s["fixed_duration_resolves"] = resolves_;
     s["phases"] = phase_;
@@ -718,6 +727,7 @@ private:
   std::string failure_;
   int subgoalsMoved_ = 0;
   int conflicts_ = 0, subproblems_ = 0, adaptations_ = 0, optimizations_ = 0, holds_ = 0, resolves_ = 0;
+  int timedWarmStarts_ = 0;
   std::array<int, 3> solvedBy_{};
   std::vector<int> adaptHist_ = std::vector<int>(10, 0);
   std::map<std::string, double> phase_;
