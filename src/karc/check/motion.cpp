@@ -166,4 +166,16 @@ double minClearance(const Motion &a, const Motion &b, double from, double to) {
   return best - a.radius - b.radius;
 }
 
+double lastTimeNear(const Motion &m, const Eigen::Vector3d &p, double clearance) {
+  if ((m.pos.back() - p).norm() < clearance)
+    return std::numeric_limits<double>::infinity();
+  for (size_t k = m.pos.size(); k-- > 1;) {
+    // Reverse the interval so that closestApproach's "first below" is the last instant.
+    const Approach a = closestApproach(m.pos[k] - p, m.pos[k - 1] - p, clearance);
+    if (a.firstBelow >= 0)
+      return m.times[k] - a.firstBelow * (m.times[k] - m.times[k - 1]);
+  }
+  return -std::numeric_limits<double>::infinity();
+}
+
 } // namespace karc

@@ -41,6 +41,9 @@ std::optional<Conflict> firstConflict(const Motion &a, const Motion &b, double f
                                       double slack = 1e-9);
 /// The earliest conflict among all pairs (ties broken by the lowest pair), if any.
 std::optional<Conflict> firstConflict(const std::vector<Motion> &motions, double from = -1e300, double to = 1e300);
+/// Last instant at which the centre of `m` is closer than `clearance` to the point p:
+/// +inf when it ends there (it stays for ever), -inf when it never comes that close.
+double lastTimeNear(const Motion &m, const Eigen::Vector3d &p, double clearance);
 /// Smallest distance between the two footprints' boundaries over [from, to] (negative when overlapping).
 double minClearance(const Motion &a, const Motion &b, double from = -1e300, double to = 1e300);
 

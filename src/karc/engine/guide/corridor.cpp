@@ -12,7 +12,7 @@ namespace karc {
 namespace {
 
 constexpr int kBias = 1 << 20;
-constexpr int kMaxExpansions = 400'000;
+constexpr int kMaxExpansions = 150'000;
 
 struct Node {
   std::int64_t cell; ///< packed grid coordinates
@@ -185,21 +185,8 @@ private:
     if (auto it = freeAfter_.find(key); it != freeAfter_.end())
       return it->second;
     double t = -std::numeric_limits<double>::infinity();
-    for (size_t m : near_) {
-      const Motion &mo = p_.keepOuts[m];
-      const double clearance = r_ + mo.radius + p_.margin;
-      if ((mo.pos.back() - q).norm() < clearance) {
-        t = std::numeric_limits<double>::infinity();
-        break;
-      }
-      for (size_t k = mo.pos.size(); k-- > 1;) {
-        const Approach a = closestApproach(mo.pos[k] - q, mo.pos[k - 1] - q, clearance);
-        if (a.firstBelow >= 0) {
-          t = std::max(t, mo.times[k] - a.firstBelow * (mo.times[k] - mo.times[k - 1]));
-          break;
-        }
-      }
-    }
+    for (size_t m : near_)
+      t = std::max(t, lastTimeNear(p_.keepOuts[m], q, r_ + p_.keepOuts[m].radius + p_.margin));
     freeAfter_.emplace(key, t);
     return t;
   }

@@ -1,7 +1,8 @@
 // Prioritised trajectory optimisation (K-ARC paper, Sec. IV-C, first solver of the
 // hierarchy; also the `prioritized-opt` planner): robots in a priority order, each by
-// the free-time optimiser (Eq. 2) warm-started from its guide, with the trajectories of
-// the robots before it as moving keep-outs.
+// the free-time optimiser (Eq. 2) with the trajectories of the robots before it as moving
+// keep-outs. Among keep-outs the warm start is a timed corridor guide along the robot's
+// guide (engine/guide/corridor) and dt is fixed to its clock; without any, the guide itself.
 #pragma once
 
 #include "karc/engine/optimize/optimizer.hpp"
@@ -40,9 +41,6 @@ struct PrioritizedResult {
 /// Optimiser steps T for a warm start of `warmStates` states at the guide's pace: 30% more
 /// time plus slack to accelerate (more for models with velocity states), at least 8.
 int stepsForWarmStart(const Model &model, size_t warmStates);
-
-/// Last instant at which `m` comes closer than `clearance` to the point p (-inf if never).
-double lastTimeNear(const Motion &m, const Eigen::Vector3d &p, double clearance);
 
 PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p);
 

@@ -44,6 +44,10 @@ constexpr double kMaxLocalTolerance = 0.3;
 /// Priority orders tried per batch; fixed so that the answer does not depend on --threads.
 constexpr int kOrderBatch = 4;
 constexpr int kMaxOrders = 8;
+/// A subproblem takes in robots standing in its goal regions up to this size, in at most
+/// this many rounds (each newcomer's own goal region may be blocked in turn).
+constexpr size_t kMaxGroupWithBlockers = 8;
+constexpr int kMaxBlockerRounds = 3;
 
 void append(Trajectory &a, const Trajectory &b) {
   if (a.states.empty()) {
@@ -171,12 +175,13 @@ private:
         auto &idx = sub_[static_cast<size_t>(i)];
         const double r = inst_.robots[static_cast<size_t>(i)].radius;
         const auto &pi = pos[static_cast<size_t>(i)];
-        const auto free = [&](size_t k) {
+        // strict: also off the others' pieces of guide; else apart from the sub-goals only.
+        const auto free = [&](size_t k, bool strict) {
           const Eigen::Vector3d &p = pi[k];
           for (size_t a = 0; a < placed.size(); ++a)
             if ((p - placed[a]).norm() < r + radii[a] + 0.1)
               return false;
-          for (int o = 0; o < n_; ++o) {
+          for (int o = 0; o < n_ && strict; ++o) {
             if (o == i)
               continue;
             const double need = r + inst_.robots[static_cast<size_t>(o)].radius + localTol_ + 0.05;
@@ -189,18 +194,24 @@ private:
           return true;
         };
         const size_t lo = idx[static_cast<size_t>(j) - 1], hi = idx[static_cast<size_t>(j) + 1];
-        size_t best = idx[static_cast<size_t>(j)];
-        if (!free(best))
-          for (size_t d = 1; d <= hi - lo; ++d) {
-            if (best + d < hi && free(best + d)) {
-              best += d;
-              break;
-            }
-            if (best >= lo + d + 1 && free(best - d)) {
-              best -= d;
-              break;
+        const size_t cut = idx[static_cast<size_t>(j)];
+        size_t best = cut;
+        for (const bool strict : {true, false}) {
+          if (free(cut, strict))
+            break;
+          bool found = false;
+          for (size_t d = 1; d <= hi - lo && !found; ++d) {
+            if (cut + d < hi && free(cut + d, strict)) {
+              best = cut + d;
+              found = true;
+            } else if (cut >= lo + d + 1 && free(cut - d, strict)) {
+              best = cut - d;
+              found = true;
             }
           }
+          if (found)
+            break;
+        }
         moved += best != idx[static_cast<size_t>(j)];
         idx[static_cast<size_t>(j)] = best;
         placed.push_back(pi[best]);
@@ -435,6 +446,16 @@ private:
     double scale = 1.0;
     int adaptations = 0;
     while (!deadline_.expired()) {
+      // Robots outside the group that stand in a member's goal region at the window end
+      // join the group: re-planned with it, they can stop elsewhere in their own region.
+      std::set<int> blockers;
+      for (int grown = 0; grown < kMaxBlockerRounds; ++grown) {
+        blockers = goalBlockers(w, group);
+        if (blockers.empty() || group.size() + blockers.size() > kMaxGroupWithBlockers)
+          break;
+        log("  robots standing in the group's goal regions join it: " + std::to_string(blockers.size()));
+        group.insert(blockers.begin(), blockers.end());
+      }
       std::vector<int> members(group.begin(), group.end());
       const bool hopeless = goalsClash(w, members);
       if (hopeless)
@@ -460,6 +481,26 @@ private:
     phase_["subproblems"] += sw.seconds();
     failure_ = "time limit";
     return false;
+  }
+
+  /// Robots outside the group whose window end is too close to a member's goal region for
+  /// the member to stop there: nearer than r_a + r_c + 0.05 minus half the member's
+  /// tolerance (the timed corridor's test, engine/guide/corridor).
+  std::set<int> goalBlockers(const Window &w, const std::set<int> &group) const {
+    std::set<int> out;
+    for (int a : group) {
+      const RobotQuery q = query(a, w.start[static_cast<size_t>(a)], w.e);
+      const Eigen::Vector3d g = q.model->position(q.goal);
+      for (int c = 0; c < n_; ++c) {
+        if (group.count(c))
+          continue;
+        const Eigen::Vector3d pc =
+            inst_.robots[static_cast<size_t>(c)].model->position(w.traj[static_cast<size_t>(c)].states.back());
+        if ((g - pc).norm() < q.radius + inst_.robots[static_cast<size_t>(c)].radius + 0.05 - 0.5 * q.goalTolerance)
+          out.insert(c);
+      }
+    }
+    return out;
   }
 
   /// True when the group's goal regions cannot all be reached without overlapping each

@@ -2,7 +2,7 @@
 // optimiser (K-ARC paper Eq. 2) warm-started from its kinematic guide path, with the
 // trajectories of the robots before it as moving keep-outs (engine/optimize/prioritized).
 // A finished robot stays at its goal, so a robot may only arrive there once every
-// earlier robot has passed that spot; prioritizedOptimize lengthens its duration for that.
+// earlier robot has passed that spot; prioritizedOptimize's timed warm starts see to that.
 // Orders tried while time remains: index order, reverse, then seeded shuffles.
 #include "karc/planner/naive/prioritized_opt.hpp"
 
