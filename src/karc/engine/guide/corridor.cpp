@@ -51,7 +51,8 @@ public:
   explicit Search(const CorridorProblem &p)
       : p_(p), model_(*p.query.model), dim_(p.env->dim), r_(p.query.radius), start_(model_.position(p.query.start)),
         goal_(model_.position(p.query.goal)) {
-    // At cruise speed, so that the optimiser has room to turn and accelerate.
+    // Top speed, but no more than twice the cruise speed (the quadrotor's bound is far
+    // above what its optimiser can follow).
     const double vcap = std::min(model_.maxSpeed(), 2.0 * model_.cruiseSpeed());
     // Moves of up to two cells (Euclidean) per step: full speed along the axes.
     cell_ = 0.5 * vcap * p.dt;

@@ -35,17 +35,20 @@ struct CorridorProblem {
 struct CorridorResult {
   bool success = false;
   /// One model state per step (moving states with the finite-difference velocity where the
-  /// model has velocities): front() is query.start, back() is at the goal position and the
-  /// goal stays clear of every keep-out from then on.
+  /// model has velocities): front() is query.start; back() is within max(2 cells,
+  /// goalTolerance / 2) of the goal position, with the goal's other components, at a spot
+  /// that stays clear of every keep-out from then on.
   std::vector<Vec> states;
   int expansions = 0;
-  std::string status; ///< "solved", "no path", kGoalTaken or "deadline"
+  /// "solved", "no path" (corridor exhausted), kGoalTaken, or "deadline" (the deadline or
+  /// the expansion limit stopped the search)
+  std::string status;
 };
 
-/// Earliest-arrival timed path on a grid of cell maxSpeed dt / sqrt(dim) (a diagonal step
-/// is at most the model's top speed), moves to the 8 (26 in 3D) neighbours or waiting,
-/// cells inside the corridor, the workspace and clear of obstacles, and at every step
-/// clear of every keep-out at that instant. Deterministic.
+/// Earliest-arrival timed path on a grid of cell v dt / 2, v = min(maxSpeed, 2 cruiseSpeed),
+/// with moves of up to two cells (Euclidean) or waiting per step; cells inside the
+/// corridor, the workspace and clear of obstacles; clear of every keep-out at the end and
+/// half way through every step. Deterministic. See docs/engines.md.
 CorridorResult planCorridor(const CorridorProblem &p);
 
 } // namespace karc
