@@ -19,6 +19,9 @@ namespace karc {
 /// CorridorResult::status when another robot stays in the goal region for good.
 inline constexpr const char *kGoalTaken = "goal occupied for ever";
 
+/// Default clearance beyond the radii (CorridorProblem::margin).
+inline constexpr double kCorridorMargin = 0.05;
+
 struct CorridorProblem {
   const Environment *env = nullptr;
   RobotQuery query;                  ///< model, radius, start and goal are used
@@ -26,7 +29,7 @@ struct CorridorProblem {
   double t0 = 0.0;                   ///< absolute time of the start
   double dt = kMaxStepDuration;      ///< time step of the result
   std::vector<Motion> keepOuts;      ///< other robots (stay at their last position afterwards)
-  double margin = 0.05;              ///< clearance beyond the radii, covers motion between steps
+  double margin = kCorridorMargin;   ///< clearance beyond the radii, covers motion between steps
   double width = 0.8;                ///< the corridor: points this close to the path
   int maxSteps = 600;                ///< horizon in steps
   Deadline deadline = Deadline::never();

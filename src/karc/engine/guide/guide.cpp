@@ -9,6 +9,8 @@
 // workspaces and still quickly in narrow passages.
 #include "karc/engine/guide/guide.hpp"
 
+#include "karc/util/parallel.hpp"
+
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -374,6 +376,19 @@ std::optional<GuidePath> planGuide(const Environment &env, const RobotQuery &q, 
 std::optional<std::vector<GuidePath>> planGroupGuide(const Environment &env, const std::vector<RobotQuery> &qs,
                                                      const GuideOptions &opt) {
   return plan(env, qs, opt);
+}
+
+std::vector<std::optional<GuidePath>> planGuides(const Instance &inst, unsigned seed, const Deadline &deadline,
+                                                 int threads) {
+  const int n = static_cast<int>(inst.robots.size());
+  std::vector<std::optional<GuidePath>> out(static_cast<size_t>(n));
+  parallelFor(n, resolveThreads(threads), [&](int i) {
+    GuideOptions g;
+    g.seed = seed * 7919u + static_cast<unsigned>(i);
+    g.deadline = deadline;
+    out[static_cast<size_t>(i)] = planGuide(inst.env, queryOf(inst, i), g);
+  });
+  return out;
 }
 
 } // namespace karc

@@ -33,6 +33,11 @@ struct GuideOptions {
 /// One robot, ignoring the others. nullopt when no path was found in time.
 std::optional<GuidePath> planGuide(const Environment &env, const RobotQuery &q, const GuideOptions &opt);
 
+/// One guide per robot of the instance (planGuide), in parallel on `threads` threads (0: all
+/// cores); robot i uses seed `seed * 7919 + i`, so the paths do not depend on the thread count.
+std::vector<std::optional<GuidePath>> planGuides(const Instance &inst, unsigned seed, const Deadline &deadline,
+                                                 int threads);
+
 /// Several robots together (a group planner: geometric planning in the product of their
 /// position spaces with robot-robot clearance), each path time-parameterised on a
 /// common clock so that they do not collide kinematically.

@@ -183,8 +183,6 @@ struct Context {
 
 enum Kind { KObstacle, KMoving, KPostEnd, KTimed };
 
-double need(const ClearanceRow &r, double dt) { return std::sqrt(r.base * r.base + r.rate * r.rate * dt * dt); }
-
 // Every clearance row asks the knots for sqrt(D^2 + (L/2)^2) where a straight relative motion
 // of length L between two knots must stay D apart: a segment whose ends are that far from a
 // point (or convex set) keeps D from it everywhere.
@@ -262,7 +260,7 @@ int addRows(Context &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo, do
     for (int k = 1; k <= c.T; ++k) {
       const ClearanceRow r = movingRow(c, k, ji);
       const double d = distanceDuring(mo, c.model.position(xs[static_cast<size_t>(k)]), t0 + k * dtLo, t0 + k * dtHi);
-      if (d < need(r, dtHi) + slack)
+      if (d < clearanceNeed(r, dtHi) + slack)
         addClearance({KMoving, k, ji, 0}, r);
     }
     const Eigen::Vector3d pT = c.model.position(xs.back());
@@ -282,7 +280,7 @@ int addRows(Context &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo, do
       if (hi < t.t0 || lo > t.t1)
         continue;
       const ClearanceRow r = timedRow(c, k, static_cast<int>(j));
-      if ((c.model.position(xs[static_cast<size_t>(k)]) - t.center).norm() < need(r, dtHi) + slack)
+      if ((c.model.position(xs[static_cast<size_t>(k)]) - t.center).norm() < clearanceNeed(r, dtHi) + slack)
         addClearance({KTimed, k, static_cast<int>(j), 0}, r);
     }
   }

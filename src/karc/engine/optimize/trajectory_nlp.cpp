@@ -282,6 +282,10 @@ void TrajectoryNlp::clearanceCentre(const ClearanceRow &r, double dt, Eigen::Vec
     w = (mo.pos[j] - mo.pos[j - 1]) / span;
 }
 
+double clearanceNeed(const ClearanceRow &r, double dt) {
+  return std::sqrt(r.base * r.base + r.rate * r.rate * dt * dt);
+}
+
 TrajectoryNlp::Clearance TrajectoryNlp::clearance(const ClearanceRow &r, const Eigen::Vector3d &p, double dt) const {
   // g = |p - c(dt)| - need(dt), need = sqrt(base^2 + rate^2 dt^2), dc/ddt = k w. The distance
   // (not its square) keeps a unit gradient however deep a warm start sits inside the disc.
@@ -289,7 +293,7 @@ TrajectoryNlp::Clearance TrajectoryNlp::clearance(const ClearanceRow &r, const E
   clearanceCentre(r, dt, c, w);
   const Eigen::Vector3d d = p - c, kw = r.knot * w;
   const double len = d.norm();
-  const double need = std::sqrt(r.base * r.base + r.rate * r.rate * dt * dt);
+  const double need = clearanceNeed(r, dt);
   const double needD = r.rate * r.rate * dt / need, needDD = r.rate * r.rate * r.base * r.base / (need * need * need);
   Clearance out;
   out.value = len - need;

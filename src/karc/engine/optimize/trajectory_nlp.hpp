@@ -34,6 +34,9 @@ struct ClearanceRow {
   double rate = 0.0;
 };
 
+/// The distance a clearance row asks for at step dt: sqrt(base^2 + (rate dt)^2).
+double clearanceNeed(const ClearanceRow &r, double dt);
+
 struct NlpSetup {
   const Model *model = nullptr;
   int steps = 0;

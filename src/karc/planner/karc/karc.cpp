@@ -111,24 +111,17 @@ private:
   // --- Alg. 1 lines 2-10: guide paths and their segmentation --------------------------
   bool planGuides() {
     const Stopwatch sw;
-    guides_.assign(static_cast<size_t>(n_), GuidePath{});
-    std::vector<int> ok(static_cast<size_t>(n_), 0);
-    parallelFor(n_, threads_, [&](int i) {
-      GuideOptions g;
-      g.seed = opts_.seed * 7919u + static_cast<unsigned>(i);
-      g.deadline = deadline_.sub(std::max(2.0, 0.2 * opts_.timeLimit));
-      if (auto p = planGuide(inst_.env, queryOf(inst_, i), g)) {
-        guides_[static_cast<size_t>(i)] = std::move(*p);
-        ok[static_cast<size_t>(i)] = 1;
-      }
-    });
+    auto paths = karc::planGuides(inst_, opts_.seed, deadline_.sub(std::max(2.0, 0.2 * opts_.timeLimit)), threads_);
     phase_["guide"] += sw.seconds();
-    for (int i = 0; i < n_; ++i)
-      if (!ok[static_cast<size_t>(i)]) {
+    guides_.clear();
+    for (int i = 0; i < n_; ++i) {
+      if (!paths[static_cast<size_t>(i)]) {
         log("no guide path for robot " + std::to_string(i));
         failure_ = "no guide path for robot " + std::to_string(i);
         return false;
       }
+      guides_.push_back(std::move(*paths[static_cast<size_t>(i)]));
+    }
     double maxLen = 0;
     for (const auto &g : guides_)
       maxLen = std::max(maxLen, g.length);
@@ -221,22 +214,22 @@ private:
     subgoalsMoved_ = moved;
   }
 
-  bool isFinal(const Window &w) const { return w.e == m_ - 1; }
+  /// Segment e is the last one: its window ends in the instance's goal regions, where
+  /// finished robots stay; every earlier window ends at rest at sub-goals and is held.
+  bool isLast(int e) const { return e == m_ - 1; }
 
   /// Goal and tolerance of robot i at the end of segment e. Sub-goals are at rest: every
   /// robot must be able to hold its window end until the window is over.
   RobotQuery query(int i, const Vec &start, int e) const {
     RobotQuery q = queryOf(inst_, i);
     q.start = start;
-    if (e < m_ - 1) {
+    if (!isLast(e)) {
       const Vec &g = guides_[static_cast<size_t>(i)].states[sub_[static_cast<size_t>(i)][static_cast<size_t>(e) + 1]];
       q.goal = q.model->restState(q.model->position(g), q.model->heading(g));
       q.goalTolerance = localTol_;
     }
     return q;
   }
-  /// Window ends before the last segment are held (synchronous windows), so they are at rest.
-  bool restAt(int e) const { return e < m_ - 1; }
 
   /// Guide states of robot i over segments s..e, starting from `start`.
   std::vector<Vec> warm(int i, const Vec &start, int s, int e) const {
@@ -264,7 +257,7 @@ private:
     op.warmStates = warm(i, start, s, e);
     op.steps = stepsFor(i, op.warmStates.size());
     op.t0 = t0;
-    op.restAtEnd = restAt(e);
+    op.restAtEnd = !isLast(e);
     op.deadline = deadline_.sub(5.0);
     OptimizeResult r = optimizeTrajectory(op);
     ++optimizations_;
@@ -290,7 +283,7 @@ private:
 
   // --- Timing: make every robot's window trajectory last exactly the window -----------
   bool pad(Window &w) {
-    if (isFinal(w))
+    if (isLast(w.e))
       return true; // finished robots stay at their goals
     const Stopwatch sw;
     const double D = w.duration();
@@ -333,7 +326,7 @@ private:
         op.dtMin = op.dtMax = D / op.steps;
         op.warmStates = t.states;
         op.t0 = w.t0;
-        op.restAtEnd = restAt(w.e);
+        op.restAtEnd = !isLast(w.e);
         op.deadline = deadline_.sub(5.0);
         ++optimizations_;
         ++resolves_;
@@ -370,7 +363,7 @@ private:
       std::vector<Vec> nextStart;
       for (const auto &t : w.traj)
         nextStart.push_back(t.states.back());
-      const bool last = isFinal(w);
+      const bool last = isLast(w.e);
       log("segment " + std::to_string(w.s) + (w.e > w.s ? "-" + std::to_string(w.e) : "") + ": t0 " + fmt(w.t0) +
           " s, duration " + fmt(w.duration()) + " s, " + std::to_string(w.groups.size()) + " subproblems");
       done_.push_back(std::move(w));
@@ -418,7 +411,7 @@ private:
       }
       const Stopwatch sw;
       const auto ms = motions(w);
-      const double to = isFinal(w) ? 1e300 : w.t0 + w.duration();
+      const double to = isLast(w.e) ? 1e300 : w.t0 + w.duration();
       const auto c = firstConflict(ms, w.t0, to);
       phase_["conflicts"] += sw.seconds();
       if (!c)
@@ -450,14 +443,14 @@ private:
       // join the group: re-planned with it, they can stop elsewhere in their own region.
       std::set<int> blockers;
       for (int grown = 0; grown < kMaxBlockerRounds; ++grown) {
-        blockers = goalBlockers(w, group);
+        blockers = goalBlockers(w, group, kCorridorMargin);
         if (blockers.empty() || group.size() + blockers.size() > kMaxGroupWithBlockers)
           break;
         log("  robots standing in the group's goal regions join it: " + std::to_string(blockers.size()));
         group.insert(blockers.begin(), blockers.end());
       }
       std::vector<int> members(group.begin(), group.end());
-      const bool hopeless = goalsClash(w, members);
+      const bool hopeless = goalsClash(w, group);
       if (hopeless)
         log("  sub-goals of the subproblem overlap: adapting at once");
       if (const int level = hopeless ? -1 : solveSubproblem(w, members, scale); level >= 0) {
@@ -484,9 +477,9 @@ private:
   }
 
   /// Robots outside the group whose window end is too close to a member's goal region for
-  /// the member to stop there: nearer than r_a + r_c + 0.05 minus half the member's
-  /// tolerance (the timed corridor's test, engine/guide/corridor).
-  std::set<int> goalBlockers(const Window &w, const std::set<int> &group) const {
+  /// the member to stop there: nearer than r_a + r_c + extra minus half the member's
+  /// tolerance (with extra = 0.05, the timed corridor's margin: its test).
+  std::set<int> goalBlockers(const Window &w, const std::set<int> &group, double extra) const {
     std::set<int> out;
     for (int a : group) {
       const RobotQuery q = query(a, w.start[static_cast<size_t>(a)], w.e);
@@ -496,7 +489,7 @@ private:
           continue;
         const Eigen::Vector3d pc =
             inst_.robots[static_cast<size_t>(c)].model->position(w.traj[static_cast<size_t>(c)].states.back());
-        if ((g - pc).norm() < q.radius + inst_.robots[static_cast<size_t>(c)].radius + 0.05 - 0.5 * q.goalTolerance)
+        if ((g - pc).norm() < q.radius + inst_.robots[static_cast<size_t>(c)].radius + extra - 0.5 * q.goalTolerance)
           out.insert(c);
       }
     }
@@ -506,29 +499,19 @@ private:
   /// True when the group's goal regions cannot all be reached without overlapping each
   /// other or a robot outside the group that stands at its window end (every robot holds
   /// its end state until the window is over, so such a subproblem has no solution).
-  bool goalsClash(const Window &w, const std::vector<int> &members) const {
+  bool goalsClash(const Window &w, const std::set<int> &group) const {
     std::vector<Eigen::Vector3d> goal;
-    std::vector<double> slack;
-    for (int i : members) {
+    std::vector<double> reach;
+    for (int i : group) {
       const RobotQuery q = query(i, w.start[static_cast<size_t>(i)], w.e);
       goal.push_back(q.model->position(q.goal));
-      slack.push_back(0.5 * q.goalTolerance);
+      reach.push_back(q.radius - 0.5 * q.goalTolerance);
     }
-    const auto radius = [&](int i) { return inst_.robots[static_cast<size_t>(i)].radius; };
-    for (size_t a = 0; a < members.size(); ++a) {
-      for (size_t b = a + 1; b < members.size(); ++b)
-        if ((goal[a] - goal[b]).norm() < radius(members[a]) + radius(members[b]) - slack[a] - slack[b])
+    for (size_t a = 0; a < goal.size(); ++a)
+      for (size_t b = a + 1; b < goal.size(); ++b)
+        if ((goal[a] - goal[b]).norm() < reach[a] + reach[b])
           return true;
-      for (int c = 0; c < n_; ++c) {
-        if (std::find(members.begin(), members.end(), c) != members.end())
-          continue;
-        const Eigen::Vector3d pc =
-            inst_.robots[static_cast<size_t>(c)].model->position(w.traj[static_cast<size_t>(c)].states.back());
-        if ((goal[a] - pc).norm() < radius(members[a]) + radius(c) - slack[a])
-          return true;
-      }
-    }
-    return false;
+    return !goalBlockers(w, group, 0.0).empty();
   }
 
   static constexpr const char *kLevelNames[3] = {"prioritized-opt", "decoupled-rrt", "composite-rrt"};
@@ -555,7 +538,7 @@ private:
       pp.robots = qs;
       pp.t0 = w.t0;
       pp.keepOuts = keepOuts;
-      pp.restAtEnd = restAt(w.e);
+      pp.restAtEnd = !isLast(w.e);
       GuideOptions go;
       go.seed = seed;
       go.deadline = deadline_.sub(0.5 * scale);
@@ -668,7 +651,7 @@ private:
       w = std::move(prev);
       changed = true;
     }
-    if (w.e < m_ - 1) {
+    if (!isLast(w.e)) {
       ++w.e;
       // Robots outside the group continue to their new sub-goal from where they are.
       std::vector<int> failed(static_cast<size_t>(n_), 0);

@@ -9,7 +9,6 @@
 #include "karc/engine/guide/guide.hpp"
 #include "karc/engine/optimize/prioritized.hpp"
 #include "karc/util/deadline.hpp"
-#include "karc/util/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,13 +28,7 @@ public:
     const Deadline deadline(std::max(0.05, opts.timeLimit - 0.25));
     const int n = static_cast<int>(inst.robots.size());
     PlanResult res;
-    std::vector<std::optional<GuidePath>> guides(static_cast<size_t>(n));
-    parallelFor(n, resolveThreads(opts.threads), [&](int i) {
-      GuideOptions g;
-      g.seed = opts.seed * 7919u + static_cast<unsigned>(i);
-      g.deadline = deadline.sub(std::max(2.0, 0.2 * opts.timeLimit));
-      guides[static_cast<size_t>(i)] = planGuide(inst.env, queryOf(inst, i), g);
-    });
+    const auto guides = planGuides(inst, opts.seed, deadline.sub(std::max(2.0, 0.2 * opts.timeLimit)), opts.threads);
     const double guideTime = clock.seconds();
     PrioritizedProblem p;
     p.env = &inst.env;
