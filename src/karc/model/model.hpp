@@ -54,6 +54,14 @@ public:
   /// State components that must be exactly zero for holdControl to exist (velocities,
   /// rates, tilt); empty where every state can be held.
   virtual std::vector<int> restIndices() const { return {}; }
+  /// The control of one step of duration dt that brings the rest components towards zero
+  /// as fast as the control bounds allow (straight-line braking), where the model has so
+  /// simple a braking law; nullopt otherwise (quadrotor: its rest includes the tilt).
+  virtual std::optional<Vec> brakeControl(const Vec &x, double dt) const {
+    (void)x;
+    (void)dt;
+    return std::nullopt;
+  }
   /// A state at position p with heading yaw (where the model has one), at rest.
   virtual Vec restState(const Eigen::Vector3d &p, double yaw) const = 0;
   /// Heading of a state (0 where the model has none).

@@ -94,6 +94,9 @@ public:
     return std::nullopt;
   }
   std::vector<int> restIndices() const override { return {3, 4}; }
+  std::optional<Vec> brakeControl(const Vec &x, double dt) const override {
+    return clampControl(vec({-x[3] / dt, -x[4] / dt}));
+  }
   Vec restState(const Eigen::Vector3d &p, double yaw) const override { return vec({p.x(), p.y(), yaw, 0.0, 0.0}); }
   double heading(const Vec &x) const override { return x[2]; }
   double maxTurnRate() const override { return xhi_[4]; }
@@ -131,6 +134,9 @@ public:
     return std::nullopt;
   }
   std::vector<int> restIndices() const override { return {2, 3}; }
+  std::optional<Vec> brakeControl(const Vec &x, double dt) const override {
+    return clampControl(vec({-x[2] / dt, -x[3] / dt}));
+  }
   Vec restState(const Eigen::Vector3d &p, double) const override { return vec({p.x(), p.y(), 0.0, 0.0}); }
   Vec movingState(const Eigen::Vector3d &p, double, const Eigen::Vector3d &v, double) const override {
     return vec({p.x(), p.y(), v.x(), v.y()});

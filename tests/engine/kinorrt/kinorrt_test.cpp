@@ -60,6 +60,48 @@ TEST(KinoRrt, DoubleIntegratorComesToRest) {
   expectValid(p, r);
 }
 
+// restAtEnd: the goal region holds moving states too (tolerance 0.3 in every component),
+// but with braking the last state is exactly at rest, so the robot can hold it.
+TEST(KinoRrt, RestAtEndBrakesToAHoldableState) {
+  const Environment env = field();
+  for (const char *model : {"unicycle2", "double_integrator"}) {
+    KinoRrtProblem p;
+    p.env = &env;
+    p.robots = {std::string(model) == "unicycle2" ? query(model, {1, 1, 0, 0, 0}, {3, 1, 0, 0, 0})
+                                                  : query(model, {1, 1, 0, 0}, {3, 1, 0, 0})};
+    p.robots[0].goalTolerance = 0.3;
+    p.restAtEnd = true;
+    p.seed = 5;
+    p.deadline = Deadline(30);
+    const KinoRrtResult r = planKinoRrt(p);
+    expectValid(p, r);
+    EXPECT_TRUE(p.robots[0].model->holdControl(r.trajs[0].states.back())) << model;
+  }
+}
+
+TEST(KinoRrt, CompositeRestAtEndEveryRobotHolds) {
+  Environment env;
+  env.min = {0, 0, 0};
+  env.max = {4, 4, 0};
+  KinoRrtProblem p;
+  p.env = &env;
+  p.robots = {query("double_integrator", {1, 1, 0, 0}, {3, 3, 0, 0}),
+              query("double_integrator", {3, 1, 0, 0}, {1, 3, 0, 0})};
+  for (auto &q : p.robots)
+    q.goalTolerance = 0.3;
+  p.restAtEnd = true;
+  p.seed = 6;
+  p.deadline = Deadline(60);
+  const KinoRrtResult r = planKinoRrt(p);
+  expectValid(p, r);
+  std::vector<Motion> ms;
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_TRUE(p.robots[i].model->holdControl(r.trajs[i].states.back()));
+    ms.push_back(motionOf(*p.robots[i].model, r.trajs[i], p.robots[i].radius));
+  }
+  EXPECT_FALSE(firstConflict(ms));
+}
+
 TEST(KinoRrt, AvoidsAMovingKeepOutAndKeepsItsGoalFree) {
   Environment env;
   env.min = {0, 0, 0};

@@ -36,6 +36,8 @@ constexpr double kDt = kMaxStepDuration; ///< one tree edge: one Euler step of 0
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMargin = 1e-6;       ///< stricter than the checker, against rounding
 constexpr int kCandidates = 8;         ///< random controls tried per robot and extension
+constexpr int kMaxBrakeSteps = 60;     ///< braking to rest from any speed karc's models reach
+constexpr double kRestSnap = 1e-9;     ///< rounding residue of a braked rest component
 constexpr double kGoalBias = 0.05;     ///< all robots' goals at once
 constexpr double kRobotGoalBias = 0.2; ///< one robot's goal, independently per robot
 constexpr double kNearGoalMode = 0.2;  ///< every robot at or near its goal
@@ -85,6 +87,50 @@ struct Layout {
       if (firstConflict(stand, k, t, std::numeric_limits<double>::max(), -kMargin))
         return false;
     return true;
+  }
+
+  /// Robots end at rest (KinoRrtProblem::restAtEnd, where every model can brake).
+  bool brakes() const {
+    if (!pb->restAtEnd)
+      return false;
+    for (size_t i = 0; i < size(); ++i)
+      if (!model(i).brakeControl(model(i).restState(Eigen::Vector3d::Zero(), 0.0), kDt))
+        return false;
+    return true;
+  }
+
+  /// Every robot brakes from x at time t (robots at rest hold) until all are at rest, each
+  /// step checked like an edge. Returns the braking steps per robot, or nullopt when a step
+  /// is invalid or braking takes longer than kMaxBrakeSteps. Rounding residue of the rest
+  /// components (exact zeros in real arithmetic) is snapped to zero, far inside the
+  /// checker's dynamics tolerance, so that the last state can be held exactly.
+  std::optional<std::vector<Trajectory>> brake(std::vector<Vec> x, double t) const {
+    std::vector<Trajectory> tails(size());
+    for (size_t i = 0; i < size(); ++i)
+      tails[i].states = {x[i]};
+    for (int n = 0;; ++n) {
+      bool rest = true;
+      for (size_t i = 0; i < size(); ++i)
+        rest = rest && model(i).holdControl(x[i]).has_value();
+      if (rest)
+        return tails;
+      if (n == kMaxBrakeSteps)
+        return std::nullopt;
+      std::vector<Vec> y(size());
+      for (size_t i = 0; i < size(); ++i) {
+        const Model &m = model(i);
+        const Vec u = m.holdControl(x[i]) ? *m.holdControl(x[i]) : *m.brakeControl(x[i], kDt);
+        tails[i].push(m, u, kDt);
+        for (int k : m.restIndices())
+          if (std::abs(tails[i].states.back()[k]) < kRestSnap)
+            tails[i].states.back()[k] = 0.0;
+        y[i] = tails[i].states.back();
+      }
+      if (!validStep(x, y, t))
+        return std::nullopt;
+      t += kDt;
+      x.swap(y);
+    }
   }
 
   /// The Euler step x -> y starting at time t, exactly as the checker tests it.
@@ -358,7 +404,8 @@ private:
 /// Every robot within its goal tolerance; with goalMustStayFree, also free of keep-outs there from now on.
 class JointGoal : public ob::GoalSampleableRegion {
 public:
-  JointGoal(const ob::SpaceInformationPtr &si, const Layout &l) : ob::GoalSampleableRegion(si), l_(l) {
+  JointGoal(const ob::SpaceInformationPtr &si, const Layout &l)
+      : ob::GoalSampleableRegion(si), l_(l), brakes_(l.brakes()) {
     threshold_ = 0.0;
   }
   double distanceGoal(const ob::State *s) const override {
@@ -376,12 +423,28 @@ public:
       *dist = d;
     if (d > 0.0)
       return false;
+    const double *v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    std::vector<Vec> x(l_.size());
+    for (size_t i = 0; i < l_.size(); ++i)
+      x[i] = l_.state(v, i);
+    double t = v[l_.timeIndex()];
+    if (brakes_) {
+      const auto tails = l_.brake(x, t);
+      if (!tails)
+        return false;
+      for (size_t i = 0; i < l_.size(); ++i) {
+        const RobotQuery &q = l_.pb->robots[i];
+        x[i] = (*tails)[i].states.back();
+        if (!(q.model->distance(x[i], q.goal) <= q.goalTolerance))
+          return false;
+      }
+      t += (*tails)[0].duration();
+    }
     if (!l_.pb->goalMustStayFree || l_.pb->keepOuts.empty())
       return true;
-    const double *v = s->as<ob::RealVectorStateSpace::StateType>()->values;
     for (size_t i = 0; i < l_.size(); ++i) {
       const RobotQuery &q = l_.pb->robots[i];
-      if (!l_.freeFrom(q.model->position(l_.state(v, i)), q.radius, v[l_.timeIndex()]))
+      if (!l_.freeFrom(q.model->position(x[i]), q.radius, t))
         return false;
     }
     return true;
@@ -397,6 +460,7 @@ public:
 
 private:
   const Layout &l_;
+  const bool brakes_;
 };
 
 /// Per robot, the best of kCandidates uniform controls and the hold control towards the
@@ -522,12 +586,33 @@ std::vector<Trajectory> replay(const Layout &l, oc::PathControl &path) {
   return trajs;
 }
 
+/// With restAtEnd, the braking steps the goal test accepted, appended (the same
+/// arithmetic from the same states, so the same steps).
+void addBrakingTails(const Layout &l, std::vector<Trajectory> &trajs) {
+  if (!l.brakes())
+    return;
+  std::vector<Vec> ends;
+  for (const auto &t : trajs)
+    ends.push_back(t.states.back());
+  const auto tails = l.brake(ends, l.pb->t0 + trajs.front().duration());
+  if (!tails)
+    return; // cannot happen after the goal test; accepted() then refuses the ends
+  for (size_t i = 0; i < trajs.size(); ++i) {
+    const Trajectory &tail = (*tails)[i];
+    trajs[i].states.insert(trajs[i].states.end(), tail.states.begin() + 1, tail.states.end());
+    trajs[i].actions.insert(trajs[i].actions.end(), tail.actions.begin(), tail.actions.end());
+    trajs[i].durations.insert(trajs[i].durations.end(), tail.durations.begin(), tail.durations.end());
+  }
+}
+
 bool accepted(const Layout &l, const std::vector<Trajectory> &trajs) {
   const KinoRrtProblem &p = *l.pb;
   std::vector<Motion> motions;
   for (size_t i = 0; i < l.size(); ++i) {
     const int ri = static_cast<int>(i);
     if (!checkTrajectory(*p.env, p.robots[i], trajs[i], ri, p.t0).empty())
+      return false;
+    if (l.brakes() && !l.model(i).holdControl(trajs[i].states.back()))
       return false;
     motions.push_back(motionOf(l.model(i), trajs[i], p.robots[i].radius, p.t0));
     const double until = p.goalMustStayFree ? std::numeric_limits<double>::max() : motions.back().end();
@@ -615,6 +700,7 @@ KinoRrtResult planKinoRrt(const KinoRrtProblem &problem) {
   if (pdef->getGoal()->isSatisfied(start.get())) {
     for (const auto &q : problem.robots)
       res.trajs.push_back(Trajectory{{q.start}, {}, {}});
+    addBrakingTails(layout, res.trajs);
     res.success = accepted(layout, res.trajs);
     res.seconds = clock.seconds();
     return res;
@@ -628,6 +714,7 @@ KinoRrtResult planKinoRrt(const KinoRrtProblem &problem) {
   res.iterations = calls;
   if (pdef->hasExactSolution()) {
     res.trajs = replay(layout, *pdef->getSolutionPath()->as<oc::PathControl>());
+    addBrakingTails(layout, res.trajs);
     res.success = accepted(layout, res.trajs);
     if (!res.success)
       res.trajs.clear();

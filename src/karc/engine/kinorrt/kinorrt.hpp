@@ -23,6 +23,11 @@ struct KinoRrtProblem {
   /// When set, a robot may only end at its goal if no keep-out passes within clearance of that spot
   /// at any later time (a finished robot stays where it is).
   bool goalMustStayFree = true;
+  /// When set (and every robot's model has Model::brakeControl), robots end at rest, so that
+  /// they can hold their last state: a state in the goal region counts only if braking from
+  /// it in straight lines stays valid and ends in the goal region; the braking steps are
+  /// appended to the trajectories.
+  bool restAtEnd = false;
   unsigned seed = 0;
   Deadline deadline = Deadline(10.0);
 };

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <string>
 
 namespace karc {
 
@@ -53,68 +54,111 @@ int stepsForWarmStart(const Model &model, size_t warmStates) {
   return std::max(8, static_cast<int>(std::ceil(1.3 * guideSteps)) + slack);
 }
 
-PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p) {
+namespace {
+
+/// Robot i of the order, after the robots whose trajectories are in keepOuts (Sec. IV-C).
+OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vector<Motion> &keepOuts) {
+  OrderMemo::Entry e;
+  const RobotQuery &q = p.robots[static_cast<size_t>(i)];
+  OptimizeProblem op;
+  op.env = p.env;
+  op.query = q;
+  op.steps = p.steps[static_cast<size_t>(i)];
+  op.t0 = p.t0;
+  op.warmStates = p.warm[static_cast<size_t>(i)];
+  op.warmDt = p.warmDt.empty() ? 0.0 : p.warmDt[static_cast<size_t>(i)];
+  bool timed = false;
+  // Among other robots the warm start is timed around them: the optimiser's own timing
+  // of a guide (stretched to its step count) runs into them where the guide's did not.
+  if (!keepOuts.empty()) {
+    std::string why;
+    auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.deadline, why);
+    if (!w) {
+      // No timed path in the corridor: the optimiser, local to the same corridor, would
+      // only spend its iterations finding that out.
+      e.status = "robot " + std::to_string(i) + ": timed warm start: " + why;
+      return e;
+    }
+    op.warmStates = std::move(*w);
+    // On the search's clock: with dt fixed the keep-outs are where the search saw them.
+    op.warmDt = op.dtMin = op.dtMax = kMaxStepDuration;
+    op.steps = static_cast<int>(op.warmStates.size()) - 1;
+    timed = true;
+    ++e.timedWarmStarts;
+  }
+  op.keepOuts = keepOuts;
+  op.margin = p.margin;
+  op.restAtEnd = p.restAtEnd;
+  op.deadline = p.deadline;
+  if (op.steps > kMaxPrioritizedSteps) {
+    // IPOPT iterations on larger problems outlast the deadlines; leave those to the RRTs.
+    e.status = "robot " + std::to_string(i) + " would need " + std::to_string(op.steps) + " steps";
+    return e;
+  }
+  ++e.optimizations;
+  OptimizeResult r = optimizeTrajectory(op);
+  if (!r.success && timed && !p.deadline.expired()) {
+    // Half as much time again, waiting at the end of the timed warm start.
+    const int more = std::min(op.steps / 2, kMaxPrioritizedSteps - op.steps);
+    op.warmStates.insert(op.warmStates.end(), static_cast<size_t>(more), op.warmStates.back());
+    op.steps += more;
+    ++e.optimizations;
+    r = optimizeTrajectory(op);
+  }
+  if (!r.success) {
+    e.status = "robot " + std::to_string(i) + " (" + (timed ? "timed" : "guide") + " warm start): " + r.status;
+    return e;
+  }
+  e.traj = std::move(r.traj);
+  return e;
+}
+
+} // namespace
+
+const OrderMemo::Entry &OrderMemo::get(const std::vector<int> &prefix, const std::function<Entry()> &compute,
+                                       bool &computed) {
+  std::unique_lock lock(mutex_);
+  if (auto it = entries_.find(prefix); it != entries_.end()) {
+    const std::shared_future<Entry> f = it->second;
+    lock.unlock();
+    computed = false;
+    return f.get();
+  }
+  std::promise<Entry> promise;
+  const std::shared_future<Entry> &f = entries_.emplace(prefix, promise.get_future().share()).first->second;
+  lock.unlock();
+  computed = true;
+  try {
+    promise.set_value(compute());
+  } catch (...) {
+    promise.set_exception(std::current_exception());
+  }
+  return f.get();
+}
+
+PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p, OrderMemo *memo) {
   PrioritizedResult res;
-  const size_t n = p.robots.size();
-  res.trajs.assign(n, Trajectory{});
+  res.trajs.assign(p.robots.size(), Trajectory{});
   std::vector<Motion> keepOuts = p.keepOuts;
+  std::vector<int> prefix;
   for (int i : p.order) {
+    prefix.push_back(i);
+    const auto compute = [&] { return solveRobot(p, i, keepOuts); };
+    OrderMemo::Entry own;
+    bool computed = true;
+    const OrderMemo::Entry &e = memo ? memo->get(prefix, compute, computed) : (own = compute());
+    if (computed) {
+      res.optimizations += e.optimizations;
+      res.timedWarmStarts += e.timedWarmStarts;
+    }
+    if (!e.traj) {
+      res.failedRobot = i;
+      res.status = e.status;
+      return res;
+    }
     const RobotQuery &q = p.robots[static_cast<size_t>(i)];
-    OptimizeProblem op;
-    op.env = p.env;
-    op.query = q;
-    op.steps = p.steps[static_cast<size_t>(i)];
-    op.t0 = p.t0;
-    op.warmStates = p.warm[static_cast<size_t>(i)];
-    op.warmDt = p.warmDt.empty() ? 0.0 : p.warmDt[static_cast<size_t>(i)];
-    bool timed = false;
-    // Among other robots the warm start is timed around them: the optimiser's own timing
-    // of a guide (stretched to its step count) runs into them where the guide's did not.
-    if (!keepOuts.empty()) {
-      std::string why;
-      auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.deadline, why);
-      if (w) {
-        op.warmStates = std::move(*w);
-        // On the search's clock: with dt fixed the keep-outs are where the search saw them.
-        op.warmDt = op.dtMin = op.dtMax = kMaxStepDuration;
-        op.steps = static_cast<int>(op.warmStates.size()) - 1;
-        timed = true;
-        ++res.timedWarmStarts;
-      } else {
-        // No timed path in the corridor: the optimiser, local to the same corridor, would
-        // only spend its iterations finding that out.
-        res.failedRobot = i;
-        res.status = "robot " + std::to_string(i) + ": timed warm start: " + why;
-        return res;
-      }
-    }
-    op.keepOuts = keepOuts;
-    op.margin = p.margin;
-    op.restAtEnd = p.restAtEnd;
-    op.deadline = p.deadline;
-    if (op.steps > kMaxPrioritizedSteps) {
-      // IPOPT iterations on larger problems outlast the deadlines; leave those to the RRTs.
-      res.failedRobot = i;
-      res.status = "robot " + std::to_string(i) + " would need " + std::to_string(op.steps) + " steps";
-      return res;
-    }
-    ++res.optimizations;
-    OptimizeResult r = optimizeTrajectory(op);
-    if (!r.success && timed && !p.deadline.expired()) {
-      // Half as much time again, waiting at the end of the timed warm start.
-      const int more = std::min(op.steps / 2, kMaxPrioritizedSteps - op.steps);
-      op.warmStates.insert(op.warmStates.end(), static_cast<size_t>(more), op.warmStates.back());
-      op.steps += more;
-      ++res.optimizations;
-      r = optimizeTrajectory(op);
-    }
-    if (!r.success) {
-      res.failedRobot = i;
-      res.status = "robot " + std::to_string(i) + " (" + (timed ? "timed" : "guide") + " warm start): " + r.status;
-      return res;
-    }
-    keepOuts.push_back(motionOf(*q.model, r.traj, q.radius, p.t0));
-    res.trajs[static_cast<size_t>(i)] = std::move(r.traj);
+    keepOuts.push_back(motionOf(*q.model, *e.traj, q.radius, p.t0));
+    res.trajs[static_cast<size_t>(i)] = *e.traj;
     if (p.deadline.expired()) {
       res.status = "time limit";
       res.failedRobot = i;

@@ -7,6 +7,11 @@
 
 #include "karc/engine/optimize/optimizer.hpp"
 
+#include <functional>
+#include <future>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +47,28 @@ struct PrioritizedResult {
 /// time plus slack to accelerate (more for models with velocity states), at least 8.
 int stepsForWarmStart(const Model &model, size_t warmStates);
 
-PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p);
+/// Robot results of priority-order prefixes, shared by several orders of one problem:
+/// robot order[j]'s result depends only on order[0..j] (and the problem), so orders with
+/// a common prefix compute it once; a second asker waits for the first. Thread-safe.
+/// Results do not depend on which order asked first, so neither does any answer.
+class OrderMemo {
+public:
+  struct Entry {
+    std::optional<Trajectory> traj; ///< nullopt: the robot failed, see status
+    std::string status;
+    int optimizations = 0, timedWarmStarts = 0;
+  };
+  /// The entry of `prefix`, from `compute` the first time it is asked for (`computed` says
+  /// whether this call did).
+  const Entry &get(const std::vector<int> &prefix, const std::function<Entry()> &compute, bool &computed);
+
+private:
+  std::mutex mutex_;
+  std::map<std::vector<int>, std::shared_future<Entry>> entries_;
+};
+
+/// One priority order; with a memo, prefixes other orders already solved are reused
+/// (PrioritizedResult::optimizations then counts only the work this call did).
+PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p, OrderMemo *memo = nullptr);
 
 } // namespace karc

@@ -273,6 +273,7 @@ private:
     kp.robots = {q};
     kp.t0 = t0;
     kp.goalMustStayFree = false;
+    kp.restAtEnd = !isLast(e);
     kp.seed = opts_.seed * 31u + static_cast<unsigned>(i) * 7u + static_cast<unsigned>(e);
     kp.deadline = deadline_.sub(3.0);
     KinoRrtResult k = planKinoRrt(kp);
@@ -556,6 +557,7 @@ private:
       // order, so that the answer does not depend on timing (or on --threads).
       const Deadline levelDeadline = deadline_.sub(15.0 * (1.0 + 0.5 * static_cast<double>(k)) * scale);
       bool goalTaken = true; // every order found a goal region taken for good
+      OrderMemo memo;        // orders that share a prefix solve it once
       for (size_t b = 0; b < orders.size() && !levelDeadline.expired(); b += kOrderBatch) {
         const size_t nb = std::min<size_t>(kOrderBatch, orders.size() - b);
         std::vector<PrioritizedResult> rs(nb);
@@ -563,7 +565,7 @@ private:
           PrioritizedProblem p = pp;
           p.order = orders[b + static_cast<size_t>(o)];
           p.deadline = levelDeadline;
-          rs[static_cast<size_t>(o)] = prioritizedOptimize(p);
+          rs[static_cast<size_t>(o)] = prioritizedOptimize(p, &memo);
         });
         for (auto &r : rs) {
           optimizations_ += r.optimizations;
@@ -599,6 +601,7 @@ private:
           kp.robots = {qs[a]};
           kp.t0 = w.t0;
           kp.keepOuts = ko;
+          kp.restAtEnd = !isLast(w.e);
           kp.seed = seed + static_cast<unsigned>(a);
           kp.deadline = levelDeadline;
           KinoRrtResult r = planKinoRrt(kp);
@@ -625,6 +628,7 @@ private:
       kp.robots = qs;
       kp.t0 = w.t0;
       kp.keepOuts = keepOuts;
+      kp.restAtEnd = !isLast(w.e);
       kp.seed = seed;
       kp.deadline = deadline_.sub(2.0 * scale * static_cast<double>(k));
       KinoRrtResult r = planKinoRrt(kp);
@@ -682,26 +686,35 @@ private:
     std::reverse(v.begin(), v.end());
     return v;
   }
-  /// All permutations for small groups, else rotations of the identity and its reverse.
+  /// All permutations for small groups, else rotations of the identity and of its
+  /// reverse; listed so that the orders of a batch start with different robots (the
+  /// first robot's result, shared through the OrderMemo, is the common failure).
   static std::vector<std::vector<int>> priorityOrders(size_t k) {
     std::vector<std::vector<int>> out;
     std::vector<int> v(k);
     std::iota(v.begin(), v.end(), 0);
     if (k <= 3) {
+      std::vector<std::vector<int>> all;
       do
-        out.push_back(v);
+        all.push_back(v);
       while (std::next_permutation(v.begin(), v.end()));
+      // Lexicographic order groups permutations by first robot: deal them out round-robin.
+      const size_t per = all.size() / k;
+      for (size_t r = 0; r < per; ++r)
+        for (size_t f = 0; f < k; ++f)
+          out.push_back(all[f * per + r]);
       return out;
     }
-    for (size_t r = 0; r < k && out.size() < kMaxOrders; ++r) {
-      std::vector<int> o(k);
-      for (size_t a = 0; a < k; ++a)
-        o[a] = v[(a + r) % k];
-      out.push_back(o);
-      std::reverse(o.begin(), o.end());
-      out.push_back(o);
-    }
-    out.resize(std::min<size_t>(out.size(), kMaxOrders));
+    const size_t rotations = std::min(k, static_cast<size_t>(kMaxOrders) / 2);
+    for (const bool rev : {false, true})
+      for (size_t r = 0; r < rotations; ++r) {
+        std::vector<int> o(k);
+        for (size_t a = 0; a < k; ++a)
+          o[a] = v[(a + r) % k];
+        if (rev)
+          std::reverse(o.begin(), o.end());
+        out.push_back(o);
+      }
     return out;
   }
 

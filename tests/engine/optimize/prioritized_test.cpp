@@ -1,0 +1,76 @@
+#include "karc/engine/optimize/prioritized.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+namespace karc {
+namespace {
+
+/// Three unicycles crossing the middle of an empty 6 x 6 field, each with a straight warm start.
+PrioritizedProblem crossing(const Environment &env) {
+  PrioritizedProblem p;
+  p.env = &env;
+  const double ends[3][4] = {{0.5, 3, 5.5, 3}, {3, 0.5, 3, 5.5}, {0.8, 0.8, 5.2, 5.2}};
+  for (const auto &e : ends) {
+    RobotQuery q;
+    q.model = makeModel("unicycle1").get();
+    q.radius = q.model->radius();
+    const double yaw = std::atan2(e[3] - e[1], e[2] - e[0]);
+    q.start = q.model->restState({e[0], e[1], 0}, yaw);
+    q.goal = q.model->restState({e[2], e[3], 0}, yaw);
+    // At the guide's pace, as planGuides times its paths.
+    const double len = std::hypot(e[2] - e[0], e[3] - e[1]);
+    const int n = static_cast<int>(std::ceil(len / (kMaxStepDuration * q.model->cruiseSpeed())));
+    std::vector<Vec> warm;
+    for (int k = 0; k <= n; ++k)
+      warm.push_back(q.start + (q.goal - q.start) * (static_cast<double>(k) / n));
+    p.robots.push_back(q);
+    p.steps.push_back(stepsForWarmStart(*q.model, warm.size()));
+    p.warm.push_back(std::move(warm));
+  }
+  return p;
+}
+
+Environment field() {
+  Environment env;
+  env.min = {0, 0, 0};
+  env.max = {6, 6, 0};
+  return env;
+}
+
+TEST(Prioritized, OrderMemoSharesPrefixesWithoutChangingAnswers) {
+  const Environment env = field();
+  PrioritizedProblem a = crossing(env), b = crossing(env);
+  a.order = {0, 1, 2};
+  b.order = {0, 2, 1};
+  const PrioritizedResult plainA = prioritizedOptimize(a), plainB = prioritizedOptimize(b);
+  ASSERT_TRUE(plainA.success && plainB.success) << plainA.status << " / " << plainB.status;
+
+  OrderMemo memo;
+  const PrioritizedResult memoA = prioritizedOptimize(a, &memo), memoB = prioritizedOptimize(b, &memo);
+  ASSERT_TRUE(memoA.success && memoB.success);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(memoA.trajs[i].states, plainA.trajs[i].states);
+    EXPECT_EQ(memoB.trajs[i].states, plainB.trajs[i].states);
+  }
+  // Robot 0 (the common prefix) was optimised once.
+  EXPECT_EQ(memoA.optimizations, plainA.optimizations);
+  EXPECT_LT(memoB.optimizations, plainB.optimizations);
+
+  // Concurrent askers of the same prefixes get the same answers.
+  OrderMemo shared;
+  PrioritizedResult t1, t2;
+  std::thread th1([&] { t1 = prioritizedOptimize(a, &shared); });
+  std::thread th2([&] { t2 = prioritizedOptimize(b, &shared); });
+  th1.join();
+  th2.join();
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(t1.trajs[i].states, plainA.trajs[i].states);
+    EXPECT_EQ(t2.trajs[i].states, plainB.trajs[i].states);
+  }
+}
+
+} // namespace
+} // namespace karc
