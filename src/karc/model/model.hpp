@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -46,6 +47,9 @@ public:
   double radius() const { return radius_; }
   /// Upper bound on the speed of the footprint centre, from the state/control bounds.
   virtual double maxSpeed() const = 0;
+  /// Upper bound on the acceleration of the footprint centre along its motion (infinite
+  /// where the speed is a control, as for first-order models).
+  virtual double maxAcceleration() const { return std::numeric_limits<double>::infinity(); }
   /// Speed a kinematic guide path is time-parameterised at.
   virtual double cruiseSpeed() const { return 0.8 * maxSpeed(); }
 

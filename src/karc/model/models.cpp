@@ -88,6 +88,7 @@ public:
     fu(4, 1) = 1.0;
   }
   double maxSpeed() const override { return xhi_[3]; }
+  double maxAcceleration() const override { return uhi_[0]; }
   std::optional<Vec> holdControl(const Vec &x) const override {
     if (x[3] == 0.0 && x[4] == 0.0)
       return Vec::Zero(2);
@@ -127,6 +128,7 @@ public:
     fu(2, 0) = fu(3, 1) = 1.0;
   }
   double maxSpeed() const override { return std::hypot(xhi_[2], xhi_[3]); }
+  double maxAcceleration() const override { return std::hypot(uhi_[0], uhi_[1]); }
   double cruiseSpeed() const override { return 0.8 * xhi_[2]; }
   std::optional<Vec> holdControl(const Vec &x) const override {
     if (x[2] == 0.0 && x[3] == 0.0)
@@ -197,6 +199,8 @@ public:
     fu(11, 3) = 1.0 / kIzz;
   }
   double maxSpeed() const override { return std::sqrt(3.0); }
+  /// Full thrust at the largest tilt, less gravity's share: the horizontal bound.
+  double maxAcceleration() const override { return uhi_[0] / kMass * std::sin(xhi_[3]); }
   double cruiseSpeed() const override { return 0.5; }
   std::optional<Vec> holdControl(const Vec &x) const override {
     if (x[3] == 0.0 && x[4] == 0.0 && x.tail<6>().isZero(0.0))

@@ -68,6 +68,19 @@ TEST(Corridor, StraightWithoutKeepOuts) {
   EXPECT_LE(r.states.size(), 41u);
 }
 
+// unicycle2 accelerates at 0.25 m/s^2: the search keeps to what it reaches from rest in
+// 1.6 s (0.4 m/s, not its 0.5 m/s top speed), so that the optimiser can follow the timing.
+TEST(Corridor, SlowAcceleratorsKeepToTheSpeedTheyReachSoon) {
+  Fixture f;
+  f.model = makeModel("unicycle2");
+  const CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
+  const CorridorResult r = planCorridor(p);
+  expectSound(p, r);
+  for (size_t k = 0; k + 1 < r.states.size(); ++k)
+    EXPECT_LE((f.model->position(r.states[k + 1]) - f.model->position(r.states[k])).norm(), 0.4 * p.dt + 1e-9);
+  EXPECT_GE(r.states.size(), 49u); // 3.9 m or more at 0.4 m/s in 0.2 s steps
+}
+
 TEST(Corridor, StepsAsideForAHeadOnRobot) {
   Fixture f;
   CorridorProblem p = f.problem({5, 3, 0}, {1, 3, 0}, M_PI);

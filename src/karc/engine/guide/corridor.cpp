@@ -13,6 +13,8 @@ namespace {
 
 constexpr int kBias = 1 << 20;
 constexpr int kMaxExpansions = 150'000;
+/// Speeds the search uses are reached from rest within this time (s).
+constexpr double kReachTime = 1.6;
 
 struct Node {
   std::int64_t cell; ///< packed grid coordinates
@@ -52,8 +54,12 @@ public:
       : p_(p), model_(*p.query.model), dim_(p.env->dim), r_(p.query.radius), start_(model_.position(p.query.start)),
         goal_(model_.position(p.query.goal)) {
     // Top speed, but no more than twice the cruise speed (the quadrotor's bound is far
-    // above what its optimiser can follow).
-    const double vcap = std::min(model_.maxSpeed(), 2.0 * model_.cruiseSpeed());
+    // above what its optimiser can follow), and no more than the robot reaches from rest
+    // within kReachTime: grid moves change speed at once, and after every wait a slowly
+    // accelerating robot (unicycle2: 0.25 m/s^2) lags behind the timed path, into the
+    // keep-outs it was timed around (docs/engines.md).
+    const double vcap =
+        std::min({model_.maxSpeed(), 2.0 * model_.cruiseSpeed(), kReachTime * model_.maxAcceleration()});
     // Moves of up to two cells (Euclidean) per step: full speed along the axes.
     cell_ = 0.5 * vcap * p.dt;
     const int dz = dim_ == 3 ? 2 : 0;
