@@ -47,6 +47,9 @@ constexpr int kMaxOrders = 8;
 /// A subproblem takes in robots standing in its goal regions up to this size, in at most
 /// this many rounds (each newcomer's own goal region may be blocked in turn).
 constexpr size_t kMaxGroupWithBlockers = 8;
+/// Earlier resolutions merge into a new conflict's group when their conflicts are at most
+/// this far apart in time (s): the same encounter, re-opened.
+constexpr double kMergeSpan = 5.0;
 constexpr int kMaxBlockerRounds = 3;
 
 void append(Trajectory &a, const Trajectory &b) {
@@ -72,7 +75,12 @@ struct Window {
   double t0 = 0.0;
   std::vector<Vec> start;
   std::vector<Trajectory> traj;
-  std::vector<std::set<int>> groups; ///< robots whose conflicts were resolved together
+  /// Robots whose conflict at `time` was resolved together.
+  struct Resolution {
+    std::set<int> robots;
+    double time;
+  };
+  std::vector<Resolution> groups;
   double duration() const {
     double d = 0;
     for (const auto &t : traj)
@@ -395,7 +403,7 @@ private:
       if (failed[static_cast<size_t>(i)]) {
         // No single-robot trajectory: solve it as a subproblem of its own.
         log("robot " + std::to_string(i) + " has no trajectory for segment " + std::to_string(w.e));
-        if (!resolve(w, {i}))
+        if (!resolve(w, {i}, w.t0))
           return false;
       }
     return true;
@@ -419,23 +427,25 @@ private:
         return true;
       ++conflicts_;
       std::set<int> group = {c->a, c->b};
-      // Merge robots whose earlier resolutions in this window involve these robots.
+      // Merge robots whose earlier resolutions in this window involve these robots and
+      // overlap this conflict in time (within kMergeSpan of it).
       for (bool grew = true; grew;) {
         grew = false;
         for (const auto &g : w.groups)
-          if (std::any_of(g.begin(), g.end(), [&](int r) { return group.count(r); }))
-            for (int r : g)
+          if (std::abs(g.time - c->time) <= kMergeSpan &&
+              std::any_of(g.robots.begin(), g.robots.end(), [&](int r) { return group.count(r); }))
+            for (int r : g.robots)
               grew |= group.insert(r).second;
       }
       log("conflict robots " + std::to_string(c->a) + "," + std::to_string(c->b) + " at t=" + fmt(c->time) +
           ": subproblem of " + std::to_string(group.size()) + " robots");
-      if (!resolve(w, group))
+      if (!resolve(w, group, c->time))
         return false;
     }
   }
 
   // --- Alg. 2: SolveSubProblem --------------------------------------------------------------
-  bool resolve(Window &w, std::set<int> group) {
+  bool resolve(Window &w, std::set<int> group, double time) {
     const Stopwatch sw;
     double scale = 1.0;
     int adaptations = 0;
@@ -455,7 +465,7 @@ private:
       if (hopeless)
         log("  sub-goals of the subproblem overlap: adapting at once");
       if (const int level = hopeless ? -1 : solveSubproblem(w, members, scale); level >= 0) {
-        w.groups.push_back(group);
+        w.groups.push_back({group, time});
         ++solvedBy_[static_cast<size_t>(level)];
         ++adaptHist_[std::min(adaptations, 9)];
         phase_["subproblems"] += sw.seconds();
