@@ -199,7 +199,7 @@ public:
     fu(11, 3) = 1.0 / kIzz;
   }
   double maxSpeed() const override { return std::sqrt(3.0); }
-  /// Full thrust at the largest tilt, less gravity's share: the horizontal bound.
+  /// Full thrust at the largest tilt: a bound on the horizontal acceleration.
   double maxAcceleration() const override { return uhi_[0] / kMass * std::sin(xhi_[3]); }
   double cruiseSpeed() const override { return 0.5; }
   std::optional<Vec> holdControl(const Vec &x) const override {

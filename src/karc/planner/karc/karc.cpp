@@ -47,10 +47,10 @@ constexpr int kMaxOrders = 8;
 /// A subproblem takes in robots standing in its goal regions up to this size, in at most
 /// this many rounds (each newcomer's own goal region may be blocked in turn).
 constexpr size_t kMaxGroupWithBlockers = 8;
-/// Earlier resolutions merge into a new conflict's group when their conflicts are at most
-/// this far apart in time (s): the same encounter, re-opened.
-constexpr double kMergeSpan = 5.0;
 constexpr int kMaxBlockerRounds = 3;
+/// Earlier resolutions merge into a new conflict's group when their conflicts are at most
+/// this far apart in time (s): the same encounter, re-opened (docs/karc.md).
+constexpr double kMergeSpan = 5.0;
 
 void append(Trajectory &a, const Trajectory &b) {
   if (a.states.empty()) {
