@@ -16,6 +16,16 @@ void Trajectory::push(const Model &model, const Vec &u, double dt) {
   durations.push_back(dt);
 }
 
+void Trajectory::append(const Trajectory &more) {
+  if (states.empty()) {
+    *this = more;
+    return;
+  }
+  states.insert(states.end(), more.states.begin() + 1, more.states.end());
+  actions.insert(actions.end(), more.actions.begin(), more.actions.end());
+  durations.insert(durations.end(), more.durations.begin(), more.durations.end());
+}
+
 void Solution::updateCost() {
   cost = makespan = 0.0;
   for (const auto &t : result) {

@@ -18,6 +18,9 @@ struct Trajectory {
   double duration() const;
   /// Append one Euler step of `model` from the last state.
   void push(const Model &model, const Vec &u, double dt);
+  /// Continue with `more`, which starts where this one ends (its first state is dropped);
+  /// an empty trajectory becomes `more`.
+  void append(const Trajectory &more);
 };
 
 struct Solution {

@@ -56,6 +56,8 @@ struct Layout {
   std::vector<int> xOff, uOff;
   int xDim = 0, uDim = 0;
   std::vector<char> angle; ///< joint state components that are angles
+  /// Robots end at rest: restAtEnd, and every model has a braking law (Model::brakeControl).
+  bool brakes = false;
 
   explicit Layout(const KinoRrtProblem &p) : pb(&p) {
     for (const auto &q : p.robots) {
@@ -69,6 +71,9 @@ struct Layout {
       uDim += q.model->controlDim();
     }
     angle.push_back(0); // time
+    brakes = p.restAtEnd;
+    for (const auto &q : p.robots)
+      brakes = brakes && q.model->brakeControl(q.model->restState(Eigen::Vector3d::Zero(), 0.0), kDt).has_value();
   }
   size_t size() const { return pb->robots.size(); }
   int timeIndex() const { return xDim; }
@@ -85,16 +90,6 @@ struct Layout {
     stand.radius = r;
     for (const auto &k : pb->keepOuts)
       if (firstConflict(stand, k, t, std::numeric_limits<double>::max(), -kMargin))
-        return false;
-    return true;
-  }
-
-  /// Robots end at rest (KinoRrtProblem::restAtEnd, where every model can brake).
-  bool brakes() const {
-    if (!pb->restAtEnd)
-      return false;
-    for (size_t i = 0; i < size(); ++i)
-      if (!model(i).brakeControl(model(i).restState(Eigen::Vector3d::Zero(), 0.0), kDt))
         return false;
     return true;
   }
@@ -119,8 +114,8 @@ struct Layout {
       std::vector<Vec> y(size());
       for (size_t i = 0; i < size(); ++i) {
         const Model &m = model(i);
-        const Vec u = m.holdControl(x[i]) ? *m.holdControl(x[i]) : *m.brakeControl(x[i], kDt);
-        tails[i].push(m, u, kDt);
+        const std::optional<Vec> hold = m.holdControl(x[i]);
+        tails[i].push(m, hold ? *hold : *m.brakeControl(x[i], kDt), kDt);
         for (int k : m.restIndices())
           if (std::abs(tails[i].states.back()[k]) < kRestSnap)
             tails[i].states.back()[k] = 0.0;
@@ -404,8 +399,7 @@ private:
 /// Every robot within its goal tolerance; with goalMustStayFree, also free of keep-outs there from now on.
 class JointGoal : public ob::GoalSampleableRegion {
 public:
-  JointGoal(const ob::SpaceInformationPtr &si, const Layout &l)
-      : ob::GoalSampleableRegion(si), l_(l), brakes_(l.brakes()) {
+  JointGoal(const ob::SpaceInformationPtr &si, const Layout &l) : ob::GoalSampleableRegion(si), l_(l) {
     threshold_ = 0.0;
   }
   double distanceGoal(const ob::State *s) const override {
@@ -428,7 +422,7 @@ public:
     for (size_t i = 0; i < l_.size(); ++i)
       x[i] = l_.state(v, i);
     double t = v[l_.timeIndex()];
-    if (brakes_) {
+    if (l_.brakes) {
       const auto tails = l_.brake(x, t);
       if (!tails)
         return false;
@@ -460,7 +454,6 @@ public:
 
 private:
   const Layout &l_;
-  const bool brakes_;
 };
 
 /// Per robot, the best of kCandidates uniform controls and the hold control towards the
@@ -589,7 +582,7 @@ std::vector<Trajectory> replay(const Layout &l, oc::PathControl &path) {
 /// With restAtEnd, the braking steps the goal test accepted, appended (the same
 /// arithmetic from the same states, so the same steps).
 void addBrakingTails(const Layout &l, std::vector<Trajectory> &trajs) {
-  if (!l.brakes())
+  if (!l.brakes)
     return;
   std::vector<Vec> ends;
   for (const auto &t : trajs)
@@ -597,12 +590,8 @@ void addBrakingTails(const Layout &l, std::vector<Trajectory> &trajs) {
   const auto tails = l.brake(ends, l.pb->t0 + trajs.front().duration());
   if (!tails)
     return; // cannot happen after the goal test; accepted() then refuses the ends
-  for (size_t i = 0; i < trajs.size(); ++i) {
-    const Trajectory &tail = (*tails)[i];
-    trajs[i].states.insert(trajs[i].states.end(), tail.states.begin() + 1, tail.states.end());
-    trajs[i].actions.insert(trajs[i].actions.end(), tail.actions.begin(), tail.actions.end());
-    trajs[i].durations.insert(trajs[i].durations.end(), tail.durations.begin(), tail.durations.end());
-  }
+  for (size_t i = 0; i < trajs.size(); ++i)
+    trajs[i].append((*tails)[i]);
 }
 
 bool accepted(const Layout &l, const std::vector<Trajectory> &trajs) {
@@ -612,7 +601,7 @@ bool accepted(const Layout &l, const std::vector<Trajectory> &trajs) {
     const int ri = static_cast<int>(i);
     if (!checkTrajectory(*p.env, p.robots[i], trajs[i], ri, p.t0).empty())
       return false;
-    if (l.brakes() && !l.model(i).holdControl(trajs[i].states.back()))
+    if (l.brakes && !l.model(i).holdControl(trajs[i].states.back()))
       return false;
     motions.push_back(motionOf(l.model(i), trajs[i], p.robots[i].radius, p.t0));
     const double until = p.goalMustStayFree ? std::numeric_limits<double>::max() : motions.back().end();

@@ -52,16 +52,6 @@ constexpr int kMaxBlockerRounds = 3;
 /// this far apart in time (s): the same encounter, re-opened (docs/karc.md).
 constexpr double kMergeSpan = 5.0;
 
-void append(Trajectory &a, const Trajectory &b) {
-  if (a.states.empty()) {
-    a = b;
-    return;
-  }
-  a.states.insert(a.states.end(), b.states.begin() + 1, b.states.end());
-  a.actions.insert(a.actions.end(), b.actions.begin(), b.actions.end());
-  a.durations.insert(a.durations.end(), b.durations.begin(), b.durations.end());
-}
-
 Trajectory standing(const Vec &x) {
   Trajectory t;
   t.states.push_back(x);
@@ -106,7 +96,7 @@ public:
     if (ok)
       for (int i = 0; i < n_; ++i)
         for (const auto &w : done_)
-          append(res.solution.result[static_cast<size_t>(i)], w.traj[static_cast<size_t>(i)]);
+          res.solution.result[static_cast<size_t>(i)].append(w.traj[static_cast<size_t>(i)]);
     res.solution.solved = ok;
     res.stats = stats();
     finalizeResult(inst_, "karc", clock_.seconds(), res);
@@ -659,7 +649,7 @@ private:
       Window prev = std::move(done_.back());
       done_.pop_back();
       for (int i = 0; i < n_; ++i)
-        append(prev.traj[static_cast<size_t>(i)], w.traj[static_cast<size_t>(i)]);
+        prev.traj[static_cast<size_t>(i)].append(w.traj[static_cast<size_t>(i)]);
       prev.e = w.e;
       prev.groups.insert(prev.groups.end(), w.groups.begin(), w.groups.end());
       w = std::move(prev);
@@ -674,7 +664,7 @@ private:
           return;
         Trajectory &t = w.traj[static_cast<size_t>(i)];
         if (auto more = planSingle(i, w.t0 + t.duration(), t.states.back(), w.e, w.e))
-          append(t, *more);
+          t.append(*more);
         else
           failed[static_cast<size_t>(i)] = 1;
       });
