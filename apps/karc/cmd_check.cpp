@@ -1,6 +1,8 @@
 // karc check INSTANCE SOLUTION: exit 0 valid, 1 invalid (violations listed), 2 unreadable.
 #include "commands.hpp"
 #include "karc/check/checker.hpp"
+#include "karc/io/instance.hpp"
+#include "karc/io/solution.hpp"
 
 #include <iostream>
 #include <memory>

@@ -3,8 +3,11 @@
 #include "commands.hpp"
 #include "karc/check/checker.hpp"
 #include "karc/io/error.hpp"
+#include "karc/io/instance.hpp"
+#include "karc/io/solution.hpp"
 #include "karc/planner/planner.hpp"
 #include "karc/util/deadline.hpp"
+#include "karc/util/log.hpp"
 
 #include <iostream>
 #include <memory>
@@ -15,6 +18,7 @@ void addPlanCommand(CLI::App &app, Runner &run) {
   struct Opts {
     std::string instance, output, stats, planner = "karc";
     PlanOptions plan;
+    int verbose = 0;
   };
   auto o = std::make_shared<Opts>();
   auto *sub = app.add_subcommand("plan", "Plan trajectories for every robot of an instance");
@@ -33,9 +37,10 @@ void addPlanCommand(CLI::App &app, Runner &run) {
   sub->add_option("--segments", o->plan.segments, "K-ARC path segments m (0: default)")->check(CLI::NonNegativeNumber);
   sub->add_option("-o,--output", o->output, "solution file to write (YAML)")->required();
   sub->add_option("--stats", o->stats, "statistics file to write (JSON)");
-  sub->add_flag("-v,--verbose", o->plan.verbose, "print progress");
+  sub->add_flag("-v,--verbose", o->verbose, "progress on stderr (-vv: and details)");
   sub->callback([o, &run] {
     run = [o] {
+      setLogLevel(o->verbose >= 2 ? LogLevel::Debug : o->verbose == 1 ? LogLevel::Info : LogLevel::Warn);
       const Instance inst = loadInstance(o->instance);
       auto planner = makePlanner(o->planner);
       if (!planner)

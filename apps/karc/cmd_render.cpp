@@ -3,6 +3,8 @@
 #include "commands.hpp"
 #include "karc/check/checker.hpp"
 #include "karc/io/error.hpp"
+#include "karc/io/instance.hpp"
+#include "karc/io/solution.hpp"
 #include "karc/render/html.hpp"
 #include "karc/render/svg.hpp"
 

@@ -1,5 +1,6 @@
 // The exact checker: one hand-made solution per kind of violation, and valid ones it must accept.
 #include "karc/check/checker.hpp"
+#include "karc/io/instance.hpp"
 
 #include <gtest/gtest.h>
 
@@ -81,7 +82,7 @@ const Model &unicycle() { return *makeModel("unicycle1"); }
 void expectOne(const CheckReport &rep, const std::string &kind, int robot, int other, int step) {
   ASSERT_EQ(rep.violations.size(), 1u) << (rep.violations.empty() ? "" : describe(rep.violations[0]));
   const Violation &x = rep.violations[0];
-  EXPECT_EQ(x.kind, kind) << describe(x);
+  EXPECT_EQ(kindName(x.kind), kind) << describe(x);
   EXPECT_EQ(x.robot, robot) << describe(x);
   EXPECT_EQ(x.other, other) << describe(x);
   EXPECT_EQ(x.step, step) << describe(x);
@@ -161,7 +162,7 @@ TEST(Checker, RejectsEulerStepsOffByMoreThanTheTolerance) {
   t.states[4][0] -= 2 * kDynamicsTolerance; // breaks the step into it and the step out of it
   const CheckReport rep = checkSolution(inst, solution({t}));
   ASSERT_EQ(rep.violations.size(), 2u);
-  EXPECT_EQ(rep.violations[0].kind, "dynamics");
+  EXPECT_EQ(rep.violations[0].kind, ViolationKind::Dynamics);
   EXPECT_EQ(rep.violations[0].step, 3);
   EXPECT_EQ(rep.violations[1].step, 4);
   // Within the tolerance, and a full turn of the heading, are accepted.
@@ -184,8 +185,8 @@ TEST(Checker, RejectsControlsOutOfBounds) {
   drive(t, unicycle(), v({0.5, 0}), 10);
   const CheckReport rep = checkSolution(inst, solution({t}));
   ASSERT_EQ(rep.violations.size(), 2u);
-  EXPECT_EQ(rep.violations[0].kind, "control");
-  EXPECT_EQ(rep.violations[1].kind, "control");
+  EXPECT_EQ(rep.violations[0].kind, ViolationKind::Control);
+  EXPECT_EQ(rep.violations[1].kind, ViolationKind::Control);
   EXPECT_EQ(rep.violations[1].step, 1);
 }
 
@@ -200,7 +201,7 @@ TEST(Checker, RejectsStatesOutOfBounds) {
   ASSERT_FALSE(rep.violations.empty());
   EXPECT_EQ(rep.violations.front().step, 21); // v = 0.525
   for (const auto &x : rep.violations) {
-    EXPECT_EQ(x.kind, "state") << describe(x);
+    EXPECT_EQ(x.kind, ViolationKind::State) << describe(x);
     EXPECT_EQ(x.robot, 0);
     EXPECT_GT(t.states[static_cast<size_t>(x.step)][3], 0.5);
   }
@@ -216,7 +217,7 @@ TEST(Checker, RejectsFootprintCentreOutsideTheWorkspace) {
   const CheckReport rep = checkSolution(inst, solution({t}));
   ASSERT_EQ(rep.violations.size(), 3u);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(rep.violations[static_cast<size_t>(i)].kind, "workspace");
+    EXPECT_EQ(rep.violations[static_cast<size_t>(i)].kind, ViolationKind::Workspace);
     EXPECT_EQ(rep.violations[static_cast<size_t>(i)].step, 9 + i);
   }
 }
@@ -371,7 +372,7 @@ TEST(Checker, KeepOutsAreCheckedInContinuousTime) {
   far.pos = {{3, 3, 0}};
   const auto v = checkKeepOuts(m, {far, parked}, 4);
   ASSERT_EQ(v.size(), 1u);
-  EXPECT_EQ(v[0].kind, "collision");
+  EXPECT_EQ(v[0].kind, ViolationKind::Collision);
   EXPECT_EQ(v[0].robot, 4);
   EXPECT_EQ(v[0].other, 1);
   EXPECT_EQ(v[0].step, 0);

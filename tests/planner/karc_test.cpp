@@ -1,6 +1,7 @@
 // K-ARC end to end: real scenarios, every answer judged by the checker.
 #include "karc/check/checker.hpp"
 #include "karc/io/instance.hpp"
+#include "karc/io/solution.hpp"
 #include "karc/planner/planner.hpp"
 #include "karc/scenario/scenarios.hpp"
 

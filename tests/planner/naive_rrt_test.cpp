@@ -1,4 +1,5 @@
 #include "karc/check/checker.hpp"
+#include "karc/io/instance.hpp"
 #include "karc/planner/planner.hpp"
 
 #include <gtest/gtest.h>

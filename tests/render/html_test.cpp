@@ -1,6 +1,8 @@
 #include "karc/render/html.hpp"
 
 #include "karc/check/checker.hpp"
+#include "karc/io/instance.hpp"
+#include "karc/io/solution.hpp"
 #include "karc/render/palette.hpp"
 
 #include <cstdlib>
@@ -150,9 +152,9 @@ TEST(HtmlViewer, MarksViolationsWhereTheCheckerFindsThem) {
   for (size_t j = 0; j < rep.violations.size(); ++j) {
     const Violation &v = rep.violations[j];
     const json &w = d["violations"][j];
-    EXPECT_EQ(w["kind"], v.kind);
+    EXPECT_EQ(w["kind"], kindName(v.kind));
     EXPECT_EQ(w["msg"], describe(v));
-    if (v.kind != "collision")
+    if (v.kind != ViolationKind::Collision)
       continue;
     collision = true;
     const Motion a = motionOf(m, l.sol.result[static_cast<size_t>(v.robot)], 0.28);

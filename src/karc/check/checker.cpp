@@ -14,9 +14,9 @@ std::string fmt(double v) {
   return b;
 }
 
-Violation make(std::string kind, int robot, int step, double time, std::string msg) {
+Violation make(ViolationKind kind, int robot, int step, double time, std::string msg) {
   Violation v;
-  v.kind = std::move(kind);
+  v.kind = kind;
   v.robot = robot;
   v.step = step;
   v.time = time;
@@ -32,9 +32,30 @@ int stepAt(const Motion &m, double t) {
 
 } // namespace
 
-RobotQuery queryOf(const Instance &inst, int robot) {
-  const auto &r = inst.robots[static_cast<size_t>(robot)];
-  return {r.model.get(), r.radius, r.start, r.goal, inst.goalTolerance};
+const char *kindName(ViolationKind k) {
+  switch (k) {
+  case ViolationKind::Start:
+    return "start";
+  case ViolationKind::Goal:
+    return "goal";
+  case ViolationKind::Length:
+    return "length";
+  case ViolationKind::Duration:
+    return "duration";
+  case ViolationKind::Dynamics:
+    return "dynamics";
+  case ViolationKind::Control:
+    return "control";
+  case ViolationKind::State:
+    return "state";
+  case ViolationKind::Workspace:
+    return "workspace";
+  case ViolationKind::Obstacle:
+    return "obstacle";
+  case ViolationKind::Collision:
+    return "collision";
+  }
+  return "?";
 }
 
 std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery &q, const Trajectory &traj, int robot,
@@ -43,40 +64,41 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
   const Model &m = *q.model;
   if (traj.states.empty() || traj.actions.size() + 1 != traj.states.size() ||
       traj.durations.size() != traj.actions.size()) {
-    out.push_back(make("length", robot, -1, t0, "needs T+1 states, T actions and T durations"));
+    out.push_back(make(ViolationKind::Length, robot, -1, t0, "needs T+1 states, T actions and T durations"));
     return out;
   }
   for (const auto &x : traj.states)
     if (x.size() != m.stateDim()) {
-      out.push_back(make("length", robot, -1, t0, "state of wrong dimension"));
+      out.push_back(make(ViolationKind::Length, robot, -1, t0, "state of wrong dimension"));
       return out;
     }
   for (const auto &u : traj.actions)
     if (u.size() != m.controlDim()) {
-      out.push_back(make("length", robot, -1, t0, "control of wrong dimension"));
+      out.push_back(make(ViolationKind::Length, robot, -1, t0, "control of wrong dimension"));
       return out;
     }
   if (m.distance(traj.states.front(), q.start) > 1e-9)
-    out.push_back(make("start", robot, 0, t0, "first state is not the start"));
+    out.push_back(make(ViolationKind::Start, robot, 0, t0, "first state is not the start"));
   double t = t0;
   for (size_t k = 0; k < traj.states.size(); ++k) {
     const Vec &x = traj.states[k];
     const int ki = static_cast<int>(k);
     if (!x.allFinite()) {
-      out.push_back(make("state", robot, ki, t, "state is not finite"));
+      out.push_back(make(ViolationKind::State, robot, ki, t, "state is not finite"));
       return out;
     }
     for (Eigen::Index i = 0; i < x.size(); ++i)
       if (x[i] < m.stateLower()[i] - 1e-9 || x[i] > m.stateUpper()[i] + 1e-9)
-        out.push_back(
-            make("state", robot, ki, t, "component " + std::to_string(i) + " = " + fmt(x[i]) + " out of bounds"));
+        out.push_back(make(ViolationKind::State, robot, ki, t,
+                           "component " + std::to_string(i) + " = " + fmt(x[i]) + " out of bounds"));
     const Eigen::Vector3d p = m.position(x);
     if (!env.inside(p))
-      out.push_back(make("workspace", robot, ki, t, "footprint centre outside the workspace"));
+      out.push_back(make(ViolationKind::Workspace, robot, ki, t, "footprint centre outside the workspace"));
     if (k + 1 == traj.states.size()) {
       if (k == 0)
         if (int o = env.collidingObstacle(p, q.radius); o >= 0) {
-          out.push_back(make("obstacle", robot, ki, t, "footprint overlaps obstacle " + std::to_string(o)));
+          out.push_back(
+              make(ViolationKind::Obstacle, robot, ki, t, "footprint overlaps obstacle " + std::to_string(o)));
           out.back().other = o;
         }
       break;
@@ -84,28 +106,28 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
     const Vec &u = traj.actions[k];
     const double dt = traj.durations[k];
     if (!(dt > 0.0 && dt <= kMaxStepDuration + 1e-12))
-      out.push_back(make("duration", robot, ki, t, "duration " + fmt(dt) + " outside (0, 0.1]"));
+      out.push_back(make(ViolationKind::Duration, robot, ki, t, "duration " + fmt(dt) + " outside (0, 0.1]"));
     if (!u.allFinite()) {
-      out.push_back(make("control", robot, ki, t, "control is not finite"));
+      out.push_back(make(ViolationKind::Control, robot, ki, t, "control is not finite"));
       return out;
     }
     for (Eigen::Index i = 0; i < u.size(); ++i)
       if (u[i] < m.controlLower()[i] - 1e-9 || u[i] > m.controlUpper()[i] + 1e-9)
-        out.push_back(
-            make("control", robot, ki, t, "component " + std::to_string(i) + " = " + fmt(u[i]) + " out of bounds"));
+        out.push_back(make(ViolationKind::Control, robot, ki, t,
+                           "component " + std::to_string(i) + " = " + fmt(u[i]) + " out of bounds"));
     const double err = m.difference(traj.states[k + 1], m.step(x, u, dt)).lpNorm<Eigen::Infinity>();
     if (!(err <= kDynamicsTolerance))
-      out.push_back(make("dynamics", robot, ki, t, "Euler step off by " + fmt(err)));
+      out.push_back(make(ViolationKind::Dynamics, robot, ki, t, "Euler step off by " + fmt(err)));
     const Eigen::Vector3d pn = m.position(traj.states[k + 1]);
     if (int o = env.collidingObstacle(p, pn, q.radius); o >= 0) {
-      out.push_back(make("obstacle", robot, ki, t, "footprint overlaps obstacle " + std::to_string(o)));
+      out.push_back(make(ViolationKind::Obstacle, robot, ki, t, "footprint overlaps obstacle " + std::to_string(o)));
       out.back().other = o;
     }
     t += dt;
   }
   const double gd = m.distance(traj.states.back(), q.goal);
   if (!(gd <= q.goalTolerance))
-    out.push_back(make("goal", robot, static_cast<int>(traj.states.size()) - 1, t,
+    out.push_back(make(ViolationKind::Goal, robot, static_cast<int>(traj.states.size()) - 1, t,
                        "last state is " + fmt(gd) + " from the goal (tolerance " + fmt(q.goalTolerance) + ")"));
   return out;
 }
@@ -114,7 +136,7 @@ std::vector<Violation> checkKeepOuts(const Motion &motion, const std::vector<Mot
   std::vector<Violation> out;
   for (size_t j = 0; j < others.size(); ++j)
     if (auto c = firstConflict(motion, others[j])) {
-      out.push_back(make("collision", robot, stepAt(motion, c->time), c->time,
+      out.push_back(make(ViolationKind::Collision, robot, stepAt(motion, c->time), c->time,
                          "closer than " + fmt(motion.radius + others[j].radius) + " to keep-out " + std::to_string(j)));
       out.back().other = static_cast<int>(j);
     }
@@ -124,7 +146,7 @@ std::vector<Violation> checkKeepOuts(const Motion &motion, const std::vector<Mot
 CheckReport checkSolution(const Instance &inst, const Solution &sol) {
   CheckReport rep;
   if (sol.result.size() != inst.robots.size()) {
-    rep.violations.push_back(make("length", -1, -1, 0,
+    rep.violations.push_back(make(ViolationKind::Length, -1, -1, 0,
                                   "solution has " + std::to_string(sol.result.size()) + " trajectories for " +
                                       std::to_string(inst.robots.size()) + " robots"));
     return rep;
@@ -134,7 +156,8 @@ CheckReport checkSolution(const Instance &inst, const Solution &sol) {
   for (size_t i = 0; i < inst.robots.size(); ++i) {
     auto v = checkTrajectory(inst.env, queryOf(inst, static_cast<int>(i)), sol.result[i], static_cast<int>(i));
     for (const auto &x : v)
-      wellFormed &= x.kind != "length" && !(x.kind == "state" && x.message == "state is not finite");
+      wellFormed &=
+          x.kind != ViolationKind::Length && !(x.kind == ViolationKind::State && x.message == "state is not finite");
     // Continuous-time motions need non-decreasing, finite knot times.
     for (double d : sol.result[i].durations)
       wellFormed &= d >= 0.0;
@@ -150,7 +173,7 @@ CheckReport checkSolution(const Instance &inst, const Solution &sol) {
   for (size_t i = 0; i < motions.size(); ++i)
     for (size_t j = i + 1; j < motions.size(); ++j)
       if (auto c = firstConflict(motions[i], motions[j], 0.0, rep.makespan)) {
-        Violation v = make("collision", static_cast<int>(i), stepAt(motions[i], c->time), c->time,
+        Violation v = make(ViolationKind::Collision, static_cast<int>(i), stepAt(motions[i], c->time), c->time,
                            "closer than " + fmt(motions[i].radius + motions[j].radius) + " to robot " +
                                std::to_string(j) + " (min distance " + fmt(c->distance) + ")");
         v.other = static_cast<int>(j);
@@ -165,7 +188,7 @@ std::string describe(const Violation &v) {
     s += "robot " + std::to_string(v.robot);
   if (v.step >= 0)
     s += " step " + std::to_string(v.step);
-  s += " t=" + fmt(v.time) + ": " + v.kind + ": " + v.message;
+  s += " t=" + fmt(v.time) + ": " + kindName(v.kind) + ": " + v.message;
   return s;
 }
 

@@ -4,8 +4,9 @@
 #pragma once
 
 #include "karc/check/motion.hpp"
-#include "karc/io/instance.hpp"
-#include "karc/io/solution.hpp"
+#include "karc/core/instance.hpp"
+#include "karc/core/query.hpp"
+#include "karc/core/trajectory.hpp"
 
 #include <string>
 #include <vector>
@@ -15,8 +16,14 @@ namespace karc {
 /// Tolerance on the Euler equation x[k+1] = x[k] + f(x[k], u[k]) dt (max norm).
 inline constexpr double kDynamicsTolerance = 1e-3;
 
+/// What a violation is about; its name (kindName) is what reports and viewers print.
+enum class ViolationKind { Start, Goal, Length, Duration, Dynamics, Control, State, Workspace, Obstacle, Collision };
+/// "start", "goal", "length", "duration", "dynamics", "control", "state", "workspace",
+/// "obstacle", "collision".
+const char *kindName(ViolationKind k);
+
 struct Violation {
-  std::string kind; ///< start, goal, length, duration, dynamics, control, state, workspace, obstacle, collision
+  ViolationKind kind = ViolationKind::State;
   int robot = -1;
   int other = -1;    ///< the other robot (collision) or obstacle index (obstacle)
   int step = -1;     ///< step index k (motion from state k to k+1), or state index; for a
@@ -24,16 +31,6 @@ struct Violation {
   double time = 0.0; ///< seconds from the start
   std::string message;
 };
-
-/// One robot's query: what its trajectory must satisfy on its own.
-struct RobotQuery {
-  const Model *model = nullptr;
-  double radius = 0.0;
-  Vec start, goal;
-  double goalTolerance = 0.2;
-};
-
-RobotQuery queryOf(const Instance &inst, int robot);
 
 /// Everything about one trajectory that does not involve other robots: start, goal
 /// region, step durations, Euler dynamics, bounds, workspace, obstacles along the motion.

@@ -4,7 +4,7 @@
 // closest approach of two linear motions on every interval between merged knots.
 #pragma once
 
-#include "karc/io/solution.hpp"
+#include "karc/core/trajectory.hpp"
 
 #include <optional>
 #include <vector>

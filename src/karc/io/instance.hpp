@@ -1,29 +1,12 @@
 // Problem files in the db-CBS / dynobench YAML format (docs/formats.md).
+// The types themselves are core/instance.hpp.
 #pragma once
 
-#include "karc/geometry/environment.hpp"
-#include "karc/model/model.hpp"
+#include "karc/core/instance.hpp"
 
 #include <string>
-#include <vector>
 
 namespace karc {
-
-struct RobotSpec {
-  std::string type; ///< the model name as written in the file
-  ModelPtr model;
-  Vec start, goal;
-  double radius = 0.0; ///< footprint radius (the model's unless overridden)
-  int line = 0;        ///< line of the robot entry in the problem file (0: generated)
-};
-
-struct Instance {
-  std::string name;
-  Environment env;
-  std::vector<RobotSpec> robots;
-  double goalTolerance = 0.2;
-  std::string source = "<instance>"; ///< file name used in error messages
-};
 
 /// Read and validate a problem file; throws InputError naming file, line and field.
 Instance loadInstance(const std::string &path);

@@ -2,30 +2,14 @@
 // baselines) takes an instance and options and returns a checked solution plus stats.
 #pragma once
 
-#include "karc/io/instance.hpp"
-#include "karc/io/solution.hpp"
+#include "karc/core/instance.hpp"
+#include "karc/core/plan.hpp"
 
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 namespace karc {
-
-struct PlanOptions {
-  double timeLimit = 600.0; ///< wall-clock seconds
-  unsigned seed = 0;
-  int threads = 0;  ///< 0: all cores
-  int segments = 0; ///< K-ARC's m; 0: the planner's default
-  bool verbose = false;
-};
-
-struct PlanResult {
-  /// solved is true only when the checker accepted the trajectories.
-  Solution solution;
-  /// Planner statistics: at least runtime, solved, cost, makespan, phases (seconds per phase).
-  nlohmann::json stats;
-};
 
 class Planner {
 public:

@@ -206,7 +206,7 @@ std::string dataJson(const Instance &inst, const Solution &sol, const CheckRepor
   for (size_t i = 0; i < report.violations.size(); ++i) {
     const Violation &v = report.violations[i];
     o += i ? ",{" : "{";
-    o += "\"kind\":" + jsonString(v.kind) + ",\"robot\":" + std::to_string(v.robot) +
+    o += "\"kind\":" + jsonString(kindName(v.kind)) + ",\"robot\":" + std::to_string(v.robot) +
          ",\"other\":" + std::to_string(v.other) + ",\"step\":" + std::to_string(v.step) + ",\"time\":";
     number(o, v.time);
     o += ",\"msg\":" + jsonString(describe(v));
@@ -215,11 +215,11 @@ std::string dataJson(const Instance &inst, const Solution &sol, const CheckRepor
       o += ",\"a\":";
       point(o, mo.at(v.time), dim);
       // The whole offending motion, so the place is visible even between knots.
-      if (v.kind == "obstacle" && v.step >= 0 && static_cast<size_t>(v.step) + 1 < mo.pos.size()) {
+      if (v.kind == ViolationKind::Obstacle && v.step >= 0 && static_cast<size_t>(v.step) + 1 < mo.pos.size()) {
         o += ",\"b\":";
         point(o, mo.pos[static_cast<size_t>(v.step) + 1], dim);
       }
-      if (v.kind == "collision" && v.other >= 0 && v.other < nrobots) {
+      if (v.kind == ViolationKind::Collision && v.other >= 0 && v.other < nrobots) {
         o += ",\"o\":";
         point(o, motions[static_cast<size_t>(v.other)].at(v.time), dim);
       }

@@ -6,8 +6,8 @@
 #pragma once
 
 #include "karc/check/checker.hpp"
-#include "karc/io/instance.hpp"
-#include "karc/io/solution.hpp"
+#include "karc/core/instance.hpp"
+#include "karc/core/trajectory.hpp"
 
 #include <string>
 

@@ -193,12 +193,13 @@ std::vector<Eigen::Vector3d> violationPlaces(const Instance &inst, const Solutio
     return !t.states.empty() && drawableStates(inst.robots[i], t) == t.states.size() &&
            t.actions.size() + 1 == t.states.size() && t.durations.size() == t.actions.size();
   };
-  if (v.kind == "collision") {
+  if (v.kind == ViolationKind::Collision) {
     for (int i : {v.robot, v.other})
       if (wellFormed(i))
         out.push_back(motionOf(*inst.robots[i].model, sol.result[i], inst.robots[i].radius).at(v.time));
-  } else if ((v.kind == "obstacle" || v.kind == "workspace" || v.kind == "start" || v.kind == "goal") && v.robot >= 0 &&
-             v.robot < n && v.step >= 0) {
+  } else if ((v.kind == ViolationKind::Obstacle || v.kind == ViolationKind::Workspace ||
+              v.kind == ViolationKind::Start || v.kind == ViolationKind::Goal) &&
+             v.robot >= 0 && v.robot < n && v.step >= 0) {
     const auto &r = inst.robots[v.robot];
     const Trajectory &t = sol.result[v.robot];
     if (static_cast<size_t>(v.step) < drawableStates(r, t))
@@ -305,7 +306,7 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
     } else if (report) {
       std::map<std::string, int> kinds;
       for (const auto &v : report->violations)
-        ++kinds[v.kind];
+        ++kinds[kindName(v.kind)];
       std::string list;
       for (const auto &[k, c] : kinds)
         list += (list.empty() ? "" : ", ") + std::to_string(c) + " " + k;

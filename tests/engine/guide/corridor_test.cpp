@@ -44,7 +44,7 @@ struct Fixture {
 /// Starts at the start, ends near the goal, no faster than the model's top speed, and at
 /// every step (and half way through it) clear of every keep-out.
 void expectSound(const CorridorProblem &p, const CorridorResult &r) {
-  ASSERT_TRUE(r.success) << r.status;
+  ASSERT_TRUE(r.success) << statusName(r.status);
   const Model &m = *p.query.model;
   EXPECT_EQ(r.states.front(), p.query.start);
   EXPECT_LE((m.position(r.states.back()) - m.position(p.query.goal)).norm(), 0.1 + 1e-9);
@@ -108,7 +108,7 @@ TEST(Corridor, GoalTakenForGood) {
   p.keepOuts = {straight({5, 1, 0}, {5, 3.1, 0}, 0.5)};
   const CorridorResult r = planCorridor(p);
   EXPECT_FALSE(r.success);
-  EXPECT_EQ(r.status, kGoalTaken);
+  EXPECT_EQ(r.status, CorridorStatus::GoalTaken);
 }
 
 TEST(Corridor, NoPathPastARobotParkedInANarrowCorridor) {
@@ -119,7 +119,7 @@ TEST(Corridor, NoPathPastARobotParkedInANarrowCorridor) {
   p.keepOuts = {straight({3, 1, 0}, {3, 3, 0}, 0.5)};
   const CorridorResult r = planCorridor(p);
   EXPECT_FALSE(r.success);
-  EXPECT_EQ(r.status, "no path");
+  EXPECT_EQ(r.status, CorridorStatus::NoPath);
 }
 
 TEST(Corridor, Deterministic) {
@@ -127,7 +127,7 @@ TEST(Corridor, Deterministic) {
   CorridorProblem p = f.problem({5, 3, 0}, {1, 3, 0}, M_PI);
   p.keepOuts = {straight({1, 3, 0}, {5, 3, 0}, 0.4), straight({3, 1, 0}, {3, 5, 0}, 0.5)};
   const CorridorResult a = planCorridor(p), b = planCorridor(p);
-  ASSERT_TRUE(a.success) << a.status;
+  ASSERT_TRUE(a.success) << statusName(a.status);
   EXPECT_EQ(a.states, b.states);
   EXPECT_EQ(a.expansions, b.expansions);
 }

@@ -1,3 +1,4 @@
+#include "karc/check/motion.hpp"
 #include "karc/engine/guide/guide.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,6 @@
+#include "karc/check/checker.hpp"
 #include "karc/engine/kinorrt/kinorrt.hpp"
+#include "karc/io/instance.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,6 @@
 #include "karc/engine/optimize/optimizer.hpp"
 
+#include "karc/check/checker.hpp"
 #include "karc/engine/optimize/mumps_shim.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
 
@@ -98,7 +99,7 @@ TEST(Optimizer, Unicycle1GoesAroundTheBoxItsWarmStartCrosses) {
   warm.durations.assign(100, 0.1);
   bool crosses = false;
   for (const auto &v : checkTrajectory(env, p.query, warm))
-    crosses |= v.kind == "obstacle";
+    crosses |= v.kind == ViolationKind::Obstacle;
   ASSERT_TRUE(crosses);
   const auto r = optimizeTrajectory(p);
   expectValid(p, r);

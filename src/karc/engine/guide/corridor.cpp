@@ -93,7 +93,7 @@ public:
     for (size_t m : near_) {
       const Motion &mo = p_.keepOuts[m];
       if ((mo.pos.back() - goal_).norm() < r_ + mo.radius + p_.margin - reach_) {
-        res.status = kGoalTaken;
+        res.status = CorridorStatus::GoalTaken;
         return res;
       }
     }
@@ -108,7 +108,7 @@ public:
     };
     staticDistances();
     if (!dist_.count(pack({0, 0, 0}))) {
-      res.status = "no path";
+      res.status = CorridorStatus::NoPath;
       return res;
     }
     // No goal cell is free for good before this step: a bound for the heuristic.
@@ -117,7 +117,7 @@ public:
       if (d == 0)
         firstFree = std::min(firstFree, freeAfter(key, at(unpack(key))));
     if (firstFree == std::numeric_limits<double>::infinity()) {
-      res.status = kGoalTaken;
+      res.status = CorridorStatus::GoalTaken;
       return res;
     }
     waitUntil_ = std::max(0, static_cast<int>(std::ceil((firstFree - p_.t0) / p_.dt - 1e-9)));
@@ -130,12 +130,12 @@ public:
       const Eigen::Vector3d pos = at(c);
       if ((pos - goal_).norm() <= reach_ + 1e-12 && p_.t0 + n.k * p_.dt >= freeAfter(n.cell, pos)) {
         res.success = true;
-        res.status = "solved";
+        res.status = CorridorStatus::Solved;
         res.states = states(ni);
         return res;
       }
       if (++res.expansions > kMaxExpansions || ((res.expansions & 1023) == 0 && p_.deadline.expired())) {
-        res.status = "deadline";
+        res.status = CorridorStatus::Deadline;
         return res;
       }
       if (n.k + 1 > p_.maxSteps)
@@ -151,7 +151,7 @@ public:
           push(key, n.k + 1, ni);
       }
     }
-    res.status = "no path";
+    res.status = CorridorStatus::NoPath;
     return res;
   }
 
@@ -291,6 +291,20 @@ private:
 };
 
 } // namespace
+
+const char *statusName(CorridorStatus s) {
+  switch (s) {
+  case CorridorStatus::Solved:
+    return "solved";
+  case CorridorStatus::NoPath:
+    return "no path";
+  case CorridorStatus::GoalTaken:
+    return "goal occupied for ever";
+  case CorridorStatus::Deadline:
+    return "deadline";
+  }
+  return "?";
+}
 
 CorridorResult planCorridor(const CorridorProblem &p) { return Search(p).run(); }
 

@@ -6,8 +6,8 @@
 // a path with the right shape but the wrong timing does not give it.
 #pragma once
 
-#include "karc/check/checker.hpp"
 #include "karc/check/motion.hpp"
+#include "karc/core/query.hpp"
 #include "karc/geometry/environment.hpp"
 #include "karc/util/deadline.hpp"
 
@@ -16,8 +16,15 @@
 
 namespace karc {
 
-/// CorridorResult::status when another robot stays in the goal region for good.
-inline constexpr const char *kGoalTaken = "goal occupied for ever";
+/// How a corridor search ended (CorridorResult::status).
+enum class CorridorStatus {
+  Solved,
+  NoPath,    ///< the corridor is exhausted
+  GoalTaken, ///< another robot stays in the goal region for good
+  Deadline,  ///< the deadline or the expansion limit stopped the search
+};
+/// "solved", "no path", "goal occupied for ever", "deadline".
+const char *statusName(CorridorStatus s);
 
 /// Default clearance beyond the radii (CorridorProblem::margin).
 inline constexpr double kCorridorMargin = 0.05;
@@ -43,9 +50,7 @@ struct CorridorResult {
   /// that stays clear of every keep-out from then on.
   std::vector<Vec> states;
   int expansions = 0;
-  /// "solved", "no path" (corridor exhausted), kGoalTaken, or "deadline" (the deadline or
-  /// the expansion limit stopped the search)
-  std::string status;
+  CorridorStatus status = CorridorStatus::NoPath;
 };
 
 /// Earliest-arrival timed path on a grid of cell v dt / 2, v = min(maxSpeed, 2 cruiseSpeed),

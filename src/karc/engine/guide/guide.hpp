@@ -5,7 +5,7 @@
 // velocities filled in where the model has them), usable as optimiser warm starts.
 #pragma once
 
-#include "karc/check/checker.hpp"
+#include "karc/core/query.hpp"
 #include "karc/geometry/environment.hpp"
 #include "karc/util/deadline.hpp"
 

@@ -11,6 +11,8 @@
 // sideways of the joint goal.
 #include "karc/engine/kinorrt/kinorrt.hpp"
 
+#include "karc/check/checker.hpp"
+
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/control/PathControl.h>

@@ -6,8 +6,8 @@
 // between steps too (the "composite" / naive coupled adaptation).
 #pragma once
 
-#include "karc/check/checker.hpp"
 #include "karc/check/motion.hpp"
+#include "karc/core/query.hpp"
 #include "karc/geometry/environment.hpp"
 #include "karc/util/deadline.hpp"
 

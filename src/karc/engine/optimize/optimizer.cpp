@@ -3,6 +3,7 @@
 // safety passes that add the constraints the check shows missing.
 #include "karc/engine/optimize/optimizer.hpp"
 
+#include "karc/check/checker.hpp"
 #include "karc/engine/optimize/mumps_shim.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
 
@@ -315,7 +316,7 @@ std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj) 
   for (size_t j = 0; j < p.keepOuts.size(); ++j)
     if (auto c = firstConflict(me, p.keepOuts[j], p.t0)) {
       Violation v;
-      v.kind = "collision";
+      v.kind = ViolationKind::Collision;
       v.other = static_cast<int>(j);
       v.time = c->time;
       v.message = "closer than " + fmt(me.radius + p.keepOuts[j].radius) + " to keep-out " + std::to_string(j) +
@@ -332,7 +333,7 @@ std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj) 
     still.radius = t.radius;
     if (auto c = firstConflict(me, still, std::max(p.t0, t.t0), t.t1)) {
       Violation v;
-      v.kind = "collision";
+      v.kind = ViolationKind::Collision;
       v.other = static_cast<int>(j);
       v.time = c->time;
       v.message = "closer than " + fmt(me.radius + t.radius) + " to timed keep-out " + std::to_string(j);
@@ -365,6 +366,7 @@ std::optional<std::string> invalid(const OptimizeProblem &p) {
 struct SolveOutcome {
   std::vector<double> z;
   std::string status;
+  bool converged = false; ///< IPOPT solved to its tolerance or to the acceptable level
   double objective = 0.0;
   int iterations = 0;
   bool deadlineHit = false;
@@ -408,6 +410,7 @@ SolveOutcome solve(NlpSetup setup, const OptimizeProblem &p) {
     const detail::KktHint hint(raw->numConstraints());
     const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
     out.status = returnName(st);
+    out.converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
     out.z = raw->solution();
     out.objective = raw->objective();
     out.iterations = raw->iterations();
@@ -556,15 +559,15 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
       return finish(out.status);
     }
     const Violation &v = viol.front();
-    if (v.kind == "goal")
+    if (v.kind == ViolationKind::Goal)
       last = out.status + "; replay ends outside the goal region: " + v.message;
     else
       last = out.status + "; " + describe(v);
     // More rows only help a converged solve whose result the exact check finds too close.
-    const bool converged = out.status == "Solve_Succeeded" || out.status == "Solved_To_Acceptable_Level";
-    const bool clearance = std::all_of(
-        viol.begin(), viol.end(), [](const Violation &x) { return x.kind == "obstacle" || x.kind == "collision"; });
-    if (out.deadlineHit || !converged || !clearance)
+    const bool clearance = std::all_of(viol.begin(), viol.end(), [](const Violation &x) {
+      return x.kind == ViolationKind::Obstacle || x.kind == ViolationKind::Collision;
+    });
+    if (out.deadlineHit || !out.converged || !clearance)
       return finish(last);
     // Safety pass: constrain what the solution came close to and solve again from it.
     int changed = addRows(c, s, unwrap(model, traj.states, p.query.start), dt, dt, kSafetySlack, 1);

@@ -7,8 +7,8 @@
 // Solved with IPOPT through its TNLP interface with sparse exact derivatives.
 #pragma once
 
-#include "karc/check/checker.hpp"
 #include "karc/check/motion.hpp"
+#include "karc/core/query.hpp"
 #include "karc/geometry/environment.hpp"
 #include "karc/util/deadline.hpp"
 

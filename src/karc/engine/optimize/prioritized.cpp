@@ -20,7 +20,7 @@ constexpr int kCorridorStep = 2;
 /// the given one; nullopt (and the search's status in `why`) when it finds none.
 std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const RobotQuery &q, double t0,
                                                const std::vector<Vec> &warm, const std::vector<Motion> &keepOuts,
-                                               const Deadline &deadline, std::string &why) {
+                                               const Deadline &deadline, CorridorStatus &why) {
   CorridorProblem cp;
   cp.env = &env;
   cp.query = q;
@@ -71,12 +71,13 @@ OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vecto
   // Among other robots the warm start is timed around them: the optimiser's own timing
   // of a guide (stretched to its step count) runs into them where the guide's did not.
   if (!keepOuts.empty()) {
-    std::string why;
+    CorridorStatus why = CorridorStatus::NoPath;
     auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.deadline, why);
     if (!w) {
       // No timed path in the corridor: the optimiser, local to the same corridor, would
       // only spend its iterations finding that out.
-      e.status = "robot " + std::to_string(i) + ": timed warm start: " + why;
+      e.failure = why == CorridorStatus::GoalTaken ? PrioritizedFailure::GoalTaken : PrioritizedFailure::NoWarmStart;
+      e.status = "robot " + std::to_string(i) + ": timed warm start: " + statusName(why);
       return e;
     }
     op.warmStates = std::move(*w);
@@ -92,6 +93,7 @@ OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vecto
   op.deadline = p.deadline;
   if (op.steps > kMaxPrioritizedSteps) {
     // IPOPT iterations on larger problems outlast the deadlines; leave those to the RRTs.
+    e.failure = PrioritizedFailure::TooManySteps;
     e.status = "robot " + std::to_string(i) + " would need " + std::to_string(op.steps) + " steps";
     return e;
   }
@@ -106,6 +108,7 @@ OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vecto
     r = optimizeTrajectory(op);
   }
   if (!r.success) {
+    e.failure = PrioritizedFailure::Optimizer;
     e.status = "robot " + std::to_string(i) + " (" + (timed ? "timed" : "guide") + " warm start): " + r.status;
     return e;
   }
@@ -153,6 +156,7 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p, OrderMemo *me
     }
     if (!e.traj) {
       res.failedRobot = i;
+      res.failure = e.failure;
       res.status = e.status;
       return res;
     }
@@ -160,6 +164,7 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p, OrderMemo *me
     keepOuts.push_back(motionOf(*q.model, *e.traj, q.radius, p.t0));
     res.trajs[static_cast<size_t>(i)] = *e.traj;
     if (p.deadline.expired()) {
+      res.failure = PrioritizedFailure::TimeLimit;
       res.status = "time limit";
       res.failedRobot = i;
       return res;

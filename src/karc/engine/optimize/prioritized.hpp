@@ -20,6 +20,16 @@ namespace karc {
 /// Largest optimiser problem (steps per robot) a priority order attempts.
 inline constexpr int kMaxPrioritizedSteps = 600;
 
+/// Why a priority order failed (PrioritizedResult::failure).
+enum class PrioritizedFailure {
+  None,
+  GoalTaken,    ///< a robot's timed warm start found its goal region taken for good
+  NoWarmStart,  ///< no timed warm start in the corridor for some other reason
+  TooManySteps, ///< a robot would need more than kMaxPrioritizedSteps
+  Optimizer,    ///< the optimiser found no valid trajectory for a robot
+  TimeLimit,    ///< the deadline passed
+};
+
 struct PrioritizedProblem {
   const Environment *env = nullptr;
   std::vector<RobotQuery> robots;
@@ -38,7 +48,8 @@ struct PrioritizedResult {
   bool success = false;
   std::vector<Trajectory> trajs; ///< per robot (in the problem's robot order)
   int failedRobot = -1;
-  std::string status;
+  PrioritizedFailure failure = PrioritizedFailure::None;
+  std::string status; ///< what failed, for people
   int optimizations = 0;
   int timedWarmStarts = 0; ///< warm starts replaced by a corridor search (engine/guide/corridor)
 };
@@ -54,7 +65,8 @@ int stepsForWarmStart(const Model &model, size_t warmStates);
 class OrderMemo {
 public:
   struct Entry {
-    std::optional<Trajectory> traj; ///< nullopt: the robot failed, see status
+    std::optional<Trajectory> traj; ///< nullopt: the robot failed, see failure and status
+    PrioritizedFailure failure = PrioritizedFailure::None;
     std::string status;
     int optimizations = 0, timedWarmStarts = 0;
   };

@@ -14,20 +14,20 @@
 // at the previous segment's start) and with the next segment (goal at its sub-goal).
 #include "karc/planner/karc/karc.hpp"
 
-#include "karc/check/checker.hpp"
+#include "karc/core/query.hpp"
 #include "karc/engine/guide/corridor.hpp"
 #include "karc/engine/guide/guide.hpp"
 #include "karc/engine/kinorrt/kinorrt.hpp"
 #include "karc/engine/optimize/optimizer.hpp"
 #include "karc/engine/optimize/prioritized.hpp"
 #include "karc/util/deadline.hpp"
+#include "karc/util/log.hpp"
 #include "karc/util/parallel.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -571,8 +571,8 @@ private:
           optimizations_ += r.optimizations;
           timedWarmStarts_ += r.timedWarmStarts;
           if (!r.success)
-            log("    prioritized order failed: " + r.status);
-          goalTaken = goalTaken && !r.success && r.status.find(kGoalTaken) != std::string::npos;
+            log("    prioritized order failed: " + r.status, LogLevel::Debug);
+          goalTaken = goalTaken && !r.success && r.failure == PrioritizedFailure::GoalTaken;
           if (r.success) {
             for (size_t a = 0; a < k; ++a)
               w.traj[static_cast<size_t>(members[a])] = std::move(r.trajs[a]);
@@ -745,9 +745,9 @@ private:
     std::snprintf(b, sizeof b, "%.3g", v);
     return b;
   }
-  void log(const std::string &s) const {
-    if (opts_.verbose)
-      std::cout << "[karc " << fmt(clock_.seconds()) << " s] " << s << "\n" << std::flush;
+  void log(const std::string &s, LogLevel level = LogLevel::Info) const {
+    if (logEnabled(level))
+      logLine(level, "[karc " + fmt(clock_.seconds()) + " s] " + s);
   }
 
   const Instance &inst_;

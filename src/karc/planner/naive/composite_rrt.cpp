@@ -4,8 +4,9 @@
 #include "karc/engine/kinorrt/kinorrt.hpp"
 #include "karc/planner/naive/naive.hpp"
 #include "karc/util/deadline.hpp"
+#include "karc/util/log.hpp"
 
-#include <iostream>
+#include <sstream>
 
 namespace karc {
 
@@ -23,9 +24,12 @@ public:
     p.seed = opts.seed;
     p.deadline = Deadline(opts.timeLimit);
     const KinoRrtResult r = planKinoRrt(p);
-    if (opts.verbose)
-      std::cerr << name() << ": " << (r.success ? "solved" : "no solution") << " after " << r.iterations
-                << " iterations, " << r.seconds << " s\n";
+    if (logEnabled(LogLevel::Info)) {
+      std::ostringstream line;
+      line << name() << ": " << (r.success ? "solved" : "no solution") << " after " << r.iterations << " iterations, "
+           << r.seconds << " s";
+      logLine(LogLevel::Info, line.str());
+    }
     PlanResult res;
     res.solution.solved = r.success;
     res.solution.result = r.trajs;

@@ -7,9 +7,9 @@
 #include "karc/engine/kinorrt/kinorrt.hpp"
 #include "karc/planner/naive/naive.hpp"
 #include "karc/util/deadline.hpp"
+#include "karc/util/log.hpp"
 
 #include <algorithm>
-#include <iostream>
 #include <numeric>
 #include <random>
 #include <set>
@@ -61,9 +61,8 @@ public:
                                     inst.robots[static_cast<size_t>(i)].radius));
       }
       ++attempts;
-      if (opts.verbose)
-        std::cerr << name() << ": attempt " << attempts << (failed < 0 ? " solved" : " failed at robot ")
-                  << (failed < 0 ? "" : std::to_string(failed)) << "\n";
+      logLine(LogLevel::Info, name() + ": attempt " + std::to_string(attempts) +
+                                  (failed < 0 ? " solved" : " failed at robot " + std::to_string(failed)));
       if (failed < 0) {
         res.solution.solved = true;
         res.solution.result = std::move(trajs);

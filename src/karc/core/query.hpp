@@ -1,0 +1,19 @@
+// One robot's query: what its trajectory must satisfy on its own (the unit every engine
+// plans for and the checker judges).
+#pragma once
+
+#include "karc/core/instance.hpp"
+
+namespace karc {
+
+struct RobotQuery {
+  const Model *model = nullptr;
+  double radius = 0.0;
+  Vec start, goal;
+  double goalTolerance = 0.2;
+};
+
+/// Robot `robot` of the instance: its model, radius, start, goal and the goal tolerance.
+RobotQuery queryOf(const Instance &inst, int robot);
+
+} // namespace karc
