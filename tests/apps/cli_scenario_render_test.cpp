@@ -1,4 +1,4 @@
-// karc scenario and karc render end to end through the executable.
+// karc scenario, karc render and karc plan's output streams end to end through the executable.
 #include "karc/io/instance.hpp"
 
 #include <gtest/gtest.h>
@@ -106,6 +106,24 @@ TEST_F(CliScenarioRender, RenderBadInputIsExitTwo) {
   expectBadInput("render " + path("i.yaml") + " " + path("short.yaml") + " -o " + path("i.svg"));
   expectBadInput("render " + path("i.yaml") + " -o " + path("missing/dir/i.svg"));
   EXPECT_FALSE(fs::exists(path("i.svg")));
+}
+
+// Progress goes to stderr, through the logger, so that stdout keeps only the summary
+// line; --verbose shows K-ARC's parameters first.
+TEST_F(CliScenarioRender, PlanLogsOnStderrOnly) {
+  ASSERT_EQ(karc("scenario open-cross -n 2 -o " + path("i.yaml")), 0) << err_;
+  const std::string plan = "plan " + path("i.yaml") + " --seed 1 --threads 1 -o " + path("s.yaml");
+  ASSERT_EQ(karc(plan), 0) << err_;
+  EXPECT_EQ(out_.rfind("karc: solved in ", 0), 0u) << out_;
+  EXPECT_EQ(std::count(out_.begin(), out_.end(), '\n'), 1) << out_;
+  EXPECT_EQ(err_, "");
+  const std::string quiet = read(path("s.yaml"));
+  ASSERT_EQ(karc(plan + " --verbose"), 0) << err_;
+  EXPECT_EQ(std::count(out_.begin(), out_.end(), '\n'), 1) << out_;
+  EXPECT_NE(err_.find("] parameters: "), std::string::npos) << err_;
+  EXPECT_NE(err_.find(" segment_length=3.5 "), std::string::npos) << err_;
+  EXPECT_NE(err_.find("] guides: 2 robots"), std::string::npos) << err_;
+  EXPECT_EQ(read(path("s.yaml")), quiet); // logging changes no answer
 }
 
 } // namespace

@@ -1,10 +1,10 @@
 // The list of planners `karc plan --planner NAME` knows. Each planner file provides a
 // factory; adding a planner adds one line here.
 #include "karc/check/checker.hpp"
-#include "karc/planner/planner.hpp"
 #include "karc/planner/karc/karc.hpp"
 #include "karc/planner/naive/naive.hpp"
 #include "karc/planner/naive/prioritized_opt.hpp"
+#include "karc/planner/planner.hpp"
 
 #include <functional>
 #include <map>
@@ -15,7 +15,7 @@ namespace {
 using Factory = std::function<std::unique_ptr<Planner>()>;
 const std::map<std::string, Factory> &factories() {
   static const std::map<std::string, Factory> f = {
-      {"karc", makeKarcPlanner},
+      {"karc", [] { return makeKarcPlanner(); }},
       {"prioritized-opt", makePrioritizedOptPlanner},
       {"decoupled-rrt", makeDecoupledRrtPlanner},
       {"composite-rrt", makeCompositeRrtPlanner},

@@ -8,6 +8,7 @@
 
 #include "karc/engine/guide/guide.hpp"
 #include "karc/engine/optimize/prioritized.hpp"
+#include "karc/planner/budget.hpp"
 #include "karc/util/deadline.hpp"
 
 #include <algorithm>
@@ -25,10 +26,11 @@ public:
 
   PlanResult solve(const Instance &inst, const PlanOptions &opts) override {
     const Stopwatch clock;
-    const Deadline deadline(std::max(0.05, opts.timeLimit - 0.25));
+    const RunBudget budget;
+    const Deadline deadline = budget.run(opts.timeLimit);
     const int n = static_cast<int>(inst.robots.size());
     PlanResult res;
-    const auto guides = planGuides(inst, opts.seed, deadline.sub(std::max(2.0, 0.2 * opts.timeLimit)), opts.threads);
+    const auto guides = planGuides(inst, opts.seed, budget.guides(deadline, opts.timeLimit), opts.threads);
     const double guideTime = clock.seconds();
     PrioritizedProblem p;
     p.env = &inst.env;

@@ -1,0 +1,236 @@
+// The levels of K-ARC's solver hierarchy (the K-ARC paper, Sec. IV-C and Alg. 2): prioritised
+// trajectory optimisation, decoupled kinodynamic RRT, composite kinodynamic RRT.
+#include "karc/planner/karc/hierarchy.hpp"
+
+#include "karc/engine/guide/guide.hpp"
+#include "karc/engine/kinorrt/kinorrt.hpp"
+#include "karc/engine/optimize/prioritized.hpp"
+#include "karc/util/parallel.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <optional>
+
+namespace karc {
+
+namespace {
+
+std::vector<size_t> identity(size_t k) {
+  std::vector<size_t> v(k);
+  std::iota(v.begin(), v.end(), 0);
+  return v;
+}
+
+std::vector<size_t> reversed(size_t k) {
+  auto v = identity(k);
+  std::reverse(v.begin(), v.end());
+  return v;
+}
+
+/// A kinodynamic RRT problem for `robots` of the subproblem, among its keep-outs.
+KinoRrtProblem rrtProblem(const Subproblem &sp, std::vector<RobotQuery> robots, const Deadline &deadline) {
+  KinoRrtProblem kp;
+  kp.env = sp.env;
+  kp.robots = std::move(robots);
+  kp.t0 = sp.t0;
+  kp.keepOuts = sp.keepOuts;
+  kp.restAtEnd = sp.restAtEnd;
+  kp.seed = sp.seed;
+  kp.deadline = deadline;
+  return kp;
+}
+
+LevelResult solvedWith(std::vector<Trajectory> trajs) {
+  LevelResult r;
+  r.outcome = LevelResult::Outcome::Solved;
+  r.trajs = std::move(trajs);
+  return r;
+}
+
+/// Level 1: prioritised trajectory optimisation over several priority orders,
+/// warm-started from a group guide (robots kinematically apart on a common clock).
+class PrioritizedLevel final : public SubproblemSolver {
+public:
+  explicit PrioritizedLevel(const KarcParams &params) : params_(params) {}
+  std::string name() const override { return "prioritized-opt"; }
+
+  LevelResult solve(const Subproblem &sp) override {
+    LevelResult out;
+    const size_t k = sp.robots.size();
+    PrioritizedProblem pp;
+    pp.env = sp.env;
+    pp.robots = sp.robots;
+    pp.t0 = sp.t0;
+    pp.keepOuts = sp.keepOuts;
+    pp.restAtEnd = sp.restAtEnd;
+    GuideOptions go;
+    go.seed = sp.seed;
+    go.deadline = sp.deadline.sub(params_.groupGuideBudget * sp.scale);
+    std::optional<std::vector<GuidePath>> gg;
+    if (k > 1)
+      gg = planGroupGuide(*sp.env, sp.robots, go);
+    for (size_t a = 0; a < k; ++a) {
+      pp.warm.push_back(gg ? (*gg)[a].states : sp.guides[a]);
+      pp.warm.back().front() = sp.robots[a].start;
+      pp.steps.push_back(stepsForWarmStart(*sp.robots[a].model, pp.warm.back().size()));
+    }
+    const auto orders = priorityOrders(k, params_);
+    // The optimiser's iteration limit, not this budget, is what normally ends a failing
+    // order, so that the answer does not depend on timing (or on --threads).
+    const Deadline levelDeadline = sp.deadline.sub(params_.prioritizedSeconds(k, sp.scale));
+    bool goalTaken = true; // every order found a goal region taken for good
+    OrderMemo memo;        // orders that share a prefix solve it once
+    const auto batch = static_cast<size_t>(params_.orderBatch);
+    for (size_t b = 0; b < orders.size() && !levelDeadline.expired(); b += batch) {
+      const size_t nb = std::min(batch, orders.size() - b);
+      std::vector<PrioritizedResult> rs(nb);
+      parallelFor(static_cast<int>(nb), sp.threads, [&](int o) {
+        PrioritizedProblem p = pp;
+        p.order = orders[b + static_cast<size_t>(o)];
+        p.deadline = levelDeadline;
+        rs[static_cast<size_t>(o)] = prioritizedOptimize(p, &memo);
+      });
+      for (auto &r : rs) {
+        out.optimizations += r.optimizations;
+        out.timedWarmStarts += r.timedWarmStarts;
+        if (!r.success && sp.log)
+          sp.log("    prioritized order failed: " + r.status);
+        goalTaken = goalTaken && !r.success && r.failure == PrioritizedFailure::GoalTaken;
+        if (r.success) {
+          LevelResult s = solvedWith(std::move(r.trajs));
+          s.optimizations = out.optimizations;
+          s.timedWarmStarts = out.timedWarmStarts;
+          return s;
+        }
+      }
+    }
+    // A robot outside the group stands in a goal region until the window ends: no
+    // solver can do better.
+    if (goalTaken)
+      out.outcome = LevelResult::Outcome::Hopeless;
+    return out;
+  }
+
+private:
+  const KarcParams params_;
+};
+
+/// Level 2: decoupled kinodynamic RRT, robots in index order, then reversed, the earlier
+/// ones as moving obstacles.
+class DecoupledRrtLevel final : public SubproblemSolver {
+public:
+  explicit DecoupledRrtLevel(const KarcParams &params) : params_(params) {}
+  std::string name() const override { return "decoupled-rrt"; }
+
+  LevelResult solve(const Subproblem &sp) override {
+    const size_t k = sp.robots.size();
+    const Deadline levelDeadline = sp.deadline.sub(params_.decoupledPerRobot * sp.scale * static_cast<double>(k));
+    for (const auto &order : {identity(k), reversed(k)}) {
+      std::vector<Motion> ko = sp.keepOuts;
+      std::vector<Trajectory> out(k);
+      bool ok = true;
+      for (size_t a : order) {
+        KinoRrtProblem kp = rrtProblem(sp, {sp.robots[a]}, levelDeadline);
+        kp.keepOuts = ko;
+        kp.seed = sp.seed + static_cast<unsigned>(a);
+        KinoRrtResult r = planKinoRrt(kp);
+        if (!r.success) {
+          ok = false;
+          break;
+        }
+        ko.push_back(motionOf(*sp.robots[a].model, r.trajs.front(), sp.robots[a].radius, sp.t0));
+        out[a] = std::move(r.trajs.front());
+      }
+      if (ok)
+        return solvedWith(std::move(out));
+      if (levelDeadline.expired())
+        break;
+    }
+    return {};
+  }
+
+private:
+  const KarcParams params_;
+};
+
+/// Level 3: composite kinodynamic RRT in the product space of the group (groups of two
+/// or more; a single robot is level 2's problem).
+class CompositeRrtLevel final : public SubproblemSolver {
+public:
+  explicit CompositeRrtLevel(const KarcParams &params) : params_(params) {}
+  std::string name() const override { return "composite-rrt"; }
+
+  LevelResult solve(const Subproblem &sp) override {
+    const size_t k = sp.robots.size();
+    if (k < 2)
+      return {};
+    const KinoRrtResult r = planKinoRrt(
+        rrtProblem(sp, sp.robots, sp.deadline.sub(params_.compositePerRobot * sp.scale * static_cast<double>(k))));
+    if (!r.success)
+      return {};
+    return solvedWith(r.trajs);
+  }
+
+private:
+  const KarcParams params_;
+};
+
+} // namespace
+
+Hierarchy defaultHierarchy(const KarcParams &params) {
+  Hierarchy h;
+  h.push_back(std::make_unique<PrioritizedLevel>(params));
+  h.push_back(std::make_unique<DecoupledRrtLevel>(params));
+  h.push_back(std::make_unique<CompositeRrtLevel>(params));
+  return h;
+}
+
+HierarchyResult solveWithHierarchy(const Hierarchy &levels, const Subproblem &sp) {
+  HierarchyResult out;
+  for (size_t l = 0; l < levels.size(); ++l) {
+    LevelResult r = levels[l]->solve(sp);
+    out.optimizations += r.optimizations;
+    out.timedWarmStarts += r.timedWarmStarts;
+    if (r.outcome == LevelResult::Outcome::Solved) {
+      out.level = static_cast<int>(l);
+      out.trajs = std::move(r.trajs);
+      return out;
+    }
+    if (r.outcome == LevelResult::Outcome::Hopeless) {
+      out.hopeless = true;
+      return out;
+    }
+  }
+  return out;
+}
+
+std::vector<std::vector<int>> priorityOrders(size_t k, const KarcParams &params) {
+  std::vector<std::vector<int>> out;
+  std::vector<int> v(k);
+  std::iota(v.begin(), v.end(), 0);
+  if (k <= static_cast<size_t>(params.maxPermutedGroup)) {
+    std::vector<std::vector<int>> all;
+    do
+      all.push_back(v);
+    while (std::next_permutation(v.begin(), v.end()));
+    // Lexicographic order groups permutations by first robot: deal them out round-robin.
+    const size_t per = all.size() / k;
+    for (size_t r = 0; r < per; ++r)
+      for (size_t f = 0; f < k; ++f)
+        out.push_back(all[f * per + r]);
+    return out;
+  }
+  const size_t rotations = std::min(k, static_cast<size_t>(params.maxOrders) / 2);
+  for (const bool rev : {false, true})
+    for (size_t r = 0; r < rotations; ++r) {
+      std::vector<int> o(k);
+      for (size_t a = 0; a < k; ++a)
+        o[a] = v[(a + r) % k];
+      if (rev)
+        std::reverse(o.begin(), o.end());
+      out.push_back(o);
+    }
+  return out;
+}
+
+} // namespace karc

@@ -1,0 +1,74 @@
+// K-ARC's solver hierarchy (the K-ARC paper, Alg. 2 lines 3-8): solvers for one
+// subproblem, tried cheapest first until one solves it. Each level is a
+// SubproblemSolver; the baselines' solvers and new levels plug in here.
+#pragma once
+
+#include "karc/check/motion.hpp"
+#include "karc/core/query.hpp"
+#include "karc/planner/karc/params.hpp"
+#include "karc/util/deadline.hpp"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace karc {
+
+/// Some robots over one window among the others' fixed motions.
+struct Subproblem {
+  const Environment *env = nullptr;
+  std::vector<RobotQuery> robots;               ///< each member from its window start to its (sub-)goal region
+  std::vector<std::vector<Vec>> guides;         ///< each member's guide states over the window, from its start
+  double t0 = 0.0;                              ///< absolute start time of every member
+  std::vector<Motion> keepOuts;                 ///< the robots outside the subproblem
+  bool restAtEnd = false;                       ///< members end at rest (below the last segment)
+  unsigned seed = 0;                            ///< the subproblem's seed
+  double scale = 1.0;                           ///< budget multiplier (KarcParams::scaleGrowth)
+  int threads = 1;                              ///< worker threads a level may use
+  Deadline deadline = Deadline::never();        ///< the run's deadline; levels take budgets within it
+  std::function<void(const std::string &)> log; ///< detail lines (may be empty)
+};
+
+struct LevelResult {
+  enum class Outcome {
+    Solved,
+    Failed,   ///< try the next level
+    Hopeless, ///< no level can solve it (e.g. a goal region taken for good): adapt at once
+  };
+  Outcome outcome = Outcome::Failed;
+  std::vector<Trajectory> trajs; ///< per member when solved
+  int optimizations = 0;         ///< optimiser runs (KarcStats)
+  int timedWarmStarts = 0;
+};
+
+class SubproblemSolver {
+public:
+  virtual ~SubproblemSolver() = default;
+  /// Name in the stats' solved_by.
+  virtual std::string name() const = 0;
+  virtual LevelResult solve(const Subproblem &sp) = 0;
+};
+
+using Hierarchy = std::vector<std::unique_ptr<SubproblemSolver>>;
+
+/// K-ARC's three levels: prioritized-opt, decoupled-rrt, composite-rrt (hierarchy.cpp).
+Hierarchy defaultHierarchy(const KarcParams &params);
+
+struct HierarchyResult {
+  int level = -1; ///< the level that solved it, or -1
+  bool hopeless = false;
+  std::vector<Trajectory> trajs;
+  int optimizations = 0, timedWarmStarts = 0;
+};
+
+/// Levels in order until one solves the subproblem or finds it hopeless.
+HierarchyResult solveWithHierarchy(const Hierarchy &levels, const Subproblem &sp);
+
+/// Priority orders of the prioritised level for k robots: all permutations up to
+/// maxPermutedGroup robots, else rotations of the index order and of its reverse
+/// (maxOrders in all); listed so that the orders of a batch start with different robots
+/// (the first robot's result, shared through the OrderMemo, is the common failure).
+std::vector<std::vector<int>> priorityOrders(size_t k, const KarcParams &params);
+
+} // namespace karc

@@ -1,0 +1,108 @@
+// Every tunable value of K-ARC in one place: what it means, its range, and what chose it
+// (docs/karc.md has the measurements; "set by hand" means no measurement chose it yet).
+// Changing any value can change answers; the defaults are what docs/results.md measured.
+#pragma once
+
+#include "karc/planner/budget.hpp"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace karc {
+
+struct KarcParams {
+  /// Time limit, reserve and guide-path budget of the run.
+  RunBudget budget;
+
+  // --- Alg. 1: segments -------------------------------------------------------------
+  /// Target guide length per segment (m) when --segments is not given: m = round(L_max /
+  /// segmentLength) in [1, maxSegments]; > 0. 3.5 m: m = 1, 2, 3, 5 on the 16- and
+  /// 32-robot open cross (2 seeds, 60 s): 32 robots 15-19 s with m = 1, 12-16 s with m =
+  /// 2, 12-18 s with m = 3, 23 s to unsolved with m = 5 (the old 2 m default).
+  double segmentLength = 3.5;
+  /// Upper bound of the default m; >= 1. Set by hand.
+  int maxSegments = 32;
+  /// Sub-goal tolerance: min(localToleranceFactor * goal tolerance, maxLocalTolerance)
+  /// (state distance). The bound keeps the quadrotors' 0.5 goal tolerance from letting
+  /// robots stop 0.75 m short of their sub-goals, into each other's way; 1.5: loose
+  /// enough for the optimiser (set by hand).
+  double localToleranceFactor = 1.5;
+  double maxLocalTolerance = 0.3;
+  /// Sub-goals of one segment are at least r_i + r_j + subgoalGap apart (m); >= 0. Set
+  /// by hand, like the instances' own start/goal spacing.
+  double subgoalGap = 0.1;
+  /// ... and at least r_i + r_j + tol + subgoalPathGap from the piece of guide another
+  /// robot travels in the same segment (m); >= 0. The timed corridor's margin.
+  double subgoalPathGap = 0.05;
+
+  // --- Alg. 1 lines 14-15: one robot over a window --------------------------------------
+  /// Seconds per optimisation of one robot (also per fixed-duration re-optimisation);
+  /// > 0. A backstop: optimisations normally end at their iteration limit (300), well
+  /// before, so answers do not depend on timing. Set by hand.
+  double optimizeBudget = 5.0;
+  /// A failed optimisation is retried once with this many times the steps; >= 1. Set by hand.
+  int retryStepFactor = 2;
+  /// Seconds for the single-robot kinodynamic RRT fallback; > 0. Set by hand.
+  double rrtBudget = 3.0;
+
+  // --- Window timing ------------------------------------------------------------------
+  /// A robot that cannot hold is re-optimised to the window's duration D with
+  /// ceil(D / 0.1) steps, then stretchRetry times as many; >= 1. Set by hand.
+  double stretchRetry = 1.5;
+
+  // --- Alg. 1 line 19: the subproblem's robots ------------------------------------------
+  /// Earlier resolutions of a window merge into a new conflict's group when their
+  /// conflicts are at most mergeSpan s apart (the same encounter, re-opened); >= 0. 5 s:
+  /// the 64-robot open cross (unicycle1, seed 1, 2 threads) went from unsolved in 300 s
+  /// (merging whenever a robot is shared) to solved in 78 s.
+  double mergeSpan = 5.0;
+  /// Robots standing in the group's goal regions join it, up to this group size, in at
+  /// most this many rounds; >= 2 and >= 0. Set by hand; before, the 32-robot unicycle2
+  /// cross widened its first subproblem to the whole problem at once.
+  int maxGroupWithBlockers = 8;
+  int maxBlockerRounds = 3;
+
+  // --- Alg. 2: the solver hierarchy's budgets (s; `scale` doubles once the window spans
+  // the whole problem) ------------------------------------------------------------------
+  /// Group guide of the prioritised level: groupGuideBudget * scale; > 0. Set by hand.
+  double groupGuideBudget = 0.5;
+  /// Prioritised level: prioritizedBudget * (1 + prioritizedPerRobot * k) * scale for k
+  /// robots; > 0. A backstop: each optimisation ends at its iteration limit and each
+  /// corridor search at its expansion limit first, so answers do not depend on timing.
+  /// Set by hand.
+  double prioritizedBudget = 15.0;
+  double prioritizedPerRobot = 0.5;
+  /// Decoupled RRT level: decoupledPerRobot * scale * k; composite RRT level:
+  /// compositePerRobot * scale * k; > 0. Set by hand.
+  double decoupledPerRobot = 1.0;
+  double compositePerRobot = 2.0;
+  /// Budget multiplier once a subproblem spans the whole problem and fails again; > 1.
+  double scaleGrowth = 2.0;
+
+  // --- Alg. 2: priority orders of the prioritised level ---------------------------------
+  /// Orders tried in parallel per batch; >= 1. Fixed (not the thread count) so that the
+  /// answer does not depend on --threads; 4 with the order listing of docs/karc.md.
+  int orderBatch = 4;
+  /// Groups of up to maxPermutedGroup robots try every order; larger ones maxOrders
+  /// rotations (half of the index order, half of its reverse); >= 1 and >= 2. Set by hand.
+  int maxPermutedGroup = 3;
+  int maxOrders = 8;
+
+  // --- Seeds --------------------------------------------------------------------------
+  /// Robot i's RRT fallback for segment e uses seed * rrtSeedSalt + i * robotSeedSalt + e;
+  /// subproblem s uses seed * subproblemSeedSalt + s. Any values that keep the seeds of
+  /// one run apart; changing them changes answers, not their quality on average.
+  unsigned rrtSeedSalt = 31u;
+  unsigned robotSeedSalt = 7u;
+  unsigned subproblemSeedSalt = 1000003u;
+
+  /// Sub-goal tolerance for an instance goal tolerance.
+  double localTolerance(double goalTolerance) const;
+  /// Budget of the prioritised level for k robots.
+  double prioritizedSeconds(size_t k, double scale) const;
+  /// (name, value) of every parameter, in declaration order, for --verbose and the stats.
+  std::vector<std::pair<std::string, std::string>> list() const;
+};
+
+} // namespace karc

@@ -1,0 +1,160 @@
+#include "karc/planner/karc/subproblem.hpp"
+
+#include "karc/engine/guide/corridor.hpp"
+#include "karc/planner/karc/timing.hpp"
+#include "karc/util/parallel.hpp"
+
+#include <algorithm>
+
+namespace karc {
+
+namespace {
+
+/// The subproblem of `members` in window `w`: their queries and guides over the window,
+/// the others' window motions as keep-outs.
+Subproblem makeSubproblem(KarcRun &run, const Window &w, const std::vector<int> &members, double scale) {
+  Subproblem sp;
+  sp.env = &run.inst.env;
+  sp.t0 = w.t0;
+  sp.restAtEnd = !run.segments->isLast(w.e);
+  const auto ms = w.motions(run.inst);
+  for (int i = 0; i < run.n; ++i)
+    if (std::find(members.begin(), members.end(), i) == members.end())
+      sp.keepOuts.push_back(ms[static_cast<size_t>(i)]);
+  for (int i : members) {
+    const Vec &start = w.start[static_cast<size_t>(i)];
+    sp.robots.push_back(run.segments->query(i, start, w.e));
+    sp.guides.push_back(run.segments->warm(i, start, w.s, w.e));
+  }
+  sp.seed = run.opts.seed * run.params.subproblemSeedSalt + static_cast<unsigned>(run.stats.subproblems.load());
+  sp.scale = scale;
+  sp.threads = run.threads;
+  sp.deadline = run.deadline;
+  sp.log = [&run](const std::string &s) { run.log(s, LogLevel::Debug); };
+  return sp;
+}
+
+/// Alg. 2 line 10: start at the previous segment's start, goal at the next segment's
+/// sub-goal. Robots outside the group continue to the new sub-goal from where they are
+/// (those that cannot join the group). Returns false when the window already spans the
+/// whole problem.
+bool adapt(KarcRun &run, Window &w, std::set<int> &group) {
+  bool changed = false;
+  if (!run.done.empty()) {
+    Window prev = std::move(run.done.back());
+    run.done.pop_back();
+    for (int i = 0; i < run.n; ++i)
+      prev.traj[static_cast<size_t>(i)].append(w.traj[static_cast<size_t>(i)]);
+    prev.e = w.e;
+    prev.groups.insert(prev.groups.end(), w.groups.begin(), w.groups.end());
+    w = std::move(prev);
+    changed = true;
+  }
+  if (!run.segments->isLast(w.e)) {
+    ++w.e;
+    std::vector<int> failed(static_cast<size_t>(run.n), 0);
+    parallelFor(run.n, run.threads, [&](int i) {
+      if (group.count(i))
+        return;
+      Trajectory &t = w.traj[static_cast<size_t>(i)];
+      if (auto more = planSingle(run, i, w.t0 + t.duration(), t.states.back(), w.e, w.e))
+        t.append(*more);
+      else
+        failed[static_cast<size_t>(i)] = 1;
+    });
+    for (int i = 0; i < run.n; ++i)
+      if (failed[static_cast<size_t>(i)])
+        group.insert(i);
+    changed = true;
+  }
+  return changed;
+}
+
+} // namespace
+
+std::set<int> goalBlockers(const KarcRun &run, const Window &w, const std::set<int> &group, double extra) {
+  std::set<int> out;
+  for (int a : group) {
+    const RobotQuery q = run.segments->query(a, w.start[static_cast<size_t>(a)], w.e);
+    const Eigen::Vector3d g = q.model->position(q.goal);
+    for (int c = 0; c < run.n; ++c) {
+      if (group.count(c))
+        continue;
+      const RobotSpec &rc = run.inst.robots[static_cast<size_t>(c)];
+      const Eigen::Vector3d pc = rc.model->position(w.traj[static_cast<size_t>(c)].states.back());
+      if ((g - pc).norm() < q.radius + rc.radius + extra - 0.5 * q.goalTolerance)
+        out.insert(c);
+    }
+  }
+  return out;
+}
+
+bool goalsClash(const KarcRun &run, const Window &w, const std::set<int> &group) {
+  std::vector<Eigen::Vector3d> goal;
+  std::vector<double> reach;
+  for (int i : group) {
+    const RobotQuery q = run.segments->query(i, w.start[static_cast<size_t>(i)], w.e);
+    goal.push_back(q.model->position(q.goal));
+    reach.push_back(q.radius - 0.5 * q.goalTolerance);
+  }
+  for (size_t a = 0; a < goal.size(); ++a)
+    for (size_t b = a + 1; b < goal.size(); ++b)
+      if ((goal[a] - goal[b]).norm() < reach[a] + reach[b])
+        return true;
+  return !goalBlockers(run, w, group, 0.0).empty();
+}
+
+bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) {
+  const Stopwatch sw;
+  double scale = 1.0;
+  int adaptations = 0;
+  while (!run.deadline.expired()) {
+    // Robots outside the group that stand in a member's goal region at the window end
+    // join the group: re-planned with it, they can stop elsewhere in their own region
+    // (the timed corridor's margin: its test).
+    std::set<int> blockers;
+    for (int grown = 0; grown < run.params.maxBlockerRounds; ++grown) {
+      blockers = goalBlockers(run, w, group, kCorridorMargin);
+      if (blockers.empty() || group.size() + blockers.size() > static_cast<size_t>(run.params.maxGroupWithBlockers))
+        break;
+      run.log("  robots standing in the group's goal regions join it: " + std::to_string(blockers.size()));
+      group.insert(blockers.begin(), blockers.end());
+    }
+    const std::vector<int> members(group.begin(), group.end());
+    const bool hopeless = goalsClash(run, w, group);
+    if (hopeless) {
+      run.log("  sub-goals of the subproblem overlap: adapting at once");
+    } else {
+      ++run.stats.subproblems;
+      const Subproblem sp = makeSubproblem(run, w, members, scale);
+      HierarchyResult r = solveWithHierarchy(run.levels, sp);
+      run.stats.optimizations += r.optimizations;
+      run.stats.timedWarmStarts += r.timedWarmStarts;
+      if (r.level >= 0) {
+        for (size_t a = 0; a < members.size(); ++a)
+          w.traj[static_cast<size_t>(members[a])] = std::move(r.trajs[a]);
+        w.groups.push_back({group, time});
+        run.stats.solved(r.level, adaptations);
+        run.stats.phases["subproblems"] += sw.seconds();
+        run.log("  solved by " + run.levels[static_cast<size_t>(r.level)]->name() + " after " +
+                std::to_string(adaptations) + " adaptations (" + fmt(sw.seconds()) + " s)");
+        return padWindow(run, w);
+      }
+      if (r.hopeless)
+        run.log("    a goal region stays occupied: adapting at once");
+    }
+    // Alg. 2 line 10: widen the subproblem; when it spans the whole problem, retry
+    // with larger budgets until the time limit.
+    if (!adapt(run, w, group))
+      scale *= run.params.scaleGrowth;
+    ++adaptations;
+    ++run.stats.adaptations;
+    run.log("  adapted to segments " + std::to_string(w.s) + "-" + std::to_string(w.e) + ", " +
+            std::to_string(group.size()) + " robots, budget x" + fmt(scale));
+  }
+  run.stats.phases["subproblems"] += sw.seconds();
+  run.stats.failure = "time limit";
+  return false;
+}
+
+} // namespace karc
