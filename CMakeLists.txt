@@ -11,6 +11,7 @@ endif()
 
 option(KARC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(KARC_BUILD_BENCH "Build the Google Benchmark target" ON)
+option(KARC_KKT_SOLVER "Factorise IPOPT's KKT systems with karc's KktSolver (OFF: IPOPT's MUMPS)" ON)
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -23,6 +24,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # The library: every source under src/karc, one folder per concept.
 file(GLOB_RECURSE KARC_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/karc/*.cpp)
+list(FILTER KARC_SOURCES EXCLUDE REGEX "/engine/optimize/kkt/")
 add_library(karclib STATIC ${KARC_SOURCES})
 set_target_properties(karclib PROPERTIES OUTPUT_NAME karc)
 target_include_directories(karclib PUBLIC ${CMAKE_SOURCE_DIR}/src)
@@ -30,6 +32,11 @@ target_include_directories(karclib SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_compile_options(karclib PRIVATE -Wall -Wextra)
 target_link_libraries(karclib PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
                       ${OMPL_LIBRARIES} PkgConfig::IPOPT Threads::Threads)
+if(KARC_KKT_SOLVER)
+  add_subdirectory(src/karc/engine/optimize/kkt)
+  target_link_libraries(karclib PRIVATE karc_kkt)
+  target_compile_definitions(karclib PRIVATE KARC_KKT_SOLVER)
+endif()
 
 file(GLOB KARC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/karc/*.cpp)
 add_executable(karc ${KARC_APP_SOURCES})
@@ -40,6 +47,9 @@ if(KARC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE KARC_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  if(NOT KARC_KKT_SOLVER)
+    list(FILTER KARC_TESTS EXCLUDE REGEX "/engine/optimize/kkt/")
+  endif()
   add_executable(karc_tests ${KARC_TESTS})
   target_link_libraries(karc_tests PRIVATE karclib GTest::gtest GTest::gtest_main)
   target_compile_definitions(karc_tests PRIVATE KARC_BINARY="$<TARGET_FILE:karc>"

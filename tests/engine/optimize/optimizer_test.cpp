@@ -1,7 +1,6 @@
 #include "karc/engine/optimize/optimizer.hpp"
 
 #include "karc/check/checker.hpp"
-#include "karc/engine/optimize/mumps_shim.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
 
 #include <gtest/gtest.h>
@@ -374,7 +373,6 @@ TEST(OptimizerNlp, DerivativesDoubleIntegrator) { checkDerivatives("double_integ
 TEST(OptimizerNlp, DerivativesQuadrotor) { checkDerivatives("quadrotor", 3); }
 
 TEST(Optimizer, ConcurrentSolvesMatchSequentialOnes) {
-  ASSERT_TRUE(detail::shimActive());
   const Environment boxes = fiveBoxes(), open3 = world(3, 5);
   const Model &quad = *makeModel("quadrotor");
   std::vector<OptimizeProblem> ps = {
@@ -385,7 +383,7 @@ TEST(Optimizer, ConcurrentSolvesMatchSequentialOnes) {
   std::vector<OptimizeResult> seq;
   for (const auto &p : ps)
     seq.push_back(optimizeTrajectory(p));
-  const detail::ShimCounts before = detail::shimCounts();
+  const detail::FactorisationCounts before = detail::factorisationCounts();
   std::vector<OptimizeResult> par(ps.size());
   std::vector<std::thread> threads;
   for (size_t t = 0; t < 2; ++t)
@@ -395,10 +393,9 @@ TEST(Optimizer, ConcurrentSolvesMatchSequentialOnes) {
     });
   for (auto &th : threads)
     th.join();
-  // Each solve starts and ends MUMPS (IPOPT's solver object), factorises with KktSolver.
-  const detail::ShimCounts after = detail::shimCounts();
-  EXPECT_GT(after.mumpsCalls, before.mumpsCalls);
-  EXPECT_GT(after.kktFactorisations, before.kktFactorisations);
+  // Concurrently, without a lock: KktSolver factorised.
+  if (detail::kktSolverBuilt())
+    EXPECT_GT(detail::factorisationCounts().kkt, before.kkt);
   for (size_t i = 0; i < ps.size(); ++i) {
     EXPECT_TRUE(seq[i].success) << i << ": " << seq[i].status;
     EXPECT_EQ(seq[i].status, par[i].status);

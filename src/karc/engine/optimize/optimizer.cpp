@@ -4,14 +4,18 @@
 #include "karc/engine/optimize/optimizer.hpp"
 
 #include "karc/check/checker.hpp"
-#include "karc/engine/optimize/mumps_shim.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
+
+#ifdef KARC_KKT_SOLVER
+#include "karc/engine/optimize/kkt/ma57_seam.hpp"
+#endif
 
 #include <coin/IpIpoptApplication.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -372,13 +376,23 @@ struct SolveOutcome {
   bool deadlineHit = false;
 };
 
-SolveOutcome solve(NlpSetup setup, const OptimizeProblem &p) {
+#ifdef KARC_KKT_SOLVER
+std::mutex &mumpsMutex() { return kkt::mumpsMutex(); }
+#else
+std::mutex &mumpsMutex() {
+  static std::mutex m;
+  return m;
+}
+#endif
+
+SolveOutcome solve(NlpSetup setup, const OptimizeProblem &p, detail::LinearSolver solver) {
   SolveOutcome out;
-  // Without the shim the whole application (whose constructor and destructor call MUMPS
-  // too) must run under the lock.
+  const bool kkt = solver == detail::LinearSolver::Kkt && detail::kktSolverBuilt();
+  // Sequential MUMPS is not thread-safe: with IPOPT's MUMPS interface the whole application
+  // (its constructor and destructor call MUMPS too) runs under the lock.
   std::unique_lock<std::mutex> whole;
-  if (!detail::shimActive())
-    whole = std::unique_lock<std::mutex>(detail::solverMutex());
+  if (!kkt)
+    whole = std::unique_lock<std::mutex>(mumpsMutex());
   try {
     auto *raw = new detail::TrajectoryNlp(std::move(setup), p.deadline);
     Ipopt::SmartPtr<Ipopt::TNLP> nlp = raw;
@@ -402,19 +416,38 @@ SolveOutcome solve(NlpSetup setup, const OptimizeProblem &p) {
     const double cores = std::max(1U, std::thread::hardware_concurrency());
     o->SetNumericValue("max_cpu_time", std::min(1e6, p.deadline.remaining() * cores + 1.0));
     o->SetStringValue("hessian_approximation", raw->setup().exactHessian ? "exact" : "limited-memory");
-    // MUMPS: a workspace estimate +5% instead of +1000% (allocating and touching it dominated
-    // small factorisations; IPOPT retries with more on MUMPS's out-of-memory code) and no
-    // MUMPS scaling (IPOPT scales the problem already).
-    o->SetIntegerValue("mumps_mem_percent", 5);
-    o->SetIntegerValue("mumps_scaling", 0);
-    const detail::KktHint hint(raw->numConstraints());
+    if (kkt) {
+      // KktSolver answers IPOPT's MA57 calls (kkt/ma57_seam.hpp). No MC19 scaling (IPOPT's
+      // default for MA57; it is HSL code, absent here) and MUMPS's pivot tolerances, which
+      // its fallback inherits.
+      o->SetStringValue("linear_solver", "ma57");
+      o->SetStringValue("linear_system_scaling", "none");
+      o->SetNumericValue("ma57_pivtol", 1e-6);
+      o->SetNumericValue("ma57_pivtolmax", 0.1);
+    } else {
+      // MUMPS: a workspace estimate +5% instead of +1000% (allocating and touching it
+      // dominated small factorisations; IPOPT retries with more on MUMPS's out-of-memory
+      // code) and no MUMPS scaling (IPOPT scales the problem already).
+      o->SetStringValue("linear_solver", "mumps");
+      o->SetIntegerValue("mumps_mem_percent", 5);
+      o->SetIntegerValue("mumps_scaling", 0);
+    }
+#ifdef KARC_KKT_SOLVER
+    std::optional<kkt::Scope> scope;
+    if (kkt)
+      scope.emplace(raw->numConstraints(), p.deadline);
+#endif
     const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+    bool linearSolverLate = false;
+#ifdef KARC_KKT_SOLVER
+    linearSolverLate = scope && scope->deadlineHit();
+#endif
     out.status = returnName(st);
     out.converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
     out.z = raw->solution();
     out.objective = raw->objective();
     out.iterations = raw->iterations();
-    out.deadlineHit = raw->stoppedByDeadline() || st == Ipopt::Maximum_CpuTime_Exceeded;
+    out.deadlineHit = raw->stoppedByDeadline() || linearSolverLate || st == Ipopt::Maximum_CpuTime_Exceeded;
   } catch (const std::exception &e) {
     out.status = std::string("exception in IPOPT: ") + e.what();
   } catch (...) {
@@ -426,6 +459,17 @@ SolveOutcome solve(NlpSetup setup, const OptimizeProblem &p) {
 } // namespace
 
 OptimizeResult optimizeTrajectory(const OptimizeProblem &problem) { return detail::optimizeTrajectory(problem, {}); }
+
+#ifdef KARC_KKT_SOLVER
+bool detail::kktSolverBuilt() { return true; }
+detail::FactorisationCounts detail::factorisationCounts() {
+  const kkt::Counts c = kkt::counts();
+  return {c.kktFactorisations, c.mumpsFactorisations};
+}
+#else
+bool detail::kktSolverBuilt() { return false; }
+detail::FactorisationCounts detail::factorisationCounts() { return {}; }
+#endif
 
 OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const SolverOptions &options) {
   Stopwatch watch;
@@ -533,7 +577,7 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
   for (int pass = 0; pass < kMaxPasses; ++pass) {
     if (p.deadline.expired())
       return finish(last.empty() ? "deadline passed before solving" : last + "; deadline passed");
-    SolveOutcome out = solve(s, p);
+    SolveOutcome out = solve(s, p, options.linearSolver);
     res.iterations += out.iterations;
     if (out.z.empty())
       return finish(out.status);

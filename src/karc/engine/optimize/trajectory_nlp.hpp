@@ -152,9 +152,25 @@ private:
   bool deadlineHit_ = false;
 };
 
+/// The linear solver IPOPT factorises its KKT systems with (docs/optimizer.md).
+enum class LinearSolver {
+  Kkt,   ///< KktSolver through IPOPT's MA57 seam (engine/optimize/kkt/), MUMPS where it refuses
+  Mumps, ///< IPOPT's own MUMPS interface; whole solves serialised (MUMPS is not thread-safe)
+};
+/// True when karc was built with KktSolver (CMake option KARC_KKT_SOLVER, the default).
+bool kktSolverBuilt();
+/// KKT factorisations through the MA57 seam since the start of the program (zero without it).
+struct FactorisationCounts {
+  long kkt = 0;   ///< by KktSolver
+  long mumps = 0; ///< by MUMPS behind the seam (KktSolver refused, or accuracy was asked for)
+};
+FactorisationCounts factorisationCounts();
+
 /// How IPOPT is run; the public optimizeTrajectory uses the defaults (the benchmark compares).
 struct SolverOptions {
   bool exactHessian = true;
+  /// Kkt when built, else Mumps; Kkt without KktSolver built runs Mumps.
+  LinearSolver linearSolver = kktSolverBuilt() ? LinearSolver::Kkt : LinearSolver::Mumps;
 };
 OptimizeResult optimizeTrajectory(const OptimizeProblem &problem, const SolverOptions &options);
 

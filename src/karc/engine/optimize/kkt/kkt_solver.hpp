@@ -1,26 +1,32 @@
 // Sparse symmetric indefinite LDL^T for IPOPT's primal-dual (KKT) systems, used in place of
-// MUMPS where it can (mumps_shim.cpp; docs/optimizer.md). IPOPT orders its augmented system
+// MUMPS where it can (ma57_seam.cpp; docs/optimizer.md). IPOPT orders its augmented system
 // as [primal variables and slacks; constraint multipliers]. Every multiplier is paired with
 // one primal neighbour (its slack, or the next state x_{k+1} of a dynamics row); each pair
 // is a 2x2 pivot block [[h, b], [b, c]] that stays nonsingular whatever the Hessian h does,
 // which is what makes a static (analysis-time) pivot order safe for these systems. Pairs and
 // single nodes are ordered by minimum degree, dense primal nodes (the step dt, coupled to
 // every knot) last. Block LDL^T gives the exact inertia (Sylvester's law). factor() refuses
-// (returns false) on tiny pivots or large growth; the caller then uses MUMPS.
+// (returns false) on tiny pivots or large growth; the caller then uses MUMPS. Both the
+// analysis and the factorisation give up (return false) once their deadline has passed.
 #pragma once
+
+#include "karc/util/deadline.hpp"
 
 #include <array>
 #include <vector>
 
-namespace karc::detail {
+namespace karc::kkt {
 
 class KktSolver {
 public:
   /// Structure: n nodes, nz entries (1-based rows/columns, either triangle, duplicates are
-  /// summed); the last `multipliers` nodes are constraint multipliers. False when unusable.
-  bool analyse(int n, long nz, const int *irn, const int *jcn, int multipliers);
-  /// Numeric factorisation of the entry values (in the analysed order).
-  bool factor(const double *a);
+  /// summed); the last `multipliers` nodes are constraint multipliers. False when unusable
+  /// or when `deadline` passes first.
+  bool analyse(int n, long nz, const int *irn, const int *jcn, int multipliers,
+               const Deadline &deadline = Deadline::never());
+  /// Numeric factorisation of the entry values (in the analysed order); false when refused
+  /// or when `deadline` passes first.
+  bool factor(const double *a, const Deadline &deadline = Deadline::never());
   /// Negative eigenvalues of the last factorised matrix.
   int negativeEigenvalues() const { return negative_; }
   /// rhs <- A^-1 rhs with the last factorisation.
@@ -56,4 +62,4 @@ private:
   int negative_ = 0;
 };
 
-} // namespace karc::detail
+} // namespace karc::kkt

@@ -1,12 +1,12 @@
 // Block LDL^T with static 2x2 pairs for IPOPT's KKT systems; see kkt_solver.hpp.
-#include "karc/engine/optimize/kkt_solver.hpp"
+#include "karc/engine/optimize/kkt/kkt_solver.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
 
-namespace karc::detail {
+namespace karc::kkt {
 
 namespace {
 
@@ -17,6 +17,9 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kDigits = 1e3;
 constexpr double kMaxGrowth = 1e10;
+/// The deadline is read once per this many supernodes, so that the clock costs little
+/// beside their elimination.
+constexpr int kDeadlineStride = 256;
 
 void mergeInto(std::vector<int> &dst, const std::vector<int> &src, int skipA, int skipB) {
   std::vector<int> out;
@@ -38,7 +41,7 @@ void mergeInto(std::vector<int> &dst, const std::vector<int> &src, int skipA, in
 
 } // namespace
 
-bool KktSolver::analyse(int n, long nz, const int *irn, const int *jcn, int multipliers) {
+bool KktSolver::analyse(int n, long nz, const int *irn, const int *jcn, int multipliers, const Deadline &deadline) {
   if (n <= 0 || multipliers <= 0 || multipliers >= n)
     return false;
   n_ = n;
@@ -131,6 +134,8 @@ bool KktSolver::analyse(int n, long nz, const int *irn, const int *jcn, int mult
   order.reserve(static_cast<size_t>(ns));
   std::vector<int> lateOnes;
   while (!queue.empty()) {
+    if (order.size() % kDeadlineStride == 0 && deadline.expired())
+      return false;
     const int pick = queue.begin()->second;
     queue.erase(queue.begin());
     order.push_back(pick);
@@ -205,7 +210,7 @@ bool KktSolver::analyse(int n, long nz, const int *irn, const int *jcn, int mult
   return true;
 }
 
-bool KktSolver::factor(const double *a) {
+bool KktSolver::factor(const double *a, const Deadline &deadline) {
   double amax = 1.0;
   for (long k = 0; k < nz_; ++k) {
     if (!std::isfinite(a[k]))
@@ -221,6 +226,8 @@ bool KktSolver::factor(const double *a) {
   };
   const int ns = static_cast<int>(supers_.size());
   for (int j = 0; j < ns; ++j) {
+    if (j % kDeadlineStride == 0 && deadline.expired())
+      return refuse();
     const Super &sp = supers_[static_cast<size_t>(j)];
     const int f = sp.first, s = sp.size;
     const auto &rows = rows_[static_cast<size_t>(j)];
@@ -352,4 +359,4 @@ void KktSolver::solve(double *rhs) {
     rhs[nodeAt_[static_cast<size_t>(p)]] = y[p];
 }
 
-} // namespace karc::detail
+} // namespace karc::kkt

@@ -1,13 +1,13 @@
-#include "karc/engine/optimize/kkt_solver.hpp"
+// IPOPT-like KKT systems for the KktSolver and MA57 seam tests.
+#pragma once
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
 
 #include <random>
+#include <utility>
 #include <vector>
 
-namespace karc::detail {
-namespace {
+namespace karc::kkt {
 
 /// An IPOPT-like augmented system [W + Sx, 0, Jc^T, Jd^T; 0, Ss, 0, -I; Jc, 0, 0, 0; Jd, -I, 0, 0]
 /// for a chain of `stages` states of size 3 with one control each and a dense last variable
@@ -30,7 +30,7 @@ struct Kkt {
   }
 };
 
-Kkt makeKkt(int stages, unsigned seed, double slackScale) {
+inline Kkt makeKkt(int stages, unsigned seed, double slackScale) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   const int nx = 3 * stages + stages + 1; // states, controls, dt
@@ -78,40 +78,8 @@ Kkt makeKkt(int stages, unsigned seed, double slackScale) {
   return k;
 }
 
-/// The contract: a factorisation is exact (inertia, solution) or refused. With moderate
-/// slack barrier terms it must not be refused.
-TEST(KktSolver, MatchesDenseSolveAndInertiaOrRefuses) {
-  int refused = 0;
-  for (unsigned seed = 1; seed <= 20; ++seed)
-    for (double slack : {1.0, 1e6, 1e14}) {
-      const Kkt k = makeKkt(12, seed, slack);
-      KktSolver solver;
-      ASSERT_TRUE(solver.analyse(k.n, static_cast<long>(k.a.size()), k.irn.data(), k.jcn.data(), k.multipliers));
-      if (!solver.factor(k.a.data())) {
-        EXPECT_GT(slack, 1e6) << "seed " << seed;
-        ++refused;
-        continue;
-      }
-      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(k.dense);
-      EXPECT_EQ(solver.negativeEigenvalues(), (eig.eigenvalues().array() < 0.0).count()) << "seed " << seed;
-      std::mt19937 rng(seed);
-      std::uniform_real_distribution<double> U(-1.0, 1.0);
-      Eigen::VectorXd b(k.n);
-      for (int i = 0; i < k.n; ++i)
-        b[i] = U(rng);
-      Eigen::VectorXd x = b;
-      solver.solve(x.data());
-      const double residual = (k.dense * x - b).norm() / (k.dense.norm() * x.norm() + b.norm());
-      EXPECT_LT(residual, 1e-10) << "seed " << seed << " slack " << slack;
-    }
-  EXPECT_LT(refused, 20);
-}
-
-TEST(KktSolver, RefusesASingularMatrix) {
-  // Two identical equality rows make the matrix singular.
-  Kkt k = makeKkt(6, 3, 1.0);
-  const int nx = 3 * 6 + 6 + 1, nd = 6;
-  const int r0 = nx + nd + 3, r1 = nx + nd + 4; // rows (1, 0) and (1, 1)
+/// `k` with its equality row r1 replaced by a copy of row r0: a singular matrix.
+inline Kkt duplicateRow(const Kkt &k, int r0, int r1) {
   Kkt s;
   s.n = k.n;
   s.multipliers = k.multipliers;
@@ -124,18 +92,7 @@ TEST(KktSolver, RefusesASingularMatrix) {
       s.add(r1, j, k.a[e]);
   }
   s.add(r1, r1, 0.0);
-  ASSERT_LT(Eigen::FullPivLU<Eigen::MatrixXd>(s.dense).rank(), s.n);
-  KktSolver solver;
-  ASSERT_TRUE(solver.analyse(s.n, static_cast<long>(s.a.size()), s.irn.data(), s.jcn.data(), s.multipliers));
-  EXPECT_FALSE(solver.factor(s.a.data()));
+  return s;
 }
 
-TEST(KktSolver, RejectsBadStructure) {
-  KktSolver solver;
-  const int irn[] = {1, 3}, jcn[] = {1, 1};
-  EXPECT_FALSE(solver.analyse(2, 2, irn, jcn, 1));
-  EXPECT_FALSE(solver.analyse(2, 1, irn, jcn, 2));
-}
-
-} // namespace
-} // namespace karc::detail
+} // namespace karc::kkt
