@@ -22,10 +22,21 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
-# The library: every source under src/karc, one folder per concept.
+# The library: every source under src/karc, one folder per concept, and the viewer's assets
+# (src/karc/render/assets) embedded as a generated source (render/assets.hpp).
 file(GLOB_RECURSE KARC_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/karc/*.cpp)
 list(FILTER KARC_SOURCES EXCLUDE REGEX "/engine/optimize/kkt/")
-add_library(karclib STATIC ${KARC_SOURCES})
+set(KARC_ASSET_DIR ${CMAKE_SOURCE_DIR}/src/karc/render/assets)
+file(GLOB KARC_ASSETS CONFIGURE_DEPENDS ${KARC_ASSET_DIR}/*)
+set(KARC_ASSETS_CPP ${CMAKE_BINARY_DIR}/generated/karc_assets.cpp)
+add_custom_command(
+  OUTPUT ${KARC_ASSETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DASSET_DIR=${KARC_ASSET_DIR} -DOUTPUT=${KARC_ASSETS_CPP} -P
+          ${CMAKE_SOURCE_DIR}/cmake/EmbedAssets.cmake
+  DEPENDS ${KARC_ASSETS} ${CMAKE_SOURCE_DIR}/cmake/EmbedAssets.cmake
+  COMMENT "Embedding src/karc/render/assets"
+  VERBATIM)
+add_library(karclib STATIC ${KARC_SOURCES} ${KARC_ASSETS_CPP})
 set_target_properties(karclib PROPERTIES OUTPUT_NAME karc)
 target_include_directories(karclib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(karclib SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
@@ -55,8 +66,23 @@ if(KARC_BUILD_TESTS)
   target_compile_definitions(karc_tests PRIVATE KARC_BINARY="$<TARGET_FILE:karc>"
                              KARC_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
   add_dependencies(karc_tests karc)
+  # ctest labels (ctest -L LABEL), one per test, by test suite: unit (in-process, seconds in
+  # all), cli (runs the karc executable), planner (plans real multi-robot problems) and browser
+  # (the viewer in headless Chromium) -- the slow ones. A suite not listed here is unit.
+  set(KARC_SUITES_planner Karc PrioritizedOpt DecoupledRrt CompositeRrt NaiveRrt)
+  set(KARC_SUITES_cli CliCheck CliScenarioRender)
+  set(KARC_SUITES_browser Browser)
   include(GoogleTest)
-  gtest_discover_tests(karc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  set(KARC_LABELLED "")
+  foreach(label planner cli browser)
+    list(TRANSFORM KARC_SUITES_${label} APPEND ".*" OUTPUT_VARIABLE suites)
+    list(JOIN suites ":" filter)
+    list(APPEND KARC_LABELLED ${suites})
+    gtest_discover_tests(karc_tests TEST_FILTER "${filter}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS
+                         ${label})
+  endforeach()
+  list(JOIN KARC_LABELLED ":" labelled)
+  gtest_discover_tests(karc_tests TEST_FILTER "-${labelled}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS unit)
 endif()
 
 if(KARC_BUILD_BENCH)

@@ -1,5 +1,5 @@
 // The solution checker: the one judge of every planner, test and benchmark
-// (issue "Foundation", section 5). It is exact: obstacle clearance is tested along each
+// (docs/formats.md, "The checker"). It is exact: obstacle clearance is tested along each
 // straight Euler motion, and robot-robot clearance in continuous time (check/motion.hpp).
 #pragma once
 

@@ -1,4 +1,4 @@
-// The built-in robot models (issue "Foundation", section 3), with db-CBS names as aliases.
+// The built-in robot models (docs/formats.md, "Models"), with db-CBS names as aliases.
 #include "karc/model/model.hpp"
 
 #include <cmath>
