@@ -64,15 +64,20 @@ TEST(KarcTiming, HoldStepsFillTheGapExactly) {
     EXPECT_LE(d, kMaxStepDuration);
 }
 
-TEST(KarcTiming, EarlyRobotsHoldToTheWindowDuration) {
-  const Instance inst = lanes();
-  PlanOptions opts;
-  KarcRun run(inst, opts, KarcParams{});
-  run.segments.emplace(inst, std::vector<GuidePath>{straight(0.0), straight(3.0)}, 2, run.params);
+/// The first window of two lanes cut into m segments: robot 0 drives 20 steps, robot 1 13.
+Window firstWindow(KarcRun &run, int m) {
+  const Instance &inst = run.inst;
+  run.segments.emplace(inst, std::vector<GuidePath>{straight(0.0), straight(3.0)}, m, run.params);
   Window w;
-  w.e = 0;
   w.start = {inst.robots[0].start, inst.robots[1].start};
   w.traj = {drive(inst, 0, 20), drive(inst, 1, 13)};
+  return w;
+}
+
+TEST(KarcTiming, EarlyRobotsHoldToTheWindowDuration) {
+  const Instance inst = lanes();
+  KarcRun run(inst, PlanOptions{}, KarcParams{});
+  Window w = firstWindow(run, 2);
   ASSERT_TRUE(padWindow(run, w));
   EXPECT_NEAR(w.traj[1].duration(), w.traj[0].duration(), 1e-12);
   EXPECT_EQ(w.traj[0].steps(), 20u); // the slowest robot is untouched
@@ -85,12 +90,8 @@ TEST(KarcTiming, EarlyRobotsHoldToTheWindowDuration) {
 
 TEST(KarcTiming, TheLastWindowIsNotPadded) {
   const Instance inst = lanes();
-  PlanOptions opts;
-  KarcRun run(inst, opts, KarcParams{});
-  run.segments.emplace(inst, std::vector<GuidePath>{straight(0.0), straight(3.0)}, 1, run.params);
-  Window w;
-  w.start = {inst.robots[0].start, inst.robots[1].start};
-  w.traj = {drive(inst, 0, 20), drive(inst, 1, 13)};
+  KarcRun run(inst, PlanOptions{}, KarcParams{});
+  Window w = firstWindow(run, 1);
   ASSERT_TRUE(padWindow(run, w));
   EXPECT_EQ(w.traj[1].steps(), 13u);
   EXPECT_EQ(run.stats.holds.load(), 0);
