@@ -35,6 +35,19 @@ void addPlanCommand(CLI::App &app, Runner &run) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--segments", o->plan.segments, "K-ARC path segments m (0: default)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--kcbs-low-level", o->plan.kcbsLowLevel,
+                  "K-CBS low level: sipp (kept RRT trees queried with SIPP) or rrt (a new RRT per replan)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sipp", "rrt"}));
+  sub->add_option("--merge-bound", o->plan.mergeBound,
+                  "K-CBS: plan a pair as one composite robot after this many conflicts between them (0: never)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  sub->add_option("--focal", o->plan.focal,
+                  "K-CBS: expand, among the nodes of cost at most W times the least, the one with the fewest "
+                  "conflicts (1: plain best-first)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 100.0));
   sub->add_option("-o,--output", o->output, "solution file to write (YAML)")->required();
   sub->add_option("--stats", o->stats, "statistics file to write (JSON)");
   sub->add_flag("-v,--verbose", o->verbose, "progress on stderr (-vv: and details)");

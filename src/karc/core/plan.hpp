@@ -5,6 +5,7 @@
 #include "karc/core/trajectory.hpp"
 
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace karc {
 
@@ -13,6 +14,13 @@ struct PlanOptions {
   unsigned seed = 0;
   int threads = 0;  ///< 0: all cores
   int segments = 0; ///< K-ARC's m; 0: the planner's default
+  /// K-CBS's low level: "sipp" (kept RRT trees queried with SIPP, the K-ARC paper's) or
+  /// "rrt" (a new kinodynamic RRT among the constraints per replan, the original K-CBS).
+  std::string kcbsLowLevel = "sipp";
+  int mergeBound = 0; ///< K-CBS: merge a pair after this many conflicts between them (>= 0; 0: never)
+  /// K-CBS (>= 1): expand, among the constraint-tree nodes of cost at most this
+  /// times the least, the one with the fewest conflicting pairs; 1: plain best-first CBS.
+  double focal = 1.0;
 };
 
 struct PlanResult {

@@ -2,6 +2,7 @@
 // factory; adding a planner adds one line here.
 #include "karc/check/checker.hpp"
 #include "karc/planner/karc/karc.hpp"
+#include "karc/planner/kcbs/kcbs.hpp"
 #include "karc/planner/naive/naive.hpp"
 #include "karc/planner/naive/prioritized_opt.hpp"
 #include "karc/planner/planner.hpp"
@@ -16,6 +17,7 @@ using Factory = std::function<std::unique_ptr<Planner>()>;
 const std::map<std::string, Factory> &factories() {
   static const std::map<std::string, Factory> f = {
       {"karc", [] { return makeKarcPlanner(); }},
+      {"kcbs", makeKcbsPlanner},
       {"prioritized-opt", makePrioritizedOptPlanner},
       {"decoupled-rrt", makeDecoupledRrtPlanner},
       {"composite-rrt", makeCompositeRrtPlanner},

@@ -196,5 +196,66 @@ TEST(KinoRrt, AlreadyAtTheGoal) {
   EXPECT_EQ(r.trajs[0].steps(), 0u);
 }
 
+// A keep-out that exists only during [2, 6] at the middle of the straight path: avoided then,
+// and the goal region may be crossed by it before the robot gets there.
+TEST(KinoRrt, BoundedKeepOutOnlyDuringItsInterval) {
+  Environment env;
+  env.min = {0, 0, 0};
+  env.max = {4, 4, 0};
+  KinoRrtProblem p;
+  p.env = &env;
+  p.robots = {query("unicycle1", {0.5, 2, 0}, {3.5, 2, 0})};
+  BoundedKeepOut k;
+  k.motion.pos = {{2, 2, 0}, {2, 2, 0}};
+  k.motion.times = {2.0, 6.0};
+  k.motion.radius = 0.5;
+  p.boundedKeepOuts = {k};
+  p.seed = 4;
+  p.maxIterations = 200000;
+  const KinoRrtResult r = planKinoRrt(p);
+  expectValid(p, r);
+  const Motion m = motionOf(*p.robots[0].model, r.trajs[0], p.robots[0].radius);
+  EXPECT_FALSE(firstConflict(m, k.motion, 2.0, 6.0));
+  // Another robot's keep-out does not apply to this one.
+  p.boundedKeepOuts.front().robot = 1;
+  p.robots = {query("unicycle1", {0.5, 2, 0}, {3.5, 2, 0})};
+  EXPECT_TRUE(planKinoRrt(p).success);
+}
+
+// The kept tree: grown in steps, its edges replay bit for bit from their parents, and the
+// same seed grows the same tree.
+TEST(KinoRrtTree, GrowsAndHandsOutReplayableEdges) {
+  const Environment env = field();
+  KinoRrtProblem p;
+  p.env = &env;
+  p.robots = {query("unicycle1", {1, 2, 0}, {3, 2, 0})};
+  p.seed = 5;
+  KinoRrtTree a(p), b(p);
+  const Model &m = *p.robots[0].model;
+  std::vector<Vec> states = {p.robots[0].start};
+  int goals = 0;
+  for (int round = 0; round < 3; ++round) {
+    goals += a.grow(3000, Deadline(30.0));
+    for (const auto &e : a.takeNewEdges()) {
+      ASSERT_EQ(e.node, static_cast<int>(states.size()));
+      ASSERT_LT(e.parent, e.node);
+      EXPECT_EQ(e.motion.states.front(), states[static_cast<size_t>(e.parent)]);
+      for (size_t k = 0; k < e.motion.steps(); ++k)
+        EXPECT_EQ(m.step(e.motion.states[k], e.motion.actions[k], e.motion.durations[k]), e.motion.states[k + 1]);
+      EXPECT_EQ(e.motion.states.back(), a.state(e.node));
+      states.push_back(e.motion.states.back());
+    }
+  }
+  EXPECT_EQ(states.size(), a.size());
+  EXPECT_EQ(a.extensions(), 9000);
+  EXPECT_GT(goals, 0);
+  EXPECT_EQ(goals, a.goalNodes());
+  b.grow(9000, Deadline(30.0));
+  EXPECT_EQ(b.size(), a.size());
+  const auto eb = b.takeNewEdges();
+  ASSERT_EQ(eb.size() + 1, a.size());
+  EXPECT_EQ(eb.back().motion.states.back(), a.state(static_cast<int>(a.size()) - 1));
+}
+
 } // namespace
 } // namespace karc

@@ -26,6 +26,8 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <stdexcept>
+#include <unordered_map>
 
 namespace karc {
 
@@ -84,14 +86,20 @@ struct Layout {
   Vec state(const double *v, size_t i) const { return Eigen::Map<const Vec>(v + xOff[i], model(i).stateDim()); }
   Vec control(const double *u, size_t i) const { return Eigen::Map<const Vec>(u + uOff[i], model(i).controlDim()); }
 
-  /// A footprint standing at p from time t on stays clear of every keep-out.
-  bool freeFrom(const Eigen::Vector3d &p, double r, double t) const {
+  /// Whether bounded keep-out k applies to robot i.
+  bool applies(const BoundedKeepOut &k, size_t i) const { return k.robot < 0 || static_cast<size_t>(k.robot) == i; }
+
+  /// Robot i's footprint standing at p from time t on stays clear of every keep-out.
+  bool freeFrom(size_t i, const Eigen::Vector3d &p, double r, double t) const {
     Motion stand;
     stand.pos = {p};
     stand.times = {t};
     stand.radius = r;
     for (const auto &k : pb->keepOuts)
       if (firstConflict(stand, k, t, std::numeric_limits<double>::max(), -kMargin))
+        return false;
+    for (const auto &k : pb->boundedKeepOuts)
+      if (applies(k, i) && k.motion.end() >= t && firstConflict(stand, k.motion, t, k.motion.end(), -kMargin))
         return false;
     return true;
   }
@@ -152,6 +160,16 @@ struct Layout {
         for (const auto &k : pb->keepOuts)
           if (firstConflict(piece, k, t, t + kDt, -kMargin))
             return false;
+      }
+      for (const auto &k : pb->boundedKeepOuts) {
+        if (!applies(k, i) || k.motion.end() < t || k.motion.start() > t + kDt)
+          continue;
+        Motion piece;
+        piece.pos = {p[i], q[i]};
+        piece.times = {t, t + kDt};
+        piece.radius = r;
+        if (firstConflict(piece, k.motion, std::max(t, k.motion.start()), std::min(t + kDt, k.motion.end()), -kMargin))
+          return false;
       }
     }
     for (size_t i = 0; i < size(); ++i)
@@ -366,6 +384,16 @@ public:
     rng_.setLocalSeed(seed);
     nn_ = std::make_shared<KdNearest<Motion *>>(l);
   }
+  size_t treeSize() const { return nn_ ? nn_->size() : 0; }
+  /// fn(motion, parent, control values, steps) for the tree's motions from
+  /// index `from` on, in the order they were added (the root first, with parent nullptr).
+  template <class Fn> void visit(size_t from, Fn &&fn) const {
+    std::vector<Motion *> all;
+    nn_->list(all);
+    for (size_t k = from; k < all.size(); ++k)
+      fn(static_cast<const void *>(all[k]), static_cast<const void *>(all[k]->parent),
+         all[k]->control->as<oc::RealVectorControlSpace::ControlType>()->values, all[k]->steps);
+  }
 };
 
 /// Euler steps of 0.1 s; a step that the checker would reject leaves a NaN time, which the
@@ -436,11 +464,11 @@ public:
       }
       t += (*tails)[0].duration();
     }
-    if (!l_.pb->goalMustStayFree || l_.pb->keepOuts.empty())
+    if (!l_.pb->goalMustStayFree || (l_.pb->keepOuts.empty() && l_.pb->boundedKeepOuts.empty()))
       return true;
     for (size_t i = 0; i < l_.size(); ++i) {
       const RobotQuery &q = l_.pb->robots[i];
-      if (!l_.freeFrom(q.model->position(x[i]), q.radius, t))
+      if (!l_.freeFrom(i, q.model->position(x[i]), q.radius, t))
         return false;
     }
     return true;
@@ -547,6 +575,10 @@ bool validStart(const Layout &l) {
     for (const auto &k : p.keepOuts)
       if (firstConflict(here, k, p.t0, p.t0, -kMargin))
         return false;
+    for (const auto &k : p.boundedKeepOuts)
+      if (l.applies(k, i) && k.motion.start() <= p.t0 && p.t0 <= k.motion.end() &&
+          firstConflict(here, k.motion, p.t0, p.t0, -kMargin))
+        return false;
   }
   return true;
 }
@@ -610,8 +642,97 @@ bool accepted(const Layout &l, const std::vector<Trajectory> &trajs) {
     for (const auto &k : p.keepOuts)
       if (firstConflict(motions.back(), k, p.t0, until))
         return false;
+    for (const auto &k : p.boundedKeepOuts) {
+      const double from = std::max(p.t0, k.motion.start()), to = std::min(until, k.motion.end());
+      if (l.applies(k, i) && from <= to && firstConflict(motions.back(), k.motion, from, to))
+        return false;
+    }
   }
   return !firstConflict(motions);
+}
+
+/// The OMPL objects of one RRT run over a problem (which must outlive it): state and
+/// control spaces, propagator, samplers, goal and planner, set up as the header describes.
+/// Held by pointer: the callbacks refer to its members.
+struct RrtSetup {
+  explicit RrtSetup(const KinoRrtProblem &problem) : layout(problem) {
+    const Environment &env = *problem.env;
+    space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(layout.xDim + 1));
+    ob::RealVectorBounds xb(static_cast<unsigned>(layout.xDim + 1));
+    for (size_t i = 0; i < layout.size(); ++i) {
+      const Model &m = layout.model(i);
+      for (int k = 0; k < m.stateDim(); ++k) {
+        const int j = layout.xOff[i] + k;
+        double lo = m.stateLower()[k], hi = m.stateUpper()[k];
+        if (k < m.workspaceDim()) {
+          lo = std::max(lo, env.min[k]);
+          hi = std::min(hi, env.max[k]);
+        } else if (layout.angle[static_cast<size_t>(j)]) {
+          lo = std::max(lo, -std::numbers::pi);
+          hi = std::min(hi, std::numbers::pi);
+        }
+        xb.setLow(j, std::isfinite(lo) ? lo : -1.0);
+        xb.setHigh(j, std::isfinite(hi) ? hi : 1.0);
+      }
+    }
+    xb.setLow(layout.timeIndex(), problem.t0);
+    xb.setHigh(layout.timeIndex(), problem.t0 + 1.0);
+    space->setBounds(xb);
+    space->setStateSamplerAllocator([this, seed = problem.seed](const ob::StateSpace *s) -> ob::StateSamplerPtr {
+      return std::make_shared<GoalBiasedSampler>(s, layout, mixSeed(seed, 1));
+    });
+
+    auto cspace = std::make_shared<oc::RealVectorControlSpace>(space, static_cast<unsigned>(layout.uDim));
+    ob::RealVectorBounds ub(static_cast<unsigned>(layout.uDim));
+    for (size_t i = 0; i < layout.size(); ++i) {
+      const Model &m = layout.model(i);
+      for (int k = 0; k < m.controlDim(); ++k) {
+        ub.setLow(layout.uOff[i] + k, m.controlLower()[k]);
+        ub.setHigh(layout.uOff[i] + k, m.controlUpper()[k]);
+      }
+    }
+    cspace->setBounds(ub);
+
+    si = std::make_shared<oc::SpaceInformation>(space, cspace);
+    const int timeIndex = layout.timeIndex();
+    si->setStateValidityChecker([timeIndex](const ob::State *s) {
+      return !std::isnan(s->as<ob::RealVectorStateSpace::StateType>()->values[timeIndex]);
+    });
+    si->setStatePropagator(std::make_shared<EulerPropagator>(si, layout));
+    si->setPropagationStepSize(kDt);
+    si->setMinMaxControlDuration(1, 10);
+    si->setDirectedControlSamplerAllocator([this, seed = problem.seed](const oc::SpaceInformation *s) {
+      return std::make_shared<PerRobotDirectedSampler>(s, layout, mixSeed(seed, 2), &calls);
+    });
+    si->setup();
+
+    pdef = std::make_shared<ob::ProblemDefinition>(si);
+    start = std::make_unique<ob::ScopedState<>>(space);
+    double *sv = (*start)->as<ob::RealVectorStateSpace::StateType>()->values;
+    for (size_t i = 0; i < layout.size(); ++i)
+      Eigen::Map<Vec>(sv + layout.xOff[i], layout.model(i).stateDim()) = problem.robots[i].start;
+    sv[timeIndex] = problem.t0;
+    pdef->addStartState(*start);
+    pdef->setGoal(std::make_shared<JointGoal>(si, layout));
+
+    rrt = std::make_shared<SeededRrt>(si, layout, mixSeed(problem.seed, 3));
+    rrt->setGoalBias(kGoalBias);
+    rrt->setProblemDefinition(pdef);
+    rrt->setup();
+  }
+
+  Layout layout;
+  int calls = 0; ///< extensions (directed-sampler calls)
+  std::shared_ptr<ob::RealVectorStateSpace> space;
+  oc::SpaceInformationPtr si;
+  ob::ProblemDefinitionPtr pdef;
+  std::unique_ptr<ob::ScopedState<>> start;
+  std::shared_ptr<SeededRrt> rrt;
+};
+
+void quietOmpl() {
+  static std::once_flag quiet;
+  std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
 }
 
 } // namespace
@@ -619,76 +740,16 @@ bool accepted(const Layout &l, const std::vector<Trajectory> &trajs) {
 KinoRrtResult planKinoRrt(const KinoRrtProblem &problem) {
   const Stopwatch clock;
   KinoRrtResult res;
-  static std::once_flag quiet;
-  std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
+  quietOmpl();
   const Layout layout(problem);
   if (problem.robots.empty() || !validStart(layout) || goalBlockedForever(layout)) {
     res.seconds = clock.seconds();
     return res;
   }
-  const Environment &env = *problem.env;
-
-  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(layout.xDim + 1));
-  ob::RealVectorBounds xb(static_cast<unsigned>(layout.xDim + 1));
-  for (size_t i = 0; i < layout.size(); ++i) {
-    const Model &m = layout.model(i);
-    for (int k = 0; k < m.stateDim(); ++k) {
-      const int j = layout.xOff[i] + k;
-      double lo = m.stateLower()[k], hi = m.stateUpper()[k];
-      if (k < m.workspaceDim()) {
-        lo = std::max(lo, env.min[k]);
-        hi = std::min(hi, env.max[k]);
-      } else if (layout.angle[static_cast<size_t>(j)]) {
-        lo = std::max(lo, -std::numbers::pi);
-        hi = std::min(hi, std::numbers::pi);
-      }
-      xb.setLow(j, std::isfinite(lo) ? lo : -1.0);
-      xb.setHigh(j, std::isfinite(hi) ? hi : 1.0);
-    }
-  }
-  xb.setLow(layout.timeIndex(), problem.t0);
-  xb.setHigh(layout.timeIndex(), problem.t0 + 1.0);
-  space->setBounds(xb);
-  space->setStateSamplerAllocator([&layout, seed = problem.seed](const ob::StateSpace *s) -> ob::StateSamplerPtr {
-    return std::make_shared<GoalBiasedSampler>(s, layout, mixSeed(seed, 1));
-  });
-
-  auto cspace = std::make_shared<oc::RealVectorControlSpace>(space, static_cast<unsigned>(layout.uDim));
-  ob::RealVectorBounds ub(static_cast<unsigned>(layout.uDim));
-  for (size_t i = 0; i < layout.size(); ++i) {
-    const Model &m = layout.model(i);
-    for (int k = 0; k < m.controlDim(); ++k) {
-      ub.setLow(layout.uOff[i] + k, m.controlLower()[k]);
-      ub.setHigh(layout.uOff[i] + k, m.controlUpper()[k]);
-    }
-  }
-  cspace->setBounds(ub);
-
-  auto si = std::make_shared<oc::SpaceInformation>(space, cspace);
-  const int timeIndex = layout.timeIndex();
-  si->setStateValidityChecker([timeIndex](const ob::State *s) {
-    return !std::isnan(s->as<ob::RealVectorStateSpace::StateType>()->values[timeIndex]);
-  });
-  si->setStatePropagator(std::make_shared<EulerPropagator>(si, layout));
-  si->setPropagationStepSize(kDt);
-  si->setMinMaxControlDuration(1, 10);
-  int calls = 0;
-  si->setDirectedControlSamplerAllocator([&layout, &calls, seed = problem.seed](const oc::SpaceInformation *s) {
-    return std::make_shared<PerRobotDirectedSampler>(s, layout, mixSeed(seed, 2), &calls);
-  });
-  si->setup();
-
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<> start(space);
-  double *sv = start->as<ob::RealVectorStateSpace::StateType>()->values;
-  for (size_t i = 0; i < layout.size(); ++i)
-    Eigen::Map<Vec>(sv + layout.xOff[i], layout.model(i).stateDim()) = problem.robots[i].start;
-  sv[timeIndex] = problem.t0;
-  pdef->addStartState(start);
-  pdef->setGoal(std::make_shared<JointGoal>(si, layout));
+  const auto setup = std::make_unique<RrtSetup>(problem);
 
   // Already there: no motion at all.
-  if (pdef->getGoal()->isSatisfied(start.get())) {
+  if (setup->pdef->getGoal()->isSatisfied(setup->start->get())) {
     for (const auto &q : problem.robots)
       res.trajs.push_back(Trajectory{{q.start}, {}, {}});
     addBrakingTails(layout, res.trajs);
@@ -697,14 +758,13 @@ KinoRrtResult planKinoRrt(const KinoRrtProblem &problem) {
     return res;
   }
 
-  auto rrt = std::make_shared<SeededRrt>(si, layout, mixSeed(problem.seed, 3));
-  rrt->setGoalBias(kGoalBias);
-  rrt->setProblemDefinition(pdef);
-  rrt->setup();
-  rrt->solve(ob::PlannerTerminationCondition([&problem] { return problem.deadline.expired(); }));
-  res.iterations = calls;
-  if (pdef->hasExactSolution()) {
-    res.trajs = replay(layout, *pdef->getSolutionPath()->as<oc::PathControl>());
+  const RrtSetup &s = *setup;
+  setup->rrt->solve(ob::PlannerTerminationCondition([&problem, &s] {
+    return problem.deadline.expired() || (problem.maxIterations > 0 && s.calls >= problem.maxIterations);
+  }));
+  res.iterations = setup->calls;
+  if (setup->pdef->hasExactSolution()) {
+    res.trajs = replay(layout, *setup->pdef->getSolutionPath()->as<oc::PathControl>());
     addBrakingTails(layout, res.trajs);
     res.success = accepted(layout, res.trajs);
     if (!res.success)
@@ -712,6 +772,75 @@ KinoRrtResult planKinoRrt(const KinoRrtProblem &problem) {
   }
   res.seconds = clock.seconds();
   return res;
+}
+
+struct KinoRrtTree::Impl {
+  explicit Impl(const KinoRrtProblem &p) : problem(p) {
+    if (problem.robots.size() != 1 || !problem.keepOuts.empty() || !problem.boundedKeepOuts.empty())
+      throw std::invalid_argument("KinoRrtTree: one robot and no keep-outs");
+    quietOmpl();
+    setup = std::make_unique<RrtSetup>(problem);
+  }
+  KinoRrtProblem problem;
+  std::unique_ptr<RrtSetup> setup;
+  int goals = 0;
+  size_t exported = 0;                         ///< tree motions already handed out by takeNewEdges
+  std::unordered_map<const void *, int> index; ///< OMPL motion -> node index
+  std::vector<Vec> states;                     ///< per node
+};
+
+KinoRrtTree::KinoRrtTree(const KinoRrtProblem &problem) : impl_(std::make_unique<Impl>(problem)) {
+  impl_->states.push_back(problem.robots.front().start);
+}
+
+KinoRrtTree::~KinoRrtTree() = default;
+
+int KinoRrtTree::grow(int extensions, const Deadline &deadline) {
+  RrtSetup &s = *impl_->setup;
+  const int target = s.calls + extensions;
+  int found = 0;
+  // control::RRT returns at each goal it reaches; the tree stays, so go on until the count.
+  while (s.calls < target && !deadline.expired()) {
+    const auto status = s.rrt->solve(
+        ob::PlannerTerminationCondition([&s, &deadline, target] { return s.calls >= target || deadline.expired(); }));
+    s.pdef->clearSolutionPaths();
+    if (status == ob::PlannerStatus::EXACT_SOLUTION)
+      ++found;
+    else if (status != ob::PlannerStatus::APPROXIMATE_SOLUTION && status != ob::PlannerStatus::TIMEOUT)
+      break; // invalid start: nothing to grow
+  }
+  impl_->goals += found;
+  return found;
+}
+
+size_t KinoRrtTree::size() const { return std::max<size_t>(1, impl_->setup->rrt->treeSize()); }
+int KinoRrtTree::goalNodes() const { return impl_->goals; }
+int KinoRrtTree::extensions() const { return impl_->setup->calls; }
+const Vec &KinoRrtTree::state(int node) const { return impl_->states[static_cast<size_t>(node)]; }
+
+std::vector<KinoRrtTree::Edge> KinoRrtTree::takeNewEdges() {
+  Impl &m = *impl_;
+  const Layout &l = m.setup->layout;
+  const Model &model = l.model(0);
+  std::vector<Edge> out;
+  m.setup->rrt->visit(m.exported, [&](const void *motion, const void *parent, const double *control, unsigned steps) {
+    if (!parent) { // the root
+      m.index[motion] = 0;
+      return;
+    }
+    Edge e;
+    e.parent = m.index.at(parent);
+    e.node = static_cast<int>(m.states.size());
+    e.motion.states = {m.states[static_cast<size_t>(e.parent)]};
+    const Vec u = l.control(control, 0);
+    for (unsigned n = 0; n < steps; ++n)
+      e.motion.push(model, u, kDt);
+    m.index[motion] = e.node;
+    m.states.push_back(e.motion.states.back());
+    out.push_back(std::move(e));
+  });
+  m.exported = m.setup->rrt->treeSize();
+  return out;
 }
 
 } // namespace karc

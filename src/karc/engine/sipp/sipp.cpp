@@ -10,8 +10,6 @@ namespace karc {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// Longest chain of edges through vertices where the robot cannot wait.
-constexpr size_t kMaxChain = 32;
 
 /// A keep-out as the planner sees it: grown by the margins, radius including the robot's.
 struct Grown {
@@ -189,7 +187,7 @@ SippResult planSipp(const SippProblem &problem) {
 
   // Vertices where the robot can hold still are SIPP's decision points. Through the others
   // it drives on without waiting, so an expansion follows chains of edges through them (up
-  // to kMaxChain edges, none of them twice) as if each chain were one edge: its blocked
+  // to problem.maxChain edges, none of them twice) as if each chain were one edge: its blocked
   // departures are the union of its edges' shifted by their offsets in the chain.
   std::vector<char> canWait(static_cast<size_t>(nv));
   for (int v = 0; v < nv; ++v)
@@ -261,7 +259,7 @@ SippResult planSipp(const SippProblem &problem) {
       const double reach = offset + edge.duration;
       if (canWait[static_cast<size_t>(y)] || isGoal[static_cast<size_t>(y)])
         emit(from, windowHi, y, reach);
-      if (!canWait[static_cast<size_t>(y)] && path.size() < kMaxChain) {
+      if (!canWait[static_cast<size_t>(y)] && path.size() < problem.maxChain) {
         onPath[static_cast<size_t>(y)] = 1;
         self(self, from, windowHi, y, reach);
         onPath[static_cast<size_t>(y)] = 0;

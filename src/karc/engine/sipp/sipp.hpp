@@ -57,6 +57,10 @@ struct SippProblem {
   RobotQuery query;
   double t0 = 0.0; ///< absolute time of the start
   std::vector<KeepOut> keepOuts;
+  /// Longest chain of edges through vertices where the robot cannot wait, followed as one
+  /// edge. A tree has no cycles, so a kinodynamic RRT tree of a second-order robot (at rest
+  /// only at its root) is searched with no practical limit.
+  size_t maxChain = 32;
   Deadline deadline = Deadline(10.0);
 };
 
@@ -77,7 +81,7 @@ struct SippResult {
 /// Earliest arrival at a goal vertex whose safe interval is unbounded (a finished robot
 /// stays where it is). The robot waits only at vertices where Model::holdControl exists;
 /// through the others it drives on, so the search treats chains of edges through them (up
-/// to 32 edges) as single edges. Deterministic.
+/// to SippProblem::maxChain edges) as single edges. Deterministic.
 SippResult planSipp(const SippProblem &problem);
 
 } // namespace karc

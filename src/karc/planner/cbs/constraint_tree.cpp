@@ -1,0 +1,322 @@
+#include "karc/planner/cbs/constraint_tree.hpp"
+
+#include "karc/util/log.hpp"
+#include "karc/util/parallel.hpp"
+
+#include <algorithm>
+#include <array>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+namespace karc {
+
+namespace {
+
+constexpr double kScan = 0.02;   ///< step of the scan for the end of an overlap
+constexpr double kForever = 1e6; ///< length of a constraint whose robots stand overlapping for ever
+
+/// The piece of m over [a, b]: knots at a, at m's knots inside, and at b (standing after m ends).
+Motion slice(const Motion &m, double a, double b) {
+  Motion s;
+  s.radius = m.radius;
+  s.pos.push_back(m.at(a));
+  s.times.push_back(a);
+  for (size_t k = 0; k < m.times.size(); ++k)
+    if (m.times[k] > a && m.times[k] < b) {
+      s.pos.push_back(m.pos[k]);
+      s.times.push_back(m.times[k]);
+    }
+  s.pos.push_back(m.at(b));
+  s.times.push_back(b);
+  return s;
+}
+
+/// First scanned instant after `from` at which the footprints no longer overlap.
+double separation(const Motion &a, const Motion &b, double from) {
+  const double limit = a.radius + b.radius, last = std::max(a.end(), b.end());
+  for (double t = from + kScan;; t += kScan) {
+    if ((a.at(t) - b.at(t)).norm() >= limit)
+      return t;
+    if (t > last)
+      return from + kForever; // both stand still, overlapping
+  }
+}
+
+struct Planned {
+  Trajectory traj;
+  Motion motion;
+};
+using PlannedPtr = std::shared_ptr<const Planned>;
+
+struct Node {
+  int parent = -1;
+  double cost = 0.0;
+  std::vector<PlannedPtr> paths;
+  std::vector<int> group;                  ///< per robot: the smallest robot of its group
+  std::shared_ptr<const Constraint> added; ///< the constraint this node adds (none: root, merge)
+  std::vector<Conflict> conflicts;         ///< the first conflict of every pair in conflict, by pair
+  std::optional<Conflict> conflict;        ///< the earliest of them (ties: the lowest pair)
+  int constraints = 0;                     ///< on the replanned robots, for the stats
+};
+
+/// The first conflict of every pair of robots; pairs of robots not in `changed` are taken
+/// from `inherited` (their trajectories are the parent's).
+std::vector<Conflict> pairConflicts(const std::vector<PlannedPtr> &paths, const std::vector<char> &changed,
+                                    const std::vector<Conflict> &inherited) {
+  std::vector<Conflict> out;
+  for (const Conflict &c : inherited)
+    if (!changed[static_cast<size_t>(c.a)] && !changed[static_cast<size_t>(c.b)])
+      out.push_back(c);
+  for (size_t i = 0; i < paths.size(); ++i)
+    for (size_t j = i + 1; j < paths.size(); ++j)
+      if (changed[i] || changed[j])
+        if (auto c = firstConflict(paths[i]->motion, paths[j]->motion)) {
+          c->a = static_cast<int>(i);
+          c->b = static_cast<int>(j);
+          out.push_back(*c);
+        }
+  std::sort(out.begin(), out.end(),
+            [](const Conflict &x, const Conflict &y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+  return out;
+}
+
+std::optional<Conflict> earliest(const std::vector<Conflict> &conflicts) {
+  std::optional<Conflict> best;
+  for (const Conflict &c : conflicts) // sorted by pair: the first of equal times is the lowest pair
+    if (!best || c.time < best->time)
+      best = c;
+  return best;
+}
+
+double costOf(const std::vector<PlannedPtr> &paths) {
+  double c = 0.0;
+  for (const auto &p : paths)
+    c += p->traj.duration();
+  return c;
+}
+
+} // namespace
+
+Constraint constraintFor(int robot, const Motion &robotMotion, int other, const Motion &otherMotion,
+                         const Conflict &c) {
+  const double from = std::max(otherMotion.start(), c.time - kConstraintPad);
+  const double to = separation(robotMotion, otherMotion, c.time) + kConstraintPad;
+  Constraint k;
+  k.robot = robot;
+  k.other = other;
+  k.keepOut = slice(otherMotion, from, to);
+  return k;
+}
+
+std::vector<KeepOut> constraintDiscs(const Constraint &c) {
+  const Motion &m = c.keepOut;
+  std::vector<KeepOut> out;
+  for (size_t k = 0; k + 1 < m.pos.size(); ++k) {
+    KeepOut d;
+    d.center = 0.5 * (m.pos[k] + m.pos[k + 1]);
+    d.radius = m.radius + 0.5 * (m.pos[k + 1] - m.pos[k]).norm();
+    d.t0 = m.times[k];
+    d.t1 = m.times[k + 1];
+    out.push_back(d);
+  }
+  return out;
+}
+
+nlohmann::json CbsStats::toJson() const {
+  return {{"ct_nodes_expanded", expanded},
+          {"ct_nodes_generated", generated},
+          {"conflicts_found", conflictsFound},
+          {"conflicts_resolved", conflictsResolved},
+          {"low_level_calls", lowLevelCalls},
+          {"low_level_failures", lowLevelFailures},
+          {"merges", merges},
+          {"max_constraints_per_robot", maxConstraints}};
+}
+
+CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOptions &opt) {
+  CbsResult res;
+  const int n = static_cast<int>(inst.robots.size());
+  std::mutex statsMutex;
+  auto callLow = [&](const std::vector<int> &robots, const std::vector<const Constraint *> &cons,
+                     const std::vector<const Trajectory *> &current) {
+    const Stopwatch sw;
+    auto r = low.plan(robots, cons, current, opt.deadline);
+    const std::lock_guard<std::mutex> lock(statsMutex);
+    ++res.stats.lowLevelCalls;
+    res.stats.lowLevelFailures += r ? 0 : 1;
+    res.stats.lowLevelSeconds += sw.seconds();
+    return r;
+  };
+  auto planned = [&](int robot, Trajectory t) {
+    auto p = std::make_shared<Planned>();
+    const RobotSpec &spec = inst.robots[static_cast<size_t>(robot)];
+    p->motion = motionOf(*spec.model, t, spec.radius);
+    p->traj = std::move(t);
+    return PlannedPtr(std::move(p));
+  };
+  // Conflicts of `node`, whose robots `changed` differ from those of `parent` (nullptr: all).
+  auto findConflicts = [&](Node &node, const Node *parent, const std::vector<int> &changed) {
+    const Stopwatch sw;
+    std::vector<char> mark(static_cast<size_t>(n), parent ? 0 : 1);
+    for (int r : changed)
+      mark[static_cast<size_t>(r)] = 1;
+    node.conflicts = pairConflicts(node.paths, mark, parent ? parent->conflicts : std::vector<Conflict>{});
+    node.conflict = earliest(node.conflicts);
+    const std::lock_guard<std::mutex> lock(statsMutex);
+    res.stats.conflictSeconds += sw.seconds();
+  };
+
+  std::deque<Node> nodes;
+  {
+    Node root;
+    root.paths.resize(static_cast<size_t>(n));
+    root.group.resize(static_cast<size_t>(n));
+    std::vector<std::optional<std::vector<Trajectory>>> first(static_cast<size_t>(n));
+    parallelFor(n, opt.threads, [&](int i) { first[static_cast<size_t>(i)] = callLow({i}, {}, {}); });
+    for (int i = 0; i < n; ++i) {
+      auto &t = first[static_cast<size_t>(i)];
+      if (!t) {
+        res.status = opt.deadline.expired() ? "time limit" : "root: robot " + std::to_string(i) + " has no trajectory";
+        return res;
+      }
+      root.paths[static_cast<size_t>(i)] = planned(i, std::move(t->front()));
+      root.group[static_cast<size_t>(i)] = i;
+    }
+    root.cost = costOf(root.paths);
+    findConflicts(root, nullptr, {});
+    nodes.push_back(std::move(root));
+    res.stats.generated = 1;
+  }
+
+  // The constraints of `robots` at `node` plus `extra`, without those about robots of the group.
+  auto constraintsOf = [&](int node, const std::vector<int> &robots, const Constraint *extra) {
+    std::vector<const Constraint *> out;
+    auto inGroup = [&](int r) { return std::find(robots.begin(), robots.end(), r) != robots.end(); };
+    if (extra)
+      out.push_back(extra);
+    for (int k = node; k >= 0; k = nodes[static_cast<size_t>(k)].parent) {
+      const Constraint *c = nodes[static_cast<size_t>(k)].added.get();
+      if (c && inGroup(c->robot) && !inGroup(c->other))
+        out.push_back(c);
+    }
+    return out;
+  };
+  // A child of `parentId` whose group `robots` is replanned with `extra` added (or merged).
+  auto makeChild = [&](int parentId, const std::vector<int> &robots, std::shared_ptr<const Constraint> extra,
+                       const std::vector<int> &group) -> std::optional<Node> {
+    const Node &parent = nodes[static_cast<size_t>(parentId)];
+    const auto cons = constraintsOf(parentId, robots, extra.get());
+    std::vector<const Trajectory *> current;
+    for (int r : robots)
+      current.push_back(&parent.paths[static_cast<size_t>(r)]->traj);
+    auto trajs = callLow(robots, cons, current);
+    if (!trajs)
+      return std::nullopt;
+    Node child;
+    child.parent = parentId;
+    child.paths = parent.paths;
+    child.group = group;
+    child.added = std::move(extra);
+    child.constraints = static_cast<int>(cons.size());
+    for (size_t k = 0; k < robots.size(); ++k)
+      child.paths[static_cast<size_t>(robots[k])] = planned(robots[k], std::move((*trajs)[k]));
+    child.cost = costOf(child.paths);
+    findConflicts(child, &parent, robots);
+    return child;
+  };
+  auto members = [&](const Node &node, int robot) {
+    std::vector<int> g;
+    for (int r = 0; r < n; ++r)
+      if (node.group[static_cast<size_t>(r)] == node.group[static_cast<size_t>(robot)])
+        g.push_back(r);
+    return g;
+  };
+
+  // Open nodes by (cost, creation index). The next node is, among those of cost at most
+  // focal times the least, the one with the fewest conflicting pairs (then cost, index).
+  std::set<std::pair<double, int>> open{{nodes.front().cost, 0}};
+  auto pop = [&] {
+    const double bound = open.begin()->first * opt.focal;
+    auto best = open.begin();
+    size_t fewest = nodes[static_cast<size_t>(best->second)].conflicts.size();
+    for (auto it = std::next(best); it != open.end() && it->first <= bound && fewest > 0; ++it)
+      if (const size_t k = nodes[static_cast<size_t>(it->second)].conflicts.size(); k < fewest) {
+        best = it;
+        fewest = k;
+      }
+    const int id = best->second;
+    open.erase(best);
+    return id;
+  };
+  std::map<std::pair<int, int>, int> pairConflicts;
+  res.status = "tree exhausted";
+  while (!open.empty()) {
+    if (opt.deadline.expired()) {
+      res.status = "time limit";
+      break;
+    }
+    const int id = pop();
+    ++res.stats.expanded;
+    const Node &node = nodes[static_cast<size_t>(id)];
+    if (!node.conflict) {
+      for (const auto &p : node.paths)
+        res.trajs.push_back(p->traj);
+      res.success = true;
+      res.status = "solved";
+      break;
+    }
+    ++res.stats.conflictsFound;
+    const Conflict c = *node.conflict;
+    if (logEnabled(LogLevel::Info) && (res.stats.expanded <= 10 || res.stats.expanded % 100 == 0)) {
+      std::ostringstream line;
+      line << opt.name << ": node " << id << " (expanded " << res.stats.expanded << ", open " << open.size()
+           << "): cost " << node.cost << ", " << node.conflicts.size() << " conflicting pairs, first " << c.a << "-"
+           << c.b << " at t=" << c.time;
+      logLine(LogLevel::Info, line.str());
+    }
+    if (node.group[static_cast<size_t>(c.a)] == node.group[static_cast<size_t>(c.b)])
+      continue; // a merged group's own plan collides: the low level failed it, drop the node
+    const int count = ++pairConflicts[{c.a, c.b}];
+    std::vector<std::optional<Node>> children;
+    if (opt.mergeBound > 0 && count >= opt.mergeBound) {
+      std::vector<int> group = node.group, robots = members(node, c.a);
+      const int into = std::min(group[static_cast<size_t>(c.a)], group[static_cast<size_t>(c.b)]);
+      for (int r : members(node, c.b))
+        robots.push_back(r);
+      std::sort(robots.begin(), robots.end());
+      for (int r : robots)
+        group[static_cast<size_t>(r)] = into;
+      children.push_back(makeChild(id, robots, nullptr, group));
+      ++res.stats.merges;
+    } else {
+      const std::array<std::pair<int, int>, 2> sides{{{c.a, c.b}, {c.b, c.a}}};
+      children.resize(2);
+      parallelFor(2, opt.threads, [&](int s) {
+        const auto [robot, other] = sides[static_cast<size_t>(s)];
+        auto k =
+            std::make_shared<const Constraint>(constraintFor(robot, node.paths[static_cast<size_t>(robot)]->motion,
+                                                             other, node.paths[static_cast<size_t>(other)]->motion, c));
+        children[static_cast<size_t>(s)] = makeChild(id, members(node, robot), std::move(k), node.group);
+      });
+    }
+    for (auto &child : children) {
+      if (!child)
+        continue;
+      ++res.stats.generated;
+      ++res.stats.conflictsResolved;
+      res.stats.maxConstraints = std::max(res.stats.maxConstraints, child->constraints);
+      nodes.push_back(std::move(*child));
+      open.insert({nodes.back().cost, static_cast<int>(nodes.size()) - 1});
+    }
+  }
+  logLine(LogLevel::Info, opt.name + ": " + res.status + " after " + std::to_string(res.stats.expanded) +
+                              " expansions, " + std::to_string(res.stats.generated) + " nodes");
+  return res;
+}
+
+} // namespace karc

@@ -1,0 +1,114 @@
+// K-CBS end to end (both low levels) on real scenarios, every answer judged by the checker,
+// and its low level under a constraint.
+#include "karc/planner/kcbs/kcbs.hpp"
+
+#include "karc/check/checker.hpp"
+#include "karc/io/instance.hpp"
+#include "karc/scenario/scenarios.hpp"
+
+#include <gtest/gtest.h>
+
+namespace karc {
+namespace {
+
+PlanResult plan(const Instance &inst, const std::string &lowLevel = "sipp", int threads = 2, unsigned seed = 1,
+                int mergeBound = 0) {
+  auto planner = makePlanner("kcbs");
+  EXPECT_NE(planner, nullptr);
+  PlanOptions o;
+  o.timeLimit = 120;
+  o.seed = seed;
+  o.threads = threads;
+  o.kcbsLowLevel = lowLevel;
+  o.mergeBound = mergeBound;
+  return planner->solve(inst, o);
+}
+
+void expectSolved(const Instance &inst, const PlanResult &r) {
+  ASSERT_TRUE(r.solution.solved) << r.stats.dump();
+  const CheckReport rep = checkSolution(inst, r.solution);
+  EXPECT_TRUE(rep.valid()) << (rep.valid() ? "" : describe(rep.violations.front()));
+  EXPECT_NEAR(r.solution.cost, rep.cost, 1e-9);
+  for (const char *k : {"runtime", "cost", "makespan", "conflicts_found", "conflicts_resolved", "ct_nodes_expanded",
+                        "low_level_calls", "phases"})
+    EXPECT_TRUE(r.stats.contains(k)) << k;
+}
+
+TEST(Kcbs, OpenCross2) {
+  const Instance inst = makeScenario("open-cross", 2, "unicycle1");
+  const PlanResult r = plan(inst);
+  expectSolved(inst, r);
+  EXPECT_GE(r.stats["conflicts_found"].get<int>(), 1); // the two robots swap along one lane
+}
+
+TEST(Kcbs, OpenCross4) {
+  const Instance inst = makeScenario("open-cross", 4, "unicycle1");
+  expectSolved(inst, plan(inst));
+}
+
+TEST(Kcbs, Swap2UnicycleSphere) {
+  const Instance inst = loadInstance(std::string(KARC_DATA_DIR) + "/instances/dbcbs/swap2_unicycle_sphere.yaml");
+  expectSolved(inst, plan(inst));
+}
+
+TEST(Kcbs, SameAnswerAtAnyThreadCount) {
+  const Instance inst = makeScenario("open-cross", 4, "unicycle1");
+  const PlanResult a = plan(inst, "sipp", 1), b = plan(inst, "sipp", 2);
+  ASSERT_TRUE(a.solution.solved && b.solution.solved);
+  EXPECT_EQ(a.stats["ct_nodes_expanded"], b.stats["ct_nodes_expanded"]);
+  for (size_t i = 0; i < inst.robots.size(); ++i)
+    EXPECT_EQ(a.solution.result[i].states, b.solution.result[i].states);
+}
+
+TEST(KcbsRrt, OpenCross2) {
+  const Instance inst = makeScenario("open-cross", 2, "unicycle1");
+  expectSolved(inst, plan(inst, "rrt"));
+}
+
+TEST(KcbsRrt, OpenCross4) {
+  const Instance inst = makeScenario("open-cross", 4, "unicycle1");
+  expectSolved(inst, plan(inst, "rrt"));
+}
+
+TEST(KcbsRrt, Swap2UnicycleSphere) {
+  const Instance inst = loadInstance(std::string(KARC_DATA_DIR) + "/instances/dbcbs/swap2_unicycle_sphere.yaml");
+  expectSolved(inst, plan(inst, "rrt"));
+}
+
+// With a merge bound of 1 the first conflict of a pair merges it: the pair is planned by
+// the composite RRT, and the answer is still checked.
+TEST(KcbsRrt, MergeBoundMergesThePair) {
+  const Instance inst = makeScenario("open-cross", 2, "unicycle1");
+  const PlanResult r = plan(inst, "rrt", 2, 1, 1);
+  expectSolved(inst, r);
+  EXPECT_EQ(r.stats["merges"].get<int>(), 1);
+}
+
+// A keep-out on the robot's unconstrained trajectory: the replan avoids it, the first plan did not.
+void expectConstraintChangesAnswer(const std::string &kind) {
+  const Instance inst = makeScenario("open-cross", 2, "unicycle1");
+  const auto low = makeKcbsLowLevel(inst, kind, 3);
+  const auto first = low->plan({0}, {}, {}, Deadline(30.0));
+  ASSERT_TRUE(first);
+  const RobotSpec &r = inst.robots[0];
+  const Motion before = motionOf(*r.model, first->front(), r.radius);
+  const double mid = 0.5 * before.end();
+  Constraint c;
+  c.robot = 0;
+  c.other = 1;
+  c.keepOut.pos = {before.at(mid), before.at(mid)};
+  c.keepOut.times = {mid - 1.0, mid + 1.0};
+  c.keepOut.radius = inst.robots[1].radius;
+  ASSERT_TRUE(firstConflict(before, c.keepOut, c.keepOut.start(), c.keepOut.end()));
+  const auto second = low->plan({0}, {&c}, {&first->front()}, Deadline(30.0));
+  ASSERT_TRUE(second);
+  EXPECT_TRUE(checkTrajectory(inst.env, queryOf(inst, 0), second->front()).empty());
+  const Motion after = motionOf(*r.model, second->front(), r.radius);
+  EXPECT_FALSE(firstConflict(after, c.keepOut, c.keepOut.start(), c.keepOut.end()));
+}
+
+TEST(Kcbs, ConstraintChangesTheTreeQuery) { expectConstraintChangesAnswer("sipp"); }
+TEST(KcbsRrt, ConstraintChangesTheReplan) { expectConstraintChangesAnswer("rrt"); }
+
+} // namespace
+} // namespace karc
