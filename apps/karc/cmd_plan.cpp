@@ -44,7 +44,7 @@ void addPlanCommand(CLI::App &app, Runner &run) {
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));
   sub->add_option("--focal", o->plan.focal,
-                  "K-CBS: expand, among the nodes of cost at most W times the least, the one with the fewest "
+                  "K-CBS, CB-MPC: expand, among the nodes of cost at most W times the least, the one with the fewest "
                   "conflicts (1: plain best-first)")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 100.0));

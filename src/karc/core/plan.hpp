@@ -18,7 +18,7 @@ struct PlanOptions {
   /// "rrt" (a new kinodynamic RRT among the constraints per replan, the original K-CBS).
   std::string kcbsLowLevel = "sipp";
   int mergeBound = 0; ///< K-CBS: merge a pair after this many conflicts between them (>= 0; 0: never)
-  /// K-CBS (>= 1): expand, among the constraint-tree nodes of cost at most this
+  /// K-CBS, CB-MPC (>= 1): expand, among the constraint-tree nodes of cost at most this
   /// times the least, the one with the fewest conflicting pairs; 1: plain best-first CBS.
   double focal = 1.0;
 };

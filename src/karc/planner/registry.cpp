@@ -1,6 +1,7 @@
 // The list of planners `karc plan --planner NAME` knows. Each planner file provides a
 // factory; adding a planner adds one line here.
 #include "karc/check/checker.hpp"
+#include "karc/planner/cbmpc/cbmpc.hpp"
 #include "karc/planner/karc/karc.hpp"
 #include "karc/planner/kcbs/kcbs.hpp"
 #include "karc/planner/naive/naive.hpp"
@@ -18,6 +19,7 @@ const std::map<std::string, Factory> &factories() {
   static const std::map<std::string, Factory> f = {
       {"karc", [] { return makeKarcPlanner(); }},
       {"kcbs", makeKcbsPlanner},
+      {"cbmpc", makeCbmpcPlanner},
       {"prioritized-opt", makePrioritizedOptPlanner},
       {"decoupled-rrt", makeDecoupledRrtPlanner},
       {"composite-rrt", makeCompositeRrtPlanner},

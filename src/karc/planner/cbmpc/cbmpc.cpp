@@ -1,0 +1,122 @@
+// `cbmpc`: CB-MPC, the optimisation-based baseline of the K-ARC paper (Sec. V-A "Experiment
+// Setup"; Tajbakhsh, Biegler, Johnson, "Conflict-Based Model Predictive Control for Scalable
+// Multi-Robot Motion Planning", ICRA 2024): the CBS high level of planner/cbs; the low level
+// plans a robot with the free-time trajectory optimiser (engine/optimize, the K-ARC paper's
+// Eq. 2) over its whole trajectory, warm-started from its kinematic RRT guide path
+// (engine/guide) at the root and from its current trajectory in a replan, the node's
+// constraints entering as signed-distance keep-outs: for a constraint (c, [t, t + h]) the
+// footprint keeps r_i + r_c from c during [t, t + h] (the K-ARC paper's wording).
+#include "karc/planner/cbmpc/cbmpc.hpp"
+
+#include "karc/engine/guide/guide.hpp"
+#include "karc/engine/optimize/optimizer.hpp"
+#include "karc/engine/optimize/prioritized.hpp"
+#include "karc/planner/cbs/constraint_tree.hpp"
+#include "karc/util/parallel.hpp"
+
+#include <algorithm>
+#include <atomic>
+
+namespace karc {
+
+namespace {
+
+class OptimizerLowLevel final : public LowLevel {
+public:
+  OptimizerLowLevel(const Instance &inst, const std::vector<std::optional<GuidePath>> &guides)
+      : inst_(inst), guides_(guides) {}
+
+  std::optional<std::vector<Trajectory>> plan(const std::vector<int> &robots,
+                                              const std::vector<const Constraint *> &constraints,
+                                              const std::vector<const Trajectory *> &current,
+                                              const Deadline &deadline) override {
+    const int i = robots.front(); // no merging: groups of one
+    const Model &model = *inst_.robots[static_cast<size_t>(i)].model;
+    OptimizeProblem op;
+    op.env = &inst_.env;
+    op.query = queryOf(inst_, i);
+    op.deadline = deadline;
+    for (const Constraint *c : constraints)
+      for (const KeepOut &k : constraintDiscs(*c))
+        op.timedKeepOuts.push_back({k.center, k.radius, k.t0, k.t1});
+    if (current.empty()) {
+      op.warmStates = guides_[static_cast<size_t>(i)]->states;
+    } else {
+      op.warmStates = current.front()->states;
+      op.warmDt = current.front()->durations.empty() ? 0.0 : current.front()->durations.front();
+    }
+    const int steps = stepsForWarmStart(model, op.warmStates.size());
+    // The warm start's pace, then twice the steps (room to wait or detour at up to dtMax).
+    for (int k : {1, 2}) {
+      op.steps = std::min(k * steps, kMaxPrioritizedSteps);
+      if (k == 2) {
+        if (op.steps == steps)
+          break;
+        op.warmDt = 0.0;
+      }
+      ++optimizations_;
+      OptimizeResult r = optimizeTrajectory(op);
+      if (r.success)
+        return std::vector<Trajectory>{std::move(r.traj)};
+      ++failures_;
+      if (deadline.expired())
+        break;
+    }
+    return std::nullopt;
+  }
+
+  nlohmann::json stats() const override {
+    return {{"optimizations", optimizations_.load()}, {"optimizer_failures", failures_.load()}};
+  }
+
+private:
+  const Instance &inst_;
+  const std::vector<std::optional<GuidePath>> &guides_;
+  std::atomic<long> optimizations_{0}, failures_{0};
+};
+
+class CbmpcPlanner final : public Planner {
+public:
+  std::string name() const override { return "cbmpc"; }
+
+  PlanResult solve(const Instance &inst, const PlanOptions &opts) override {
+    const Stopwatch clock;
+    const Deadline deadline(std::max(0.05, opts.timeLimit - 0.25));
+    PlanResult res;
+    const auto guides = planGuides(inst, opts.seed, deadline.sub(std::max(2.0, 0.2 * opts.timeLimit)), opts.threads);
+    const double guideSeconds = clock.seconds();
+    CbsResult r;
+    nlohmann::json lowStats = nlohmann::json::object();
+    if (std::all_of(guides.begin(), guides.end(), [](const auto &g) { return g.has_value(); })) {
+      const auto low = makeCbmpcLowLevel(inst, guides);
+      CbsOptions o;
+      o.deadline = deadline;
+      o.threads = resolveThreads(opts.threads);
+      o.focal = opts.focal;
+      o.name = name();
+      r = searchConstraintTree(inst, *low, o);
+      lowStats = low->stats();
+    } else {
+      r.status = "no guide path";
+    }
+    res.solution.solved = r.success;
+    res.solution.result = std::move(r.trajs);
+    res.stats = r.stats.toJson();
+    res.stats.update(lowStats);
+    res.stats["status"] = r.status;
+    res.stats["phases"] = {
+        {"guide", guideSeconds}, {"low_level", r.stats.lowLevelSeconds}, {"conflicts", r.stats.conflictSeconds}};
+    finalizeResult(inst, name(), clock.seconds(), res);
+    return res;
+  }
+};
+
+} // namespace
+
+std::unique_ptr<Planner> makeCbmpcPlanner() { return std::make_unique<CbmpcPlanner>(); }
+
+std::unique_ptr<LowLevel> makeCbmpcLowLevel(const Instance &inst, const std::vector<std::optional<GuidePath>> &guides) {
+  return std::make_unique<OptimizerLowLevel>(inst, guides);
+}
+
+} // namespace karc
