@@ -21,6 +21,7 @@ find_package(ompl REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(SQLite3 REQUIRED)
 
 # The library: every source under src/karc, one folder per concept, and the viewer's assets
 # (src/karc/render/assets) embedded as a generated source (render/assets.hpp).
@@ -42,12 +43,20 @@ target_include_directories(karclib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(karclib SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_compile_options(karclib PRIVATE -Wall -Wextra)
 target_link_libraries(karclib PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
-                      ${OMPL_LIBRARIES} PkgConfig::IPOPT Threads::Threads)
+                      ${OMPL_LIBRARIES} PkgConfig::IPOPT Threads::Threads SQLite::SQLite3)
 if(KARC_KKT_SOLVER)
   add_subdirectory(src/karc/engine/optimize/kkt)
   target_link_libraries(karclib PRIVATE karc_kkt)
   target_compile_definitions(karclib PRIVATE KARC_KKT_SOLVER)
 endif()
+# The git revision `karc bench` records, regenerated at every build (cmake/version.cmake).
+set(KARC_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/karc/git_revision.hpp)
+add_custom_target(karc_git_revision BYPRODUCTS ${KARC_VERSION_HEADER}
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${KARC_VERSION_HEADER}
+                          -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake)
+add_dependencies(karclib karc_git_revision)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/karc/bench/machine.cpp PROPERTIES
+                            INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/generated)
 
 file(GLOB KARC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/karc/*.cpp)
 add_executable(karc ${KARC_APP_SOURCES})
@@ -70,8 +79,8 @@ if(KARC_BUILD_TESTS)
   # all), cli (runs the karc executable), planner (plans real multi-robot problems) and browser
   # (the viewer in headless Chromium) -- the slow ones. A suite not listed here is unit.
   set(KARC_SUITES_planner Karc PrioritizedOpt DecoupledRrt CompositeRrt NaiveRrt Kcbs KcbsRrt Cbmpc)
-  set(KARC_SUITES_cli CliCheck CliScenarioRender)
-  set(KARC_SUITES_browser Browser)
+  set(KARC_SUITES_cli CliCheck CliScenarioRender TinySweep SweepLimits SweepCli)
+  set(KARC_SUITES_browser Browser Report)
   include(GoogleTest)
   set(KARC_LABELLED "")
   foreach(label planner cli browser)
@@ -83,6 +92,9 @@ if(KARC_BUILD_TESTS)
   endforeach()
   list(JOIN KARC_LABELLED ":" labelled)
   gtest_discover_tests(karc_tests TEST_FILTER "-${labelled}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS unit)
+  # `karc bench` on a one-node Slurm cluster started by the script (skips without slurm/munge/root).
+  add_test(NAME slurm_cluster COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cluster/slurm_test.sh $<TARGET_FILE:karc>)
+  set_tests_properties(slurm_cluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS cluster)
 endif()
 
 if(KARC_BUILD_BENCH)

@@ -13,5 +13,7 @@ void addCheckCommand(CLI::App &app, Runner &run);
 void addPlanCommand(CLI::App &app, Runner &run);
 void addScenarioCommand(CLI::App &app, Runner &run);
 void addRenderCommand(CLI::App &app, Runner &run);
+void addBenchCommand(CLI::App &app, Runner &run);
+void addReportCommand(CLI::App &app, Runner &run);
 
 } // namespace karc::cli

@@ -3,6 +3,7 @@
 #include "karc/io/error.hpp"
 
 #include <iostream>
+#include <new>
 
 int main(int argc, char **argv) {
   CLI::App app{"karc: multi-robot kinodynamic planning (K-ARC and baselines)"};
@@ -12,6 +13,8 @@ int main(int argc, char **argv) {
   karc::cli::addPlanCommand(app, run);
   karc::cli::addScenarioCommand(app, run);
   karc::cli::addRenderCommand(app, run);
+  karc::cli::addBenchCommand(app, run);
+  karc::cli::addReportCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {
@@ -23,6 +26,10 @@ int main(int argc, char **argv) {
   } catch (const karc::InputError &e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
+  } catch (const std::bad_alloc &) {
+    // Its own exit code, so that `karc bench` records the trial as over its memory limit.
+    std::cerr << "error: out of memory\n";
+    return 4;
   } catch (const std::exception &e) {
     std::cerr << "error: " << e.what() << "\n";
     return 3;

@@ -1,0 +1,369 @@
+#include "karc/bench/database.hpp"
+
+#include "karc/io/error.hpp"
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sqlite3.h>
+#include <unistd.h>
+
+namespace karc::bench {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char *kSchemaVersion = "1";
+
+constexpr const char *kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS runs(id INTEGER PRIMARY KEY, started TEXT, finished TEXT, host TEXT, cpu TEXT,
+  cores INTEGER, memory_mib REAL, os TEXT, karc_version TEXT, shard TEXT, jobs INTEGER, threads INTEGER,
+  load_start REAL, load_end REAL);
+CREATE TABLE IF NOT EXISTS cases(name TEXT PRIMARY KEY, grp TEXT, scenario TEXT, model TEXT, origin TEXT,
+  robots INTEGER, straight_cost REAL, straight_makespan REAL, error TEXT);
+CREATE TABLE IF NOT EXISTS planners(label TEXT PRIMARY KEY, planner TEXT, options TEXT);
+CREATE TABLE IF NOT EXISTS trials(idx INTEGER PRIMARY KEY, key TEXT UNIQUE NOT NULL, kind TEXT NOT NULL,
+  case_name TEXT NOT NULL, planner TEXT NOT NULL, seed INTEGER, robot INTEGER, status TEXT NOT NULL,
+  runtime REAL, wall_time REAL, cpu_time REAL, first_solution_time REAL, cost REAL, makespan REAL, conflicts REAL,
+  peak_memory_mib REAL, exit_code INTEGER, signal INTEGER, message TEXT, stats TEXT, run_id INTEGER);
+)sql";
+
+constexpr const char *kTrialColumns =
+    "idx, key, kind, case_name, planner, seed, robot, status, runtime, wall_time, cpu_time, first_solution_time, cost, "
+    "makespan, conflicts, peak_memory_mib, exit_code, signal, message, stats, run_id";
+
+/// A prepared statement with typed binds and reads; NaN is stored as NULL and read back as NaN.
+class Stmt {
+public:
+  Stmt(sqlite3 *db, const std::string &sql, const std::string &path) : db_(db), path_(path) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s_, nullptr) != SQLITE_OK)
+      inputError(path, 0, "", std::string("database error: ") + sqlite3_errmsg(db));
+  }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt(const Stmt &) = delete;
+  Stmt &operator=(const Stmt &) = delete;
+
+  Stmt &bind(int i, const std::string &v) {
+    sqlite3_bind_text(s_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Stmt &bind(int i, double v) {
+    if (std::isnan(v))
+      sqlite3_bind_null(s_, i);
+    else
+      sqlite3_bind_double(s_, i, v);
+    return *this;
+  }
+  Stmt &bind(int i, long long v) {
+    sqlite3_bind_int64(s_, i, v);
+    return *this;
+  }
+  /// Next row (true) or done (false).
+  bool step() {
+    const int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW)
+      return true;
+    if (rc != SQLITE_DONE)
+      inputError(path_, 0, "", std::string("database error: ") + sqlite3_errmsg(db_));
+    return false;
+  }
+  std::string text(int i) const {
+    const unsigned char *t = sqlite3_column_text(s_, i);
+    return t ? reinterpret_cast<const char *>(t) : "";
+  }
+  double real(int i) const { return sqlite3_column_type(s_, i) == SQLITE_NULL ? kNone : sqlite3_column_double(s_, i); }
+  long long integer(int i) const { return sqlite3_column_int64(s_, i); }
+
+private:
+  sqlite3 *db_;
+  const std::string &path_;
+  sqlite3_stmt *s_ = nullptr;
+};
+
+} // namespace
+
+Database::Database(const std::string &path, Mode mode) : path_(path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    inputError(path, 0, "", "is a directory, not a database");
+  if (mode == Mode::Read && !fs::is_regular_file(path, ec))
+    inputError(path, 0, "", "no such database");
+  const int flags = mode == Mode::Read ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+    const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    inputError(path, 0, "", "cannot open database: " + msg);
+  }
+  sqlite3_busy_timeout(db_, 10000);
+  try {
+    if (mode == Mode::Write)
+      exec(kSchema);
+    else
+      exec("SELECT 1 FROM meta LIMIT 1; SELECT 1 FROM trials LIMIT 1");
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+Database::~Database() { sqlite3_close(db_); }
+
+void Database::exec(const std::string &sql) const {
+  char *err = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    const bool foreign =
+        msg.find("not a database") != std::string::npos || msg.find("no such table") != std::string::npos;
+    inputError(path_, 0, "", (foreign ? "not a karc results database: " : "database error: ") + msg);
+  }
+}
+
+std::string Database::meta(const std::string &key) const {
+  Stmt s(db_, "SELECT value FROM meta WHERE key = ?", path_);
+  s.bind(1, key);
+  return s.step() ? s.text(0) : "";
+}
+
+void Database::initialize(const Experiment &ex, const std::string &experimentText) {
+  const std::string have = meta("fingerprint");
+  if (!have.empty()) {
+    if (meta("schema_version") != kSchemaVersion)
+      inputError(path_, 0, "schema_version",
+                 "written by another karc version (schema " + meta("schema_version") + ", this karc reads " +
+                     kSchemaVersion + ")");
+    if (have != ex.fingerprint)
+      inputError(path_, 0, "experiment",
+                 "holds results of a different experiment (cases, planners, seeds or limits differ from " + ex.file +
+                     "); give another output folder");
+    return;
+  }
+  exec("BEGIN");
+  try {
+    const std::pair<const char *, std::string> rows[] = {
+        {"schema_version", kSchemaVersion},
+        {"name", ex.name},
+        {"description", ex.description},
+        {"experiment", experimentText},
+        {"fingerprint", ex.fingerprint},
+        {"time_limit", formatDouble(ex.timeLimit)},
+        {"memory_limit_mib", formatDouble(ex.memoryLimit)},
+        {"grace", formatDouble(ex.grace)},
+        {"trials", std::to_string(ex.trials.size())},
+        {"free_flow", ex.freeFlow ? "true" : "false"},
+    };
+    for (const auto &[k, v] : rows) {
+      Stmt s(db_, "INSERT INTO meta(key, value) VALUES (?, ?)", path_);
+      s.bind(1, k).bind(2, v).step();
+    }
+    for (const Case &c : ex.cases) {
+      Stmt s(db_,
+             "INSERT INTO cases(name, grp, scenario, model, origin, robots, straight_cost, straight_makespan, error) "
+             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+             path_);
+      s.bind(1, c.name).bind(2, c.group).bind(3, c.scenario).bind(4, c.model).bind(5, c.origin);
+      s.bind(6, static_cast<long long>(c.robots));
+      s.bind(7, c.error.empty() ? c.straightCost : kNone).bind(8, c.error.empty() ? c.straightMakespan : kNone);
+      s.bind(9, c.error).step();
+    }
+    for (const PlannerConfig &p : ex.planners) {
+      Stmt s(db_, "INSERT INTO planners(label, planner, options) VALUES (?, ?, ?)", path_);
+      s.bind(1, p.label).bind(2, p.planner).bind(3, nlohmann::json(p.options).dump()).step();
+    }
+    exec("COMMIT");
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+int Database::beginRun(const RunRow &r) {
+  Stmt s(db_,
+         "INSERT INTO runs(started, host, cpu, cores, memory_mib, os, karc_version, shard, jobs, threads, load_start) "
+         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+         path_);
+  s.bind(1, r.started).bind(2, r.host).bind(3, r.cpu).bind(4, static_cast<long long>(r.cores));
+  s.bind(5, r.memoryMiB).bind(6, r.os).bind(7, r.karcVersion).bind(8, r.shard);
+  s.bind(9, static_cast<long long>(r.jobs)).bind(10, static_cast<long long>(r.threads)).bind(11, r.loadStart).step();
+  return static_cast<int>(sqlite3_last_insert_rowid(db_));
+}
+
+void Database::endRun(int id, double loadEnd) {
+  Stmt s(db_, "UPDATE runs SET finished = strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), load_end = ? WHERE id = ?", path_);
+  s.bind(1, loadEnd).bind(2, static_cast<long long>(id)).step();
+}
+
+void Database::record(const TrialRow &t) {
+  Stmt s(db_,
+         std::string("INSERT OR REPLACE INTO trials(") + kTrialColumns +
+             ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+         path_);
+  s.bind(1, static_cast<long long>(t.index)).bind(2, t.key).bind(3, t.kind).bind(4, t.caseName).bind(5, t.planner);
+  s.bind(6, static_cast<long long>(t.seed)).bind(7, static_cast<long long>(t.robot)).bind(8, t.status);
+  s.bind(9, t.runtime).bind(10, t.wallTime).bind(11, t.cpuTime).bind(12, t.firstSolution).bind(13, t.cost);
+  s.bind(14, t.makespan).bind(15, t.conflicts).bind(16, t.peakMemory).bind(17, static_cast<long long>(t.exitCode));
+  s.bind(18, static_cast<long long>(t.signal)).bind(19, t.message).bind(20, t.stats);
+  s.bind(21, static_cast<long long>(t.runId)).step();
+}
+
+std::set<std::string> Database::doneKeys() const {
+  std::set<std::string> out;
+  Stmt s(db_, "SELECT key FROM trials", path_);
+  while (s.step())
+    out.insert(s.text(0));
+  return out;
+}
+
+std::vector<RunRow> Database::runs() const {
+  std::vector<RunRow> out;
+  Stmt s(db_,
+         "SELECT id, started, finished, host, cpu, cores, memory_mib, os, karc_version, shard, jobs, threads, "
+         "load_start, load_end FROM runs ORDER BY id",
+         path_);
+  while (s.step()) {
+    RunRow r;
+    r.id = static_cast<int>(s.integer(0));
+    r.started = s.text(1);
+    r.finished = s.text(2);
+    r.host = s.text(3);
+    r.cpu = s.text(4);
+    r.cores = static_cast<int>(s.integer(5));
+    r.memoryMiB = s.real(6);
+    r.os = s.text(7);
+    r.karcVersion = s.text(8);
+    r.shard = s.text(9);
+    r.jobs = static_cast<int>(s.integer(10));
+    r.threads = static_cast<int>(s.integer(11));
+    r.loadStart = s.real(12);
+    r.loadEnd = s.real(13);
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<CaseRow> Database::cases() const {
+  std::vector<CaseRow> out;
+  Stmt s(db_,
+         "SELECT name, grp, scenario, model, origin, robots, straight_cost, straight_makespan, error FROM cases "
+         "ORDER BY rowid",
+         path_);
+  while (s.step()) {
+    CaseRow c;
+    c.name = s.text(0);
+    c.group = s.text(1);
+    c.scenario = s.text(2);
+    c.model = s.text(3);
+    c.origin = s.text(4);
+    c.robots = static_cast<int>(s.integer(5));
+    c.straightCost = s.real(6);
+    c.straightMakespan = s.real(7);
+    c.error = s.text(8);
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<PlannerRow> Database::planners() const {
+  std::vector<PlannerRow> out;
+  Stmt s(db_, "SELECT label, planner, options FROM planners ORDER BY rowid", path_);
+  while (s.step())
+    out.push_back({s.text(0), s.text(1), s.text(2)});
+  return out;
+}
+
+std::vector<TrialRow> Database::trials() const {
+  std::vector<TrialRow> out;
+  Stmt s(db_, std::string("SELECT ") + kTrialColumns + " FROM trials ORDER BY idx", path_);
+  while (s.step()) {
+    TrialRow t;
+    t.index = static_cast<int>(s.integer(0));
+    t.key = s.text(1);
+    t.kind = s.text(2);
+    t.caseName = s.text(3);
+    t.planner = s.text(4);
+    t.seed = static_cast<unsigned>(s.integer(5));
+    t.robot = static_cast<int>(s.integer(6));
+    t.status = s.text(7);
+    t.runtime = s.real(8);
+    t.wallTime = s.real(9);
+    t.cpuTime = s.real(10);
+    t.firstSolution = s.real(11);
+    t.cost = s.real(12);
+    t.makespan = s.real(13);
+    t.conflicts = s.real(14);
+    t.peakMemory = s.real(15);
+    t.exitCode = static_cast<int>(s.integer(16));
+    t.signal = static_cast<int>(s.integer(17));
+    t.message = s.text(18);
+    t.stats = s.text(19);
+    t.runId = static_cast<int>(s.integer(20));
+    out.push_back(t);
+  }
+  return out;
+}
+
+size_t mergeDatabases(const std::vector<std::string> &inputs, const std::string &output, size_t *duplicates) {
+  if (inputs.empty())
+    inputError("merge", 0, "", "no input databases");
+  std::string fingerprint;
+  for (const std::string &in : inputs) {
+    const Database d(in, Database::Mode::Read);
+    const std::string f = d.meta("fingerprint");
+    if (f.empty())
+      inputError(in, 0, "", "not a karc results database (no experiment in it)");
+    if (fingerprint.empty())
+      fingerprint = f;
+    else if (f != fingerprint)
+      inputError(in, 0, "experiment", "holds a different experiment from " + inputs.front());
+  }
+  const fs::path target(output);
+  const fs::path tmp = target.parent_path() / (".tmp." + target.filename().string() + "." + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  size_t rows = 0, dup = 0;
+  try {
+    {
+      Database out(tmp.string());
+      auto quoted = [](const std::string &s) {
+        std::string q = "'";
+        for (char c : s)
+          q += c == '\'' ? std::string("''") : std::string(1, c);
+        return q + "'";
+      };
+      for (size_t i = 0; i < inputs.size(); ++i) {
+        out.exec("ATTACH DATABASE " + quoted(inputs[i]) + " AS src");
+        out.exec("BEGIN");
+        if (i == 0)
+          out.exec("INSERT INTO meta SELECT * FROM src.meta; INSERT INTO cases SELECT * FROM src.cases; "
+                   "INSERT INTO planners SELECT * FROM src.planners;");
+        out.exec("CREATE TEMP TABLE off AS SELECT COALESCE(MAX(id), 0) AS o FROM main.runs;"
+                 "INSERT INTO main.runs SELECT id + (SELECT o FROM off), started, finished, host, cpu, cores, "
+                 "memory_mib, os, karc_version, shard, jobs, threads, load_start, load_end FROM src.runs;"
+                 "INSERT OR IGNORE INTO main.trials SELECT idx, key, kind, case_name, planner, seed, robot, status, "
+                 "runtime, wall_time, cpu_time, first_solution_time, cost, makespan, conflicts, peak_memory_mib, "
+                 "exit_code, signal, message, stats, run_id + (SELECT o FROM off) FROM src.trials;"
+                 "DROP TABLE off;");
+        out.exec("COMMIT");
+        out.exec("DETACH DATABASE src");
+      }
+      rows = out.trials().size();
+    }
+    for (const std::string &in : inputs)
+      dup += Database(in, Database::Mode::Read).trials().size();
+    dup -= rows;
+    fs::rename(tmp, target, ec);
+    if (ec)
+      inputError(output, 0, "", "cannot write: " + ec.message());
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+  if (duplicates)
+    *duplicates = dup;
+  return rows;
+}
+
+} // namespace karc::bench

@@ -1,0 +1,496 @@
+#include "karc/bench/runner.hpp"
+
+#include "karc/bench/machine.hpp"
+#include "karc/check/checker.hpp"
+#include "karc/io/error.hpp"
+#include "karc/io/instance.hpp"
+#include "karc/io/solution.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <deque>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace karc::bench {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+volatile std::sig_atomic_t gStop = 0;
+extern "C" void onStopSignal(int) { gStop = 1; }
+
+/// SIGINT/SIGTERM set gStop while a sweep runs; the previous handlers come back after.
+class StopSignals {
+public:
+  StopSignals() {
+    gStop = 0;
+    struct sigaction sa {};
+    sa.sa_handler = onStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &oldInt_);
+    sigaction(SIGTERM, &sa, &oldTerm_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &oldInt_, nullptr);
+    sigaction(SIGTERM, &oldTerm_, nullptr);
+  }
+
+private:
+  struct sigaction oldInt_ {
+  }, oldTerm_{};
+};
+
+std::string readText(const fs::path &p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// The last non-empty line of a log, for messages.
+std::string lastLine(const std::string &log) {
+  size_t end = log.find_last_not_of("\n\r ");
+  if (end == std::string::npos)
+    return "";
+  const size_t start = log.rfind('\n', end);
+  std::string s =
+      log.substr(start == std::string::npos ? 0 : start + 1, end - (start == std::string::npos ? 0 : start + 1) + 1);
+  return s.size() > 300 ? s.substr(0, 300) + "..." : s;
+}
+
+std::string fmt(double v, int prec = 2) {
+  std::ostringstream ss;
+  ss.setf(std::ios::fixed);
+  ss.precision(prec);
+  ss << v;
+  return ss.str();
+}
+
+std::string duration(double s) {
+  const long t = std::lround(std::max(0.0, s));
+  std::ostringstream ss;
+  if (t >= 3600)
+    ss << t / 3600 << "h" << (t % 3600) / 60 << "m";
+  else if (t >= 60)
+    ss << t / 60 << "m" << t % 60 << "s";
+  else
+    ss << t << "s";
+  return ss.str();
+}
+
+/// Write `content` unless the file already holds exactly that.
+void writeIfChanged(const fs::path &p, const std::string &content) {
+  std::error_code ec;
+  if (fs::is_regular_file(p, ec) && readText(p) == content)
+    return;
+  writeFileAtomic(p.string(), content);
+}
+
+struct Running {
+  Trial trial;
+  pid_t pid = 0;
+  Clock::time_point start;
+  bool killed = false;
+};
+
+class Sweep {
+public:
+  Sweep(const Experiment &ex, const SweepOptions &o) : ex_(ex), o_(o) {}
+
+  SweepSummary run(const std::string &experimentText) {
+    SweepSummary sum;
+    std::error_code ec;
+    fs::create_directories(fs::path(o_.outDir) / "cases", ec);
+    if (ec)
+      inputError(o_.outDir, 0, "--output", "cannot create folder: " + ec.message());
+    sum.database = (fs::path(o_.outDir) / databaseName(o_.shardIndex, o_.shardCount)).string();
+    Database db(sum.database);
+    db.initialize(ex_, experimentText);
+
+    // Plan trials in order; free-flow trials wait for their plan trial (by unit) and
+    // run only when it is solved, else they are recorded as skipped.
+    const std::vector<Trial> mine = shardTrials(ex_, o_.shardIndex, o_.shardCount);
+    std::map<std::string, std::string> done;
+    for (const TrialRow &t : db.trials())
+      done[t.key] = t.status;
+    std::deque<Trial> plans, ready;
+    std::map<int, std::vector<Trial>> waiting;
+    std::map<int, std::string> planKey;
+    size_t missing = 0;
+    for (const Trial &t : mine) {
+      if (t.kind == TrialKind::Plan)
+        planKey[t.unit] = t.key;
+      if (done.count(t.key))
+        continue;
+      ++missing;
+      if (t.kind == TrialKind::Plan)
+        plans.push_back(t);
+      else
+        waiting[t.unit].push_back(t);
+    }
+    sum.shardTrials = mine.size();
+    sum.alreadyDone = mine.size() - missing;
+    std::deque<Trial> all(plans.begin(), plans.end());
+    for (const auto &[u, v] : waiting)
+      all.insert(all.end(), v.begin(), v.end());
+    writeInstances(all);
+
+    const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    const int jobs = o_.jobs > 0 ? o_.jobs : cores;
+    threads_ = ex_.threads > 0 ? ex_.threads : std::max(1, cores / jobs);
+    const Machine m = describeMachine();
+    RunRow run;
+    run.started = utcNow();
+    run.host = m.host;
+    run.cpu = m.cpu;
+    run.cores = m.cores;
+    run.memoryMiB = m.memoryMiB;
+    run.os = m.os;
+    run.karcVersion = karcRevision();
+    run.shard = std::to_string(o_.shardIndex) + "/" + std::to_string(o_.shardCount);
+    run.jobs = jobs;
+    run.threads = threads_;
+    run.loadStart = loadAverage();
+    const int runId = db.beginRun(run);
+    if (o_.out)
+      *o_.out << ex_.name << ": " << mine.size() << " trials in this shard, " << sum.alreadyDone << " already done, "
+              << missing << " to run (" << jobs << " at a time, " << threads_ << " thread(s) each) -> " << sum.database
+              << std::endl;
+    if (o_.err && run.loadStart > 0.5 * cores)
+      *o_.err << "warning: load average " << fmt(run.loadStart) << " on " << cores
+              << " cores: other work is running, runtimes will be upper bounds" << std::endl;
+
+    const StopSignals signals;
+    std::vector<Running> running;
+    const Clock::time_point t0 = Clock::now();
+    Clock::time_point lastBar{};
+    const size_t total = missing;
+    auto record = [&](TrialRow row) {
+      row.runId = runId;
+      db.record(row);
+      ++sum.ran;
+      ++sum.byStatus[row.status];
+      report(row, sum.ran, total);
+    };
+    // A unit's plan trial is known: queue its free-flow trials or record them as skipped.
+    auto release = [&](int unit, const std::string &status) {
+      auto it = waiting.find(unit);
+      if (it == waiting.end())
+        return;
+      for (const Trial &f : it->second)
+        if (status == "solved")
+          ready.push_back(f);
+        else
+          record(skipped(f, status));
+      waiting.erase(it);
+    };
+    for (const auto &[unit, key] : planKey)
+      if (done.count(key))
+        release(unit, done[key]);
+    while ((!plans.empty() || !ready.empty() || !running.empty()) && !gStop) {
+      while (static_cast<int>(running.size()) < jobs && (!ready.empty() || !plans.empty())) {
+        std::deque<Trial> &from = ready.empty() ? plans : ready;
+        running.push_back(start(from.front()));
+        from.pop_front();
+      }
+      bool reaped = false;
+      for (size_t i = 0; i < running.size();) {
+        int st = 0;
+        rusage ru{};
+        const pid_t r = ::wait4(running[i].pid, &st, WNOHANG, &ru);
+        if (r == running[i].pid) {
+          const TrialRow row = finish(running[i], st, ru);
+          record(row);
+          if (running[i].trial.kind == TrialKind::Plan)
+            release(running[i].trial.unit, row.status);
+          running.erase(running.begin() + static_cast<long>(i));
+          reaped = true;
+          continue;
+        }
+        const double age = std::chrono::duration<double>(Clock::now() - running[i].start).count();
+        if (!running[i].killed && age > ex_.timeLimit + ex_.grace) {
+          ::kill(-running[i].pid, SIGKILL);
+          running[i].killed = true;
+        }
+        ++i;
+      }
+      if (o_.progressBar && o_.err && Clock::now() - lastBar > std::chrono::milliseconds(500)) {
+        drawBar(sum, total, t0);
+        lastBar = Clock::now();
+      }
+      if (!reaped)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (gStop) {
+      for (Running &r : running)
+        ::kill(-r.pid, SIGKILL);
+      for (Running &r : running)
+        ::waitpid(r.pid, nullptr, 0);
+      sum.interrupted = true;
+    }
+    db.endRun(runId, loadAverage());
+    if (o_.progressBar && o_.err)
+      *o_.err << "\r\033[K" << std::flush;
+    return sum;
+  }
+
+private:
+  fs::path caseFile(const Trial &t) const {
+    const Case &c = ex_.cases[static_cast<size_t>(t.caseIndex)];
+    return fs::path(o_.outDir) / "cases" /
+           (t.kind == TrialKind::Plan ? c.name + ".yaml" : c.name + ".r" + std::to_string(t.robot) + ".yaml");
+  }
+  fs::path trialDir(const Trial &t) const { return fs::path(o_.outDir) / "trials" / t.key; }
+
+  const Instance &instanceOf(const Trial &t) {
+    const Case &c = ex_.cases[static_cast<size_t>(t.caseIndex)];
+    if (t.kind == TrialKind::Plan)
+      return c.instance;
+    const std::string k = c.name + "#" + std::to_string(t.robot);
+    auto it = solo_.find(k);
+    if (it == solo_.end()) {
+      Instance one = c.instance;
+      one.robots = {c.instance.robots[static_cast<size_t>(t.robot)]};
+      one.name = c.instance.name + ", robot " + std::to_string(t.robot) + " alone";
+      it = solo_.emplace(k, std::move(one)).first;
+    }
+    return it->second;
+  }
+
+  void writeInstances(const std::deque<Trial> &todo) {
+    std::set<std::string> written;
+    for (const Trial &t : todo) {
+      const fs::path p = caseFile(t);
+      if (written.insert(p.string()).second)
+        writeIfChanged(p, instanceToYaml(instanceOf(t)));
+    }
+  }
+
+  Running start(const Trial &t) {
+    const PlannerConfig &pc = ex_.planners[static_cast<size_t>(t.plannerIndex)];
+    const fs::path dir = trialDir(t);
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    fs::create_directories(dir, ec);
+    std::vector<std::string> args = {o_.binary,
+                                     "plan",
+                                     caseFile(t).string(),
+                                     "--planner",
+                                     pc.planner,
+                                     "--seed",
+                                     std::to_string(t.seed),
+                                     "--time-limit",
+                                     formatDouble(ex_.timeLimit),
+                                     "--threads",
+                                     std::to_string(threads_)};
+    for (const auto &[k, v] : pc.options) {
+      args.push_back("--" + k);
+      args.push_back(v);
+    }
+    args.insert(args.end(), {"-o", (dir / "solution.yaml").string(), "--stats", (dir / "stats.json").string()});
+    std::vector<char *> argv;
+    for (std::string &a : args)
+      argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const std::string log = (dir / "log.txt").string();
+    const rlim_t bytes = static_cast<rlim_t>(ex_.memoryLimit * 1024.0 * 1024.0);
+
+    Running r;
+    r.trial = t;
+    r.start = Clock::now();
+    const pid_t pid = ::fork();
+    if (pid < 0)
+      throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+    if (pid == 0) {
+      // The child: its own process group (killed as a whole), gone with the harness,
+      // output to the trial's log, the memory limit, no core files.
+      ::setpgid(0, 0);
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int null = ::open("/dev/null", O_RDONLY);
+      if (fd >= 0) {
+        ::dup2(fd, 1);
+        ::dup2(fd, 2);
+      }
+      if (null >= 0)
+        ::dup2(null, 0);
+      const rlimit mem{bytes, bytes}, core{0, 0};
+      ::setrlimit(RLIMIT_AS, &mem);
+      ::setrlimit(RLIMIT_CORE, &core);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    ::setpgid(pid, pid);
+    r.pid = pid;
+    return r;
+  }
+
+  TrialRow rowOf(const Trial &t) const {
+    TrialRow row;
+    row.index = t.index;
+    row.key = t.key;
+    row.kind = kindName(t.kind);
+    row.caseName = ex_.cases[static_cast<size_t>(t.caseIndex)].name;
+    row.planner = ex_.planners[static_cast<size_t>(t.plannerIndex)].label;
+    row.seed = t.seed;
+    row.robot = t.robot;
+    return row;
+  }
+
+  /// A free-flow trial not run: its plan trial was not solved, so no ratio needs it.
+  TrialRow skipped(const Trial &t, const std::string &planStatus) const {
+    TrialRow row = rowOf(t);
+    row.status = "skipped";
+    row.message = "not run: the plan trial ended " + planStatus;
+    return row;
+  }
+
+  TrialRow finish(const Running &r, int st, const rusage &ru) {
+    const Trial &t = r.trial;
+    TrialRow row = rowOf(t);
+    row.wallTime = std::chrono::duration<double>(Clock::now() - r.start).count();
+    row.peakMemory = static_cast<double>(ru.ru_maxrss) / 1024.0;
+    row.cpuTime = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                  1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+    const fs::path dir = trialDir(t);
+    const std::string log = readText(dir / "log.txt");
+    nlohmann::json stats;
+    std::error_code ec;
+    if (fs::is_regular_file(dir / "stats.json", ec)) {
+      try {
+        stats = nlohmann::json::parse(readText(dir / "stats.json"));
+        row.stats = stats.dump();
+      } catch (const nlohmann::json::exception &) {
+      }
+    }
+    auto number = [&](const char *k) {
+      return stats.is_object() && stats.contains(k) && stats[k].is_number() ? stats[k].get<double>() : kNone;
+    };
+    row.runtime = std::isnan(number("runtime")) ? row.wallTime : number("runtime");
+    row.conflicts = std::isnan(number("conflicts")) ? number("conflicts_found") : number("conflicts");
+    const bool outOfMemory =
+        log.find("out of memory") != std::string::npos || log.find("bad_alloc") != std::string::npos;
+
+    if (r.killed) {
+      row.status = "timeout";
+      row.message = "killed " + fmt(ex_.grace, 1) + " s after the time limit";
+    } else if (WIFSIGNALED(st)) {
+      row.signal = WTERMSIG(st);
+      row.status = outOfMemory ? "memory" : "crash";
+      row.message = std::string("signal ") + std::to_string(row.signal) + " (" + strsignal(row.signal) + ")";
+      if (!lastLine(log).empty())
+        row.message += ": " + lastLine(log);
+    } else {
+      row.exitCode = WEXITSTATUS(st);
+      if (row.exitCode == 0)
+        recheck(t, dir / "solution.yaml", stats, row);
+      else if (row.exitCode == 1) {
+        const double slack = std::min(1.0, 0.1 * ex_.timeLimit);
+        row.status = row.runtime >= ex_.timeLimit - slack ? "timeout" : "unsolved";
+        if (stats.is_object() && stats.contains("failure") && stats["failure"].is_string())
+          row.message = stats["failure"].get<std::string>();
+      } else {
+        row.status = row.exitCode == 4 || outOfMemory ? "memory" : "crash";
+        row.message = "exit " + std::to_string(row.exitCode) + ": " + lastLine(log);
+      }
+    }
+    if (row.status != "solved")
+      row.firstSolution = kNone;
+    return row;
+  }
+
+  /// The planner said solved: check its answer again, here, with the exact checker.
+  void recheck(const Trial &t, const fs::path &solution, const nlohmann::json &stats, TrialRow &row) {
+    const Instance &inst = instanceOf(t);
+    try {
+      const Solution sol = loadSolution(solution.string(), &inst);
+      const CheckReport rep = checkSolution(inst, sol);
+      row.cost = rep.cost;
+      row.makespan = rep.makespan;
+      if (rep.valid()) {
+        row.status = "solved";
+        row.firstSolution =
+            stats.is_object() && stats.contains("first_solution_time") && stats["first_solution_time"].is_number()
+                ? stats["first_solution_time"].get<double>()
+                : row.runtime;
+        return;
+      }
+      row.status = "invalid";
+      row.message = std::to_string(rep.violations.size()) + " violations, first: " + describe(rep.violations.front());
+    } catch (const InputError &e) {
+      row.status = "invalid";
+      row.message = std::string("unreadable solution: ") + e.what();
+    }
+    row.cost = row.makespan = kNone;
+    if (o_.err)
+      *o_.err << (o_.progressBar ? "\r\033[K" : "") << "INVALID ANSWER: " << row.key << ": " << row.message
+              << " (the planner reported it solved; kept in " << solution.string() << ")" << std::endl;
+  }
+
+  void report(const TrialRow &row, size_t ran, size_t total) {
+    if (o_.progressBar || !o_.out)
+      return;
+    std::ostringstream line;
+    line << "[" << ran << "/" << total << "] " << row.key << ": " << row.status << " in " << fmt(row.runtime) << " s";
+    if (row.status == "solved")
+      line << ", cost " << fmt(row.cost) << ", makespan " << fmt(row.makespan);
+    else if (!row.message.empty())
+      line << " (" << row.message << ")";
+    *o_.out << line.str() << std::endl;
+  }
+
+  void drawBar(const SweepSummary &sum, size_t total, Clock::time_point t0) {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    auto n = [&](const char *k) { return sum.byStatus.count(k) ? sum.byStatus.at(k) : size_t{0}; };
+    const size_t solved = n("solved"), skippedTrials = n("skipped");
+    constexpr int kWidth = 30;
+    const int filled = total ? static_cast<int>(kWidth * sum.ran / total) : kWidth;
+    std::string bar(static_cast<size_t>(filled), '#');
+    bar.resize(kWidth, '.');
+    *o_.err << "\r\033[K[" << bar << "] " << sum.ran << "/" << total << "  solved " << solved << "  failed "
+            << sum.ran - solved - skippedTrials << "  elapsed " << duration(elapsed);
+    if (sum.ran > 0 && sum.ran < total)
+      *o_.err << "  left ~" << duration(elapsed / static_cast<double>(sum.ran) * static_cast<double>(total - sum.ran));
+    *o_.err << std::flush;
+  }
+
+  const Experiment &ex_;
+  const SweepOptions &o_;
+  int threads_ = 1;
+  std::map<std::string, Instance> solo_;
+};
+
+} // namespace
+
+std::string databaseName(int shardIndex, int shardCount) {
+  return shardCount <= 1 ? "results.db"
+                         : "shard-" + std::to_string(shardIndex) + "-of-" + std::to_string(shardCount) + ".db";
+}
+
+std::vector<Trial> shardTrials(const Experiment &ex, int shardIndex, int shardCount) {
+  std::vector<Trial> out;
+  for (const Trial &t : ex.trials)
+    if (t.unit % shardCount == shardIndex)
+      out.push_back(t);
+  return out;
+}
+
+SweepSummary runSweep(const Experiment &ex, const std::string &experimentText, const SweepOptions &opts) {
+  Sweep s(ex, opts);
+  return s.run(experimentText);
+}
+
+} // namespace karc::bench
