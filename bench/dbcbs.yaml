@@ -12,3 +12,4 @@ cases:
   - instances: ../data/instances/dbcbs/
 planners:
   - planner: karc
+  - planner: kcbs

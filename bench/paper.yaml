@@ -1,5 +1,5 @@
 # The paper's protocol (docs/bench.md): open cross 2-32 and cluttered cross 2-16 with both
-# unicycle models, quadrotor cross 2-32, quadrotor inlet; K-ARC and the naive planners;
+# unicycle models, quadrotor cross 2-32, quadrotor inlet; K-ARC, K-CBS and the naive planners;
 # 20 trials of at most 600 s each. Days of CPU: spread it over a cluster with
 # bench/slurm.sh, or run parts of it with --shard I/N.
 name: paper
@@ -20,6 +20,7 @@ cases:
     robots: 2
 planners:
   - planner: karc
+  - planner: kcbs
   - planner: prioritized-opt
   - planner: decoupled-rrt
   - planner: composite-rrt
