@@ -13,3 +13,7 @@ cases:
 planners:
   - planner: karc
   - planner: kcbs
+  - planner: kcbs
+    label: kcbs-rrt
+    options: {kcbs-low-level: rrt}
+  - planner: cbmpc

@@ -1,5 +1,5 @@
 # The paper's protocol (docs/bench.md): open cross 2-32 and cluttered cross 2-16 with both
-# unicycle models, quadrotor cross 2-32, quadrotor inlet; K-ARC, K-CBS and the naive planners;
+# unicycle models, quadrotor cross 2-32, quadrotor inlet; K-ARC, K-CBS (SIPP and RRT low levels), CB-MPC and the naive planners;
 # 20 trials of at most 600 s each. Days of CPU: spread it over a cluster with
 # bench/slurm.sh, or run parts of it with --shard I/N.
 name: paper
@@ -21,6 +21,10 @@ cases:
 planners:
   - planner: karc
   - planner: kcbs
+  - planner: kcbs
+    label: kcbs-rrt
+    options: {kcbs-low-level: rrt}
+  - planner: cbmpc
   - planner: prioritized-opt
   - planner: decoupled-rrt
   - planner: composite-rrt

@@ -22,6 +22,10 @@ cases:
 planners:
   - planner: karc
   - planner: kcbs
+  - planner: kcbs
+    label: kcbs-rrt
+    options: {kcbs-low-level: rrt}
+  - planner: cbmpc
   - planner: prioritized-opt
   - planner: decoupled-rrt
   - planner: composite-rrt
