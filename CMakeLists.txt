@@ -12,6 +12,27 @@ endif()
 option(KARC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(KARC_BUILD_BENCH "Build the Google Benchmark target" ON)
 option(KARC_KKT_SOLVER "Factorise IPOPT's KKT systems with karc's KktSolver (OFF: IPOPT's MUMPS)" ON)
+option(KARC_FUZZ "Build only the libFuzzer targets of fuzz/ (clang; docs/hardening.md)" OFF)
+set(KARC_SANITIZE "" CACHE STRING "Build with sanitizers: address (ASan+UBSan) or thread (TSan); docs/hardening.md")
+
+if(KARC_FUZZ)
+  find_package(Eigen3 REQUIRED NO_MODULE)
+  find_package(yaml-cpp REQUIRED)
+  add_subdirectory(fuzz)
+  return()
+endif()
+if(KARC_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting malloc's alignment under ASan, while Debian's OMPL was built
+  # trusting it: memory one side allocates the other would free the wrong way.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+elseif(KARC_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT KARC_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "KARC_SANITIZE must be empty, address or thread, not '${KARC_SANITIZE}'")
+endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -73,7 +94,7 @@ if(KARC_BUILD_TESTS)
   add_executable(karc_tests ${KARC_TESTS})
   target_link_libraries(karc_tests PRIVATE karclib GTest::gtest GTest::gtest_main)
   target_compile_definitions(karc_tests PRIVATE KARC_BINARY="$<TARGET_FILE:karc>"
-                             KARC_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+                             KARC_DATA_DIR="${CMAKE_SOURCE_DIR}/data" KARC_TESTS_DIR="${CMAKE_SOURCE_DIR}/tests")
   add_dependencies(karc_tests karc)
   # ctest labels (ctest -L LABEL), one per test, by test suite: unit (in-process, seconds in
   # all), cli (runs the karc executable), planner (plans real multi-robot problems) and browser
