@@ -1,0 +1,20 @@
+// libFuzzer target: the solution-file reader (docs/hardening.md). Any input either loads
+// or is refused with an InputError; what loads writes out and reads back unchanged.
+#include "karc/io/error.hpp"
+#include "karc/io/solution.hpp"
+
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, size_t size) {
+  const std::string text(reinterpret_cast<const char *>(data), size);
+  try {
+    const karc::Solution sol = karc::parseSolution(text, "fuzz.yaml");
+    const std::string yaml = karc::solutionToYaml(sol);
+    if (karc::solutionToYaml(karc::parseSolution(yaml, "written.yaml")) != yaml)
+      std::abort(); // writing and reading back must change nothing
+  } catch (const karc::InputError &) {
+  }
+  return 0;
+}
