@@ -9,8 +9,7 @@ target_include_directories(karc_fuzzlib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(karc_fuzzlib PUBLIC Eigen3::Eigen yaml-cpp)
 # Debian's yaml-cpp is not instrumented; Eigen must free what it allocates the same way
 # inside and outside the sanitized code (see KARC_SANITIZE).
-target_compile_definitions(karc_fuzzlib PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1
-                           KARC_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+target_compile_definitions(karc_fuzzlib PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
 target_compile_options(karc_fuzzlib PUBLIC -g -fsanitize=fuzzer-no-link,address,undefined
                        -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 target_link_options(karc_fuzzlib PUBLIC -fsanitize=address,undefined)

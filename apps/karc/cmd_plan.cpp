@@ -1,5 +1,6 @@
 // karc plan INSTANCE --planner NAME ...: plan, check, write the solution and stats.
-// Exit 0 solved (checker accepted), 1 not solved within the limits, 2 bad input.
+// Exit 0 solved (checker accepted), 1 not solved within the limits, 2 bad input (outputs
+// are checked before planning), 3 an output that could not be written after all.
 #include "commands.hpp"
 #include "karc/check/checker.hpp"
 #include "karc/io/error.hpp"
@@ -9,10 +10,36 @@
 #include "karc/util/deadline.hpp"
 #include "karc/util/log.hpp"
 
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <unistd.h>
 
 namespace karc::cli {
+
+namespace {
+
+/// Write the solution; when that fails after all (the disk filled up, the directory went
+/// away), keep it in the temporary directory and say where. False when not written to `path`.
+bool saveOrRescue(const Solution &sol, const std::string &path) {
+  try {
+    saveSolution(sol, path);
+    return true;
+  } catch (const std::runtime_error &e) {
+    namespace fs = std::filesystem;
+    const fs::path rescue = fs::temp_directory_path() / ("karc-solution-" + std::to_string(::getpid()) + ".yaml");
+    try {
+      saveSolution(sol, rescue.string());
+      std::cerr << "error: " << e.what() << "; the solution was saved to " << rescue.string() << "\n";
+    } catch (const std::runtime_error &) {
+      std::cerr << "error: " << e.what() << "; the solution could not be saved elsewhere either\n";
+    }
+    return false;
+  }
+}
+
+} // namespace
 
 void addPlanCommand(CLI::App &app, Runner &run) {
   struct Opts {
@@ -29,12 +56,12 @@ void addPlanCommand(CLI::App &app, Runner &run) {
   sub->add_option("--planner", o->planner, "planner: " + names)->capture_default_str();
   sub->add_option("--time-limit", o->plan.timeLimit, "wall-clock limit in seconds")
       ->capture_default_str()
-      ->check(CLI::Range(0.001, 1e7));
+      ->check(numberIn(0.001, 1e7));
   sub->add_option("--seed", o->plan.seed, "random seed")->capture_default_str();
   sub->add_option("--threads", o->plan.threads, "worker threads (0: all cores)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--segments", o->plan.segments, "K-ARC path segments m (0: default)")->check(CLI::NonNegativeNumber);
+      ->check(integerIn(0, 1024));
+  sub->add_option("--segments", o->plan.segments, "K-ARC path segments m (0: default)")->check(integerIn(0, 10000));
   sub->add_option("--kcbs-low-level", o->plan.kcbsLowLevel,
                   "K-CBS low level: sipp (kept RRT trees queried with SIPP) or rrt (a new RRT per replan)")
       ->capture_default_str()
@@ -42,24 +69,38 @@ void addPlanCommand(CLI::App &app, Runner &run) {
   sub->add_option("--merge-bound", o->plan.mergeBound,
                   "K-CBS: plan a pair as one composite robot after this many conflicts between them (0: never)")
       ->capture_default_str()
-      ->check(CLI::Range(0, 1000000));
+      ->check(integerIn(0, 1000000));
   sub->add_option("--focal", o->plan.focal,
                   "K-CBS, CB-MPC: expand, among the nodes of cost at most W times the least, the one with the fewest "
                   "conflicts (1: plain best-first)")
       ->capture_default_str()
-      ->check(CLI::Range(1.0, 100.0));
+      ->check(numberIn(1.0, 100.0));
   sub->add_option("-o,--output", o->output, "solution file to write (YAML)")->required();
   sub->add_option("--stats", o->stats, "statistics file to write (JSON)");
   sub->add_flag("-v,--verbose", o->verbose, "progress on stderr (-vv: and details)");
   sub->callback([o, &run] {
     run = [o] {
       setLogLevel(o->verbose >= 2 ? LogLevel::Debug : o->verbose == 1 ? LogLevel::Info : LogLevel::Warn);
+      // --time-limit counts from here: reading a large file is part of the run.
+      const Stopwatch clock;
       const Instance inst = loadInstance(o->instance);
       auto planner = makePlanner(o->planner);
       if (!planner)
         inputError("--planner", 0, "", "unknown planner '" + o->planner + "'");
-      const Stopwatch clock;
-      PlanResult res = planner->solve(inst, o->plan);
+      // Every output is checked before planning starts, so that no plan is lost to a bad path.
+      if (sameFile(o->output, o->instance))
+        inputError(o->output, 0, "--output", "is the instance file; choose another solution file");
+      checkWritable(o->output, "--output");
+      if (!o->stats.empty()) {
+        if (sameFile(o->stats, o->instance))
+          inputError(o->stats, 0, "--stats", "is the instance file; choose another statistics file");
+        if (sameFile(o->stats, o->output))
+          inputError(o->stats, 0, "--stats", "is the solution file (--output); choose another statistics file");
+        checkWritable(o->stats, "--stats");
+      }
+      PlanOptions plan = o->plan;
+      plan.timeLimit = std::max(1e-3, plan.timeLimit - clock.seconds());
+      PlanResult res = planner->solve(inst, plan);
       // The planner already checked its answer; check again here so that nothing
       // unchecked is ever written as solved.
       if (res.solution.solved && !checkSolution(inst, res.solution).valid())
@@ -71,11 +112,18 @@ void addPlanCommand(CLI::App &app, Runner &run) {
       if (res.solution.solved)
         std::cout << ", cost " << res.solution.cost << ", makespan " << res.solution.makespan;
       std::cout << "\n";
-      if (res.solution.solved)
-        saveSolution(res.solution, o->output);
-      if (!o->stats.empty())
-        writeFileAtomic(o->stats, res.stats.dump(2) + "\n");
-      return res.solution.solved ? 0 : 1;
+      int rc = res.solution.solved ? 0 : 1;
+      if (res.solution.solved && !saveOrRescue(res.solution, o->output))
+        rc = 3;
+      if (!o->stats.empty()) {
+        try {
+          writeFileAtomic(o->stats, res.stats.dump(2) + "\n");
+        } catch (const std::runtime_error &e) {
+          std::cerr << "error: " << e.what() << "\n";
+          rc = 3;
+        }
+      }
+      return rc;
     };
   });
 }

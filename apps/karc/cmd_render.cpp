@@ -23,14 +23,20 @@ void addRenderCommand(CLI::App &app, Runner &run) {
   auto o = std::make_shared<Opts>();
   auto *sub = app.add_subcommand("render", "Draw an instance and optionally a solution (SVG picture, or HTML viewer)");
   sub->add_option("instance", o->instance, "problem file (YAML)")->required();
-  sub->add_option("solution", o->solution, "solution file (YAML)");
+  auto *solution = sub->add_option("solution", o->solution, "solution file (YAML)");
   sub->add_option("-o,--output", o->output, "FILE.svg (picture) or FILE.html (animated viewer)")->required();
-  sub->callback([o, &run] {
-    run = [o] {
+  sub->callback([o, solution, &run] {
+    run = [o, given = solution->count() > 0] {
+      if (given && o->solution.empty())
+        inputError("''", 0, "SOLUTION", "empty file name (give a solution file or leave it out)");
       std::string ext = std::filesystem::path(o->output).extension().string();
       std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
       if (ext != ".svg" && ext != ".html")
         inputError(o->output, 0, "--output", "unknown output format '" + ext + "' (expected .svg or .html)");
+      for (const std::string *in : {&o->instance, &o->solution})
+        if (!in->empty() && sameFile(o->output, *in))
+          inputError(o->output, 0, "--output", "is an input file (" + *in + "); choose another output file");
+      checkWritable(o->output, "--output");
       const Instance inst = loadInstance(o->instance);
       std::optional<Solution> sol;
       std::optional<CheckReport> rep;

@@ -21,12 +21,12 @@ void addScenarioCommand(CLI::App &app, Runner &run) {
   for (const auto &n : scenarioNames())
     names += (names.empty() ? "" : ", ") + n;
   sub->add_option("name", o->name, "scenario: " + names);
-  sub->add_option("-n,--robots", o->robots, "number of robots");
+  auto *robots = sub->add_option("-n,--robots", o->robots, "number of robots");
   sub->add_option("-m,--model", o->model, "robot model (default: the scenario's)");
   sub->add_option("-o,--output", o->output, "problem file to write (YAML)");
   sub->add_flag("--list", o->list, "print the scenario names and exit");
-  sub->callback([o, &run] {
-    run = [o] {
+  sub->callback([o, robots, &run] {
+    run = [o, counted = robots->count() > 0] {
       if (o->list) {
         for (const auto &n : scenarioNames())
           std::cout << n << "\n";
@@ -36,6 +36,9 @@ void addScenarioCommand(CLI::App &app, Runner &run) {
         inputError("scenario", 0, "", "missing scenario name (see karc scenario --list)");
       if (o->output.empty())
         inputError("scenario", 0, "--output", "missing output file (-o FILE)");
+      if (!counted)
+        inputError("scenario " + o->name, 0, "--robots", "missing robot count (--robots N)");
+      checkWritable(o->output, "--output");
       const Instance inst = makeScenario(o->name, o->robots, o->model);
       try {
         writeFileAtomic(o->output, instanceToYaml(inst));

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <optional>
+#include <string>
 
 namespace karc::cli {
 
@@ -15,5 +17,10 @@ void addScenarioCommand(CLI::App &app, Runner &run);
 void addRenderCommand(CLI::App &app, Runner &run);
 void addBenchCommand(CLI::App &app, Runner &run);
 void addReportCommand(CLI::App &app, Runner &run);
+
+/// A finite number in [lo, hi] (option validators, apps/karc/options.cpp).
+CLI::Validator numberIn(double lo, double hi);
+/// A whole number in [lo, hi].
+CLI::Validator integerIn(long lo, long hi);
 
 } // namespace karc::cli

@@ -4,6 +4,7 @@
 
 #include <iostream>
 #include <new>
+#include <utility>
 
 int main(int argc, char **argv) {
   CLI::App app{"karc: multi-robot kinodynamic planning (K-ARC and baselines)"};
@@ -15,6 +16,19 @@ int main(int argc, char **argv) {
   karc::cli::addRenderCommand(app, run);
   karc::cli::addBenchCommand(app, run);
   karc::cli::addReportCommand(app, run);
+  // CLI11 would only say that a subcommand is required.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App *sub : std::as_const(app).get_subcommands(std::function<bool(const CLI::App *)>{})) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known |= sub->get_name() == argv[1];
+    }
+    if (!known) {
+      std::cerr << "error: unknown command '" << argv[1] << "' (commands: " << names << ")\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &e) {

@@ -1,28 +1,15 @@
 // `karc check` on bad files: the real binary must exit 2 with exactly one line on stderr
 // naming the file, the line (where there is one) and the field; 0 and 1 on good files.
+#include "karc_cli.hpp"
+
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct KarcRun {
-  int rc = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path &p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using karc::test::KarcRun;
 
 /// A bad file: its text and the expected "LINE: FIELD" of the error, and a word of the message.
 struct BadCase {
@@ -46,17 +33,7 @@ protected:
   }
 
   /// Run `karc ARGS` (ARGS already shell-quoted).
-  static KarcRun karc(const std::string &args) {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd =
-        std::string("'") + KARC_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    KarcRun r;
-    r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
+  static KarcRun karc(const std::string &args) { return karc::test::runKarc(dir_, args); }
   static KarcRun check(const std::string &instance, const std::string &solution) {
     return karc("check '" + instance + "' '" + solution + "'");
   }

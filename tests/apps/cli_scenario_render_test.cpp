@@ -1,12 +1,9 @@
 // karc scenario, karc render and karc plan's output streams end to end through the executable.
 #include "karc/io/instance.hpp"
+#include "karc_cli.hpp"
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace karc {
@@ -26,18 +23,12 @@ protected:
   std::string path(const std::string &name) const { return (dir_ / name).string(); }
   /// Exit code of `karc ARGS`, its stdout and stderr kept in out_/err_.
   int karc(const std::string &args) {
-    const std::string cmd = std::string(KARC_BINARY) + " " + args + " >" + path("stdout") + " 2>" + path("stderr");
-    const int st = std::system(cmd.c_str());
-    out_ = read(path("stdout"));
-    err_ = read(path("stderr"));
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    const test::KarcRun r = test::runKarc(dir_, args);
+    out_ = r.out;
+    err_ = r.err;
+    return r.rc;
   }
-  static std::string read(const std::string &p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  static std::string read(const std::string &p) { return test::slurp(p); }
   /// Exit 2 with a single "error: ..." line.
   void expectBadInput(const std::string &args) {
     EXPECT_EQ(karc(args), 2) << args;

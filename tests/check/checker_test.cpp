@@ -109,6 +109,25 @@ TEST(Checker, RejectsWrongStart) {
   expectOne(checkSolution(straightLine(), solution({t})), "start", 0, -1, 0);
 }
 
+// Issue 16: [1e308, -1e308] made the pairwise check read past a buffer at t = NaN. The
+// reader refuses such files; a program handing them over gets a state violation.
+TEST(Checker, StatesBeyondTheNumericRangeAreViolationsNotOverflows) {
+  const Instance two =
+      instance({robot("unicycle1", v({1, 1, 0}), v({1.5, 1, 0})), robot("unicycle1", v({1, 3, 0}), v({1.5, 3, 0}))});
+  Trajectory wild = from(v({1, 1, 0}));
+  wild.states.push_back(v({1e308, -1e308, 0}));
+  wild.actions.push_back(v({0.5, 0}));
+  wild.durations.push_back(0.1);
+  Trajectory other = from(v({1, 3, 0}));
+  drive(other, unicycle(), v({0.5, 0}), 10);
+  const CheckReport rep = checkSolution(two, solution({wild, other}));
+  ASSERT_FALSE(rep.valid());
+  for (const Violation &x : rep.violations)
+    EXPECT_NE(x.kind, "collision") << describe(x);
+  EXPECT_EQ(rep.violations.front().kind, "state");
+  EXPECT_NE(rep.violations.front().message.find("numeric range"), std::string::npos);
+}
+
 TEST(Checker, RejectsGoalNotReached) {
   Trajectory t = from(v({1, 1, 0}));
   drive(t, unicycle(), v({0.5, 0}), 4); // ends 0.3 short, tolerance 0.2

@@ -191,9 +191,9 @@ TEST(Solution, RoundTripsBitForBit) {
                                    -0.0,
                                    5e-324,
                                    std::numeric_limits<double>::min(),
-                                   std::numeric_limits<double>::max(),
-                                   -1.7976931348623157e308,
-                                   123456789.123456789,
+                                   1e6, // the ends of the numeric range (docs/formats.md)
+                                   -999999.99999999988,
+                                   123456.789123456789,
                                    2.5e-17};
   for (int r = 0; r < 3; ++r) {
     Trajectory t;
@@ -215,8 +215,12 @@ TEST(Solution, RoundTripsBitForBit) {
   EXPECT_EQ(b.planner, s.planner);
   EXPECT_EQ(b.solved, s.solved);
   ASSERT_EQ(b.result.size(), s.result.size());
-  auto same = [](const Vec &p, const Vec &q) {
-    return p.size() == q.size() && std::memcmp(p.data(), q.data(), sizeof(double) * static_cast<size_t>(p.size())) == 0;
+  // Bit for bit; memcmp must not see the null data() of an empty vector.
+  auto sameBits = [](const double *p, const double *q, size_t n) {
+    return n == 0 || std::memcmp(p, q, sizeof(double) * n) == 0;
+  };
+  auto same = [&](const Vec &p, const Vec &q) {
+    return p.size() == q.size() && sameBits(p.data(), q.data(), static_cast<size_t>(p.size()));
   };
   for (size_t r = 0; r < s.result.size(); ++r) {
     const auto &p = s.result[r], &q = b.result[r];
@@ -227,7 +231,7 @@ TEST(Solution, RoundTripsBitForBit) {
       EXPECT_TRUE(same(p.states[k], q.states[k])) << r << " " << k;
     for (size_t k = 0; k < p.actions.size(); ++k)
       EXPECT_TRUE(same(p.actions[k], q.actions[k])) << r << " " << k;
-    EXPECT_EQ(std::memcmp(p.durations.data(), q.durations.data(), sizeof(double) * p.durations.size()), 0);
+    EXPECT_TRUE(sameBits(p.durations.data(), q.durations.data(), p.durations.size())) << r;
   }
   EXPECT_EQ(b.cost, s.cost);
   EXPECT_EQ(b.makespan, s.makespan);

@@ -1,5 +1,8 @@
 #include "karc/check/checker.hpp"
 
+#include "karc/io/error.hpp"
+#include "karc/io/limits.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +16,8 @@ std::string fmt(double v) {
   std::snprintf(b, sizeof b, "%.4g", v);
   return b;
 }
+
+const std::string kOutOfRange = "state is outside karc's numeric range (+-" + formatDouble(kMaxMagnitude) + ")";
 
 Violation make(ViolationKind kind, int robot, int step, double time, std::string msg) {
   Violation v;
@@ -87,6 +92,11 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
       out.push_back(make(ViolationKind::State, robot, ki, t, "state is not finite"));
       return out;
     }
+    // Beyond it differences of positions may overflow (docs/formats.md, numeric range).
+    if (x.cwiseAbs().maxCoeff() > kMaxMagnitude) {
+      out.push_back(make(ViolationKind::State, robot, ki, t, kOutOfRange));
+      return out;
+    }
     for (Eigen::Index i = 0; i < x.size(); ++i)
       if (x[i] < m.stateLower()[i] - 1e-9 || x[i] > m.stateUpper()[i] + 1e-9)
         out.push_back(make(ViolationKind::State, robot, ki, t,
@@ -157,7 +167,8 @@ CheckReport checkSolution(const Instance &inst, const Solution &sol) {
     auto v = checkTrajectory(inst.env, queryOf(inst, static_cast<int>(i)), sol.result[i], static_cast<int>(i));
     for (const auto &x : v)
       wellFormed &=
-          x.kind != ViolationKind::Length && !(x.kind == ViolationKind::State && x.message == "state is not finite");
+          x.kind != ViolationKind::Length &&
+          !(x.kind == ViolationKind::State && (x.message == "state is not finite" || x.message == kOutOfRange));
     // Continuous-time motions need non-decreasing, finite knot times.
     for (double d : sol.result[i].durations)
       wellFormed &= d >= 0.0;

@@ -8,7 +8,7 @@
 namespace karc {
 
 Eigen::Vector3d Motion::at(double t) const {
-  if (t <= times.front())
+  if (!(t > times.front())) // also NaN
     return pos.front();
   if (t >= times.back())
     return pos.back();
@@ -46,7 +46,7 @@ namespace {
 /// Motion::at(t) for non-decreasing t: `k` (no greater than the upper bound of t in
 /// m.times) moves forward instead of a binary search per call; same arithmetic, same result.
 Eigen::Vector3d atFrom(const Motion &m, size_t &k, double t) {
-  if (t <= m.times.front())
+  if (!(t > m.times.front())) // also NaN
     return m.pos.front();
   if (t >= m.times.back())
     return m.pos.back();

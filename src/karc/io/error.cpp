@@ -1,7 +1,10 @@
 #include "karc/io/error.hpp"
 
+#include <cerrno>
 #include <charconv>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -33,10 +36,34 @@ void inputError(const std::string &file, int line, const std::string &field, con
   throw InputError(out);
 }
 
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Where writing `path` lands: the final target of a chain of symbolic links, else path.
+fs::path writeTarget(const std::string &path) {
+  fs::path p(path);
+  for (int hops = 0; hops < 40; ++hops) {
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(p, ec)))
+      return p;
+    const fs::path to = fs::read_symlink(p, ec);
+    if (ec)
+      return p;
+    p = to.is_absolute() ? to : p.parent_path() / to;
+  }
+  return p; // a loop of links: writing it fails with the system's message
+}
+
+fs::path tempFor(const fs::path &target, const char *what) {
+  return target.parent_path() / (".tmp." + target.filename().string() + "." + std::to_string(getpid()) + what);
+}
+
+} // namespace
+
 void writeFileAtomic(const std::string &path, const std::string &content) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() / (".tmp." + target.filename().string() + "." + std::to_string(getpid()));
+  const fs::path target = writeTarget(path);
+  const fs::path tmp = tempFor(target, "");
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out)
@@ -55,6 +82,31 @@ void writeFileAtomic(const std::string &path, const std::string &content) {
     fs::remove(tmp);
     throw std::runtime_error(path + ": cannot write: " + ec.message());
   }
+}
+
+void checkWritable(const std::string &path, const std::string &option) {
+  if (path.empty())
+    inputError("''", 0, option, "empty file name");
+  const fs::path target = writeTarget(path);
+  std::error_code ec;
+  if (fs::is_directory(target, ec))
+    inputError(path, 0, option, "is a directory, not a file");
+  // A real probe, as the write will do it: permissions alone do not tell (root, read-only
+  // file systems, missing directories).
+  const fs::path probe = tempFor(target, ".probe");
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0)
+    inputError(path, 0, option, std::string("cannot write: ") + std::strerror(errno));
+  ::close(fd);
+  fs::remove(probe, ec);
+}
+
+bool sameFile(const std::string &a, const std::string &b) {
+  const fs::path ta = writeTarget(a), tb = writeTarget(b);
+  std::error_code ea, eb;
+  if (fs::exists(ta, ea) && fs::exists(tb, eb))
+    return fs::equivalent(ta, tb, ea);
+  return fs::weakly_canonical(ta, ea) == fs::weakly_canonical(tb, eb);
 }
 
 std::string formatDouble(double v) {

@@ -14,8 +14,17 @@ public:
 /// "file:line: field: message" (line omitted when 0).
 [[noreturn]] void inputError(const std::string &file, int line, const std::string &field, const std::string &message);
 
-/// Write `content` to `path` whole or not at all (temporary file, then rename).
+/// Write `content` to `path` whole or not at all (temporary file, then rename). When
+/// `path` is a symbolic link its final target is written and the link kept.
 void writeFileAtomic(const std::string &path, const std::string &content);
+
+/// Before any work: InputError "path: option: ..." unless writeFileAtomic(path) can
+/// succeed now (the directory takes a new file, path is not a directory).
+void checkWritable(const std::string &path, const std::string &option);
+
+/// Whether two paths name the same file once symbolic links are followed (also when
+/// neither exists yet).
+bool sameFile(const std::string &a, const std::string &b);
 
 /// Shortest text that reads back to exactly the same double.
 std::string formatDouble(double v);

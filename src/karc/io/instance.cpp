@@ -15,7 +15,7 @@ Obstacle parseObstacle(const yaml::Ctx &c, const YAML::Node &n, int dim, const s
   const YAML::Node tn = c.require(n, "type", f + ".type");
   const std::string type = c.string(tn, f + ".type");
   const YAML::Node cn = c.require(n, "center", f + ".center");
-  const Vec center = c.vector(cn, f + ".center");
+  const Vec center = c.coordinates(cn, f + ".center");
   if (center.size() != dim)
     c.fail(cn, f + ".center", "expected " + std::to_string(dim) + " numbers, got " + std::to_string(center.size()));
   o.center.head(dim) = center;
@@ -27,6 +27,8 @@ Obstacle parseObstacle(const yaml::Ctx &c, const YAML::Node &n, int dim, const s
       c.fail(sn, f + ".size", "expected " + std::to_string(dim) + " numbers, got " + std::to_string(size.size()));
     if ((size.array() <= 0).any())
       c.fail(sn, f + ".size", "side lengths must be positive");
+    for (size_t i = 0; i < sn.size(); ++i)
+      c.length(sn[i], f + ".size[" + std::to_string(i) + "]");
     o.half.head(dim) = size / 2;
   } else if (type == "sphere") {
     o.type = Obstacle::Type::Sphere;
@@ -34,7 +36,7 @@ Obstacle parseObstacle(const yaml::Ctx &c, const YAML::Node &n, int dim, const s
       c.fail(sn, f + ".size", "expected the radius");
     if (size[0] <= 0)
       c.fail(sn, f + ".size", "radius must be positive");
-    o.radius = size[0];
+    o.radius = c.length(sn[0], f + ".size[0]");
   } else {
     c.fail(tn, f + ".type", "unknown obstacle type '" + yaml::excerpt(type) + "' (expected box or sphere)");
   }
@@ -58,7 +60,7 @@ Instance parseInstance(const std::string &text, const std::string &source) {
     const YAML::Node env = c.require(root, "environment", "environment");
     const YAML::Node mn = c.require(env, "min", "environment.min");
     const YAML::Node mx = c.require(env, "max", "environment.max");
-    const Vec lo = c.vector(mn, "environment.min"), hi = c.vector(mx, "environment.max");
+    const Vec lo = c.coordinates(mn, "environment.min"), hi = c.coordinates(mx, "environment.max");
     if (lo.size() != 2 && lo.size() != 3)
       c.fail(mn, "environment.min", "expected 2 or 3 numbers");
     if (hi.size() != lo.size())
@@ -71,18 +73,22 @@ Instance parseInstance(const std::string &text, const std::string &source) {
     if (const YAML::Node obs = env["obstacles"]; obs && !obs.IsNull()) {
       if (!obs.IsSequence())
         c.fail(obs, "environment.obstacles", "expected a list");
+      if (obs.size() > kMaxObstacles)
+        c.fail(obs, "environment.obstacles",
+               std::to_string(obs.size()) + " obstacles, at most " + std::to_string(kMaxObstacles) + " are accepted");
       for (size_t i = 0; i < obs.size(); ++i)
         inst.env.obstacles.push_back(
             parseObstacle(c, obs[i], inst.env.dim, "environment.obstacles[" + std::to_string(i) + "]"));
     }
     if (root["goal_tolerance"]) {
-      inst.goalTolerance = c.number(root["goal_tolerance"], "goal_tolerance");
-      if (inst.goalTolerance <= 0)
-        c.fail(root["goal_tolerance"], "goal_tolerance", "must be positive");
+      inst.goalTolerance = c.length(root["goal_tolerance"], "goal_tolerance");
     }
     const YAML::Node robots = c.require(root, "robots", "robots");
     if (!robots.IsSequence() || robots.size() == 0)
       c.fail(robots, "robots", "expected a non-empty list");
+    if (robots.size() > kMaxRobots)
+      c.fail(robots, "robots",
+             std::to_string(robots.size()) + " robots, at most " + std::to_string(kMaxRobots) + " are accepted");
     for (size_t i = 0; i < robots.size(); ++i) {
       const std::string f = "robots[" + std::to_string(i) + "]";
       const YAML::Node r = robots[i];
@@ -112,9 +118,7 @@ Instance parseInstance(const std::string &text, const std::string &source) {
       }
       spec.radius = spec.model->radius();
       if (r["radius"]) {
-        spec.radius = c.number(r["radius"], f + ".radius");
-        if (spec.radius <= 0)
-          c.fail(r["radius"], f + ".radius", "must be positive");
+        spec.radius = c.length(r["radius"], f + ".radius");
       }
       inst.robots.push_back(std::move(spec));
     }

@@ -22,6 +22,10 @@ Solution parseSolution(const std::string &text, const std::string &source, const
     const YAML::Node res = c.require(root, "result", "result");
     if (!res.IsSequence())
       c.fail(res, "result", "expected a list with one entry per robot");
+    if (res.size() > kMaxRobots)
+      c.fail(res, "result",
+             std::to_string(res.size()) + " entries, at most " + std::to_string(kMaxRobots) + " are accepted");
+    size_t totalStates = 0;
     if (inst && res.size() != inst->robots.size())
       c.fail(res, "result",
              "has " + std::to_string(res.size()) + " entries but the instance has " +
@@ -33,6 +37,10 @@ Solution parseSolution(const std::string &text, const std::string &source, const
       const YAML::Node sn = c.require(r, "states", f + ".states");
       if (!sn.IsSequence() || sn.size() == 0)
         c.fail(sn, f + ".states", "expected a non-empty list of states");
+      totalStates += sn.size();
+      if (totalStates > kMaxSolutionStates)
+        c.fail(sn, f + ".states",
+               "more than " + std::to_string(kMaxSolutionStates) + " states in all trajectories together");
       const Model *m = inst ? inst->robots[i].model.get() : nullptr;
       for (size_t k = 0; k < sn.size(); ++k) {
         const std::string fk = f + ".states[" + std::to_string(k) + "]";

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "karc/io/error.hpp"
+#include "karc/io/limits.hpp"
 #include "karc/model/model.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -16,15 +17,25 @@ struct Ctx {
   }
   /// A required key of a map.
   YAML::Node require(const YAML::Node &map, const std::string &key, const std::string &field) const;
+  /// A finite number.
+  double finite(const YAML::Node &n, const std::string &field) const;
+  /// A finite number in [lo, hi]; `unit` follows the interval in the message.
+  double within(const YAML::Node &n, const std::string &field, double lo, double hi, const std::string &unit) const;
+  /// A finite number within +-kMaxMagnitude.
   double number(const YAML::Node &n, const std::string &field) const;
+  /// A size, radius or tolerance: within [kMinLength, kMaxLength].
+  double length(const YAML::Node &n, const std::string &field) const;
+  /// A list of numbers each within +-kMaxCoordinate (workspace bounds, obstacle centres).
+  Vec coordinates(const YAML::Node &n, const std::string &field) const;
   Vec vector(const YAML::Node &n, const std::string &field) const;
   std::string string(const YAML::Node &n, const std::string &field) const;
   bool boolean(const YAML::Node &n, const std::string &field) const;
 };
 
-/// Parse YAML text, turning syntax errors into InputError.
+/// Parse YAML text, turning syntax errors into InputError; refuses a second document,
+/// duplicate keys and quoted strings that are never closed.
 YAML::Node parse(const std::string &text, const std::string &file);
-/// Read a whole file (InputError when it cannot be read).
+/// Read a whole regular file of at most kMaxFileBytes (InputError otherwise).
 std::string readFile(const std::string &path);
 
 /// A scalar quoted in a message, shortened when long.

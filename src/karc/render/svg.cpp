@@ -75,7 +75,7 @@ double median(std::vector<double> v) {
 double gridStep(double scale) {
   for (double s = 0.5;; s *= 10)
     for (double m : {1.0, 2.0, 5.0})
-      if (s * m * scale >= 30)
+      if (s * m * scale >= 30 || !std::isfinite(s * m))
         return s * m;
 }
 
@@ -92,7 +92,10 @@ void drawFrame(std::ostream &o, const View &v) {
   o << "<g class=\"grid\" stroke=\"#e8e8e8\" stroke-width=\"1\">\n";
   std::ostringstream labels;
   for (int axis : {v.ax, v.ay}) {
-    for (double t = std::ceil(v.lo[axis] / step) * step; t <= v.hi[axis] + 1e-9; t += step) {
+    // Counted lines, at least 30 px apart: the drawing work follows the picture's size.
+    const double first = std::ceil(v.lo[axis] / step), last = std::floor((v.hi[axis] + 1e-9) / step);
+    for (double i = first; i <= last && i - first < 1000; ++i) {
+      const double t = i * step;
       Eigen::Vector3d a = v.lo, b = v.hi;
       a[axis] = b[axis] = t;
       o << "<line x1=\"" << num(v.px(a)) << "\" y1=\"" << num(v.py(a)) << "\" x2=\"" << num(v.px(b)) << "\" y2=\""
@@ -247,7 +250,7 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
   // Views and scale: the longest side gets about 800 px (640 per view in 3D).
   std::vector<View> views(dim == 3 ? 2 : 1);
   const double longest = std::max({shown.x(), shown.y(), shown.z()});
-  const double scale = std::clamp((dim == 3 ? 640.0 : 800.0) / longest, 1e-3, 400.0);
+  const double scale = std::min((dim == 3 ? 640.0 : 800.0) / longest, 400.0);
   double x = margin;
   for (size_t k = 0; k < views.size(); ++k) {
     View &v = views[k];

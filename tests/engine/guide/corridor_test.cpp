@@ -81,6 +81,29 @@ TEST(Corridor, SlowAcceleratorsKeepToTheSpeedTheyReachSoon) {
   EXPECT_GE(r.states.size(), 49u); // 3.9 m or more at 0.4 m/s in 0.2 s steps
 }
 
+// Issue 16: a goal tolerance of 10 km made the goal region's loop as large as the tolerance
+// (and overflowed the packed cells); the search's goal region is at most 16 cells.
+TEST(Corridor, HugeGoalToleranceKeepsTheGoalRegionSmall) {
+  Fixture f;
+  CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
+  p.query.goalTolerance = 1e4;
+  p.keepOuts = {straight({3, 1, 0}, {3, 5, 0}, 0.5)};
+  const CorridorResult r = planCorridor(p);
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_LE((f.model->position(r.states.back()) - f.model->position(p.query.goal)).norm(), 16 * 0.05 + 1e-9);
+}
+
+TEST(Corridor, GoalsBeyondTheHorizonFailAtOnce) {
+  Fixture f;
+  f.env = openEnv(2000);
+  CorridorProblem p = f.problem({1, 3, 0}, {1500, 3, 0}, 0.0);
+  p.keepOuts = {straight({3, 1, 0}, {3, 5, 0}, 0.5)};
+  const CorridorResult r = planCorridor(p);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, CorridorStatus::BeyondHorizon);
+  EXPECT_EQ(r.expansions, 0);
+}
+
 TEST(Corridor, StepsAsideForAHeadOnRobot) {
   Fixture f;
   CorridorProblem p = f.problem({5, 3, 0}, {1, 3, 0}, M_PI);

@@ -240,6 +240,30 @@ TEST(Optimizer, EdgeCases) {
   EXPECT_NE(optimizeTrajectory(bad).status.find("invalid problem"), std::string::npos);
 }
 
+TEST(Optimizer, ProblemsTooLargeToFinishAreRefusedBeforeSolving) {
+  // Issue 16: the KKT analysis of a 16,000-step problem outlasted any deadline.
+  const Environment env = world(2, 1000);
+  auto p = problem(env, "unicycle1", vec({1, 5, 0}), vec({801, 5, 0}), 16000);
+  Stopwatch sw;
+  auto r = optimizeTrajectory(p);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, "too large: 16000 steps (at most 2000)");
+  // Ten thousand equal boxes cost the rows of one; as many different ones near the path
+  // would be too many rows.
+  Environment crowd = world(2, 10);
+  crowd.obstacles.assign(10000, box(5, 5, 0.5, 0.5));
+  p = problem(crowd, "unicycle1", vec({1, 5, 0}), vec({9, 5, 0}), 200);
+  r = optimizeTrajectory(p);
+  EXPECT_EQ(r.status.find("too large"), std::string::npos) << r.status;
+  for (int i = 0; i < 10000; ++i)
+    crowd.obstacles[static_cast<size_t>(i)].center.y() += 1e-4 * i;
+  r = optimizeTrajectory(p);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.status.find("too large"), std::string::npos) << r.status;
+  EXPECT_NE(r.status.find("clearance rows (at most 20000)"), std::string::npos) << r.status;
+  EXPECT_LT(sw.seconds(), 60.0); // no solve started: a generous bound for a loaded machine
+}
+
 TEST(Optimizer, ExpiredDeadlineFailsCleanly) {
   const Environment env = world(2, 5);
   auto p = problem(env, "unicycle1", vec({1, 1, 0}), vec({3, 2, 0}), 60);

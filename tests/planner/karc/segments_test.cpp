@@ -2,7 +2,11 @@
 // and warm starts, on hand-made guides.
 #include "karc/planner/karc/segments.hpp"
 
+#include "karc/engine/optimize/prioritized.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace karc {
 namespace {
@@ -53,6 +57,17 @@ TEST(KarcSegments, CountFromLengthOrRequest) {
   EXPECT_EQ(segmentCount(0.5, 0, p), 1);
   EXPECT_EQ(segmentCount(1000.0, 0, p), p.maxSegments);
   EXPECT_EQ(segmentCount(7.0, 5, p), 5);
+}
+
+// Issue 16: one segment of 800 m was one optimisation of 16,000 steps, beyond any deadline.
+TEST(KarcSegments, LongGuidesAreSplitToFitOneOptimisation) {
+  const auto a = line({0, 0, 0}, {800, 0, 0}, 16001), b = line({0, 3, 0}, {4, 3, 0}, 81);
+  const Instance inst = twoRobots(a, b);
+  const int fit = segmentsThatFit(inst, {guide(a), guide(b)});
+  // 16,001 guide states -> about 20,800 steps; three segments must fit in 2000.
+  EXPECT_EQ(fit, static_cast<int>(std::ceil(3.0 * stepsForWarmStart(*inst.robots[0].model, 16001) / 2000)));
+  EXPECT_GE(fit, 30);
+  EXPECT_EQ(segmentsThatFit(inst, {guide(b), guide(b)}), 1);
 }
 
 TEST(KarcSegments, EqualArcCuts) {

@@ -11,7 +11,10 @@
 namespace karc {
 namespace {
 
-constexpr int kBias = 1 << 20;
+constexpr int kBias = 1 << 20; ///< packed grid coordinates lie in (-kBias, kBias)
+/// The search's goal region is at most this many cells wide (a large goal tolerance
+/// would otherwise make the goal cells, and their loop, as large as the tolerance).
+constexpr int kMaxReachCells = 16;
 constexpr int kMaxExpansions = 150'000;
 /// Speeds the search uses are reached from rest within this time (s).
 constexpr double kReachTime = 1.6;
@@ -45,7 +48,10 @@ struct StateKey {
   bool operator==(const StateKey &o) const { return cell == o.cell && k == o.k; }
 };
 struct StateKeyHash {
-  size_t operator()(const StateKey &s) const { return std::hash<std::int64_t>()(s.cell * 1000003 + s.k); }
+  size_t operator()(const StateKey &s) const {
+    // Unsigned: the mix wraps around instead of overflowing.
+    return std::hash<std::uint64_t>()(static_cast<std::uint64_t>(s.cell) * 1000003u + static_cast<std::uint64_t>(s.k));
+  }
 };
 
 class Search {
@@ -85,7 +91,11 @@ public:
       if (b.intersects(box))
         near_.push_back(m);
     }
-    reach_ = std::max(2 * cell_, 0.5 * p.query.goalTolerance);
+    reach_ = std::min(std::max(2 * cell_, 0.5 * p.query.goalTolerance), kMaxReachCells * cell_);
+    // Every cell the search may enter is within the corridor around the path's bounding
+    // box; it must fit the packed grid coordinates.
+    const double extent = (box.max() - start_).cwiseAbs().cwiseMax((box.min() - start_).cwiseAbs()).maxCoeff();
+    fits_ = (extent + p.width + reach_) / cell_ + 4 < kBias;
   }
 
   CorridorResult run() {
@@ -96,6 +106,12 @@ public:
         res.status = CorridorStatus::GoalTaken;
         return res;
       }
+    }
+    // Moves cover at most two cells a step: a goal farther than maxSteps such moves away
+    // is out of reach, whatever the corridor.
+    if (!fits_ || (goal_ - start_).norm() - reach_ > 2 * cell_ * p_.maxSteps) {
+      res.status = CorridorStatus::BeyondHorizon;
+      return res;
     }
     using Entry = std::pair<std::pair<int, int>, int>; // ((f, -g), node)
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
@@ -174,7 +190,8 @@ private:
           if ((q - goal_).norm() <= reach_ + 1e-12 && valid(c, q) && dist_.emplace(pack(c), 0).second)
             frontier.push_back(c);
         }
-    for (int d = 1; !frontier.empty(); ++d) {
+    // Cells farther than maxSteps from the goal region cannot be on any path within the horizon.
+    for (int d = 1; !frontier.empty() && d <= p_.maxSteps && !p_.deadline.expired(); ++d) {
       std::vector<Eigen::Vector3i> next;
       for (const auto &c : frontier)
         for (const auto &mv : moves_) {
@@ -280,6 +297,7 @@ private:
   double cell_ = 0.05;
   std::vector<Eigen::Vector3i> moves_;
   double reach_ = 0.05; ///< the goal region of the search
+  bool fits_ = true;    ///< the corridor fits the packed grid
   std::unordered_map<std::int64_t, double> freeAfter_;
   std::unordered_map<std::int64_t, int> dist_;
   int waitUntil_ = 0;
@@ -298,6 +316,8 @@ const char *statusName(CorridorStatus s) {
     return "solved";
   case CorridorStatus::NoPath:
     return "no path";
+  case CorridorStatus::BeyondHorizon:
+    return "no path: the goal is beyond the search horizon";
   case CorridorStatus::GoalTaken:
     return "goal occupied for ever";
   case CorridorStatus::Deadline:

@@ -19,11 +19,13 @@ namespace karc {
 /// How a corridor search ended (CorridorResult::status).
 enum class CorridorStatus {
   Solved,
-  NoPath,    ///< the corridor is exhausted
+  NoPath, ///< the corridor is exhausted
+  /// the goal is farther than maxSteps moves, or the corridor too large for the grid
+  BeyondHorizon,
   GoalTaken, ///< another robot stays in the goal region for good
   Deadline,  ///< the deadline or the expansion limit stopped the search
 };
-/// "solved", "no path", "goal occupied for ever", "deadline".
+/// "solved", "no path", "no path: the goal is beyond the search horizon", "goal occupied for ever", "deadline".
 const char *statusName(CorridorStatus s);
 
 /// Default clearance beyond the radii (CorridorProblem::margin).
@@ -46,7 +48,7 @@ struct CorridorResult {
   bool success = false;
   /// One model state per step (moving states with the finite-difference velocity where the
   /// model has velocities): front() is query.start; back() is within max(2 cells,
-  /// goalTolerance / 2) of the goal position, with the goal's other components, at a spot
+  /// goalTolerance / 2), at most 16 cells, of the goal position, with the goal's other components, at a spot
   /// that stays clear of every keep-out from then on.
   std::vector<Vec> states;
   int expansions = 0;

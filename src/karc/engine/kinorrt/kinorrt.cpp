@@ -511,7 +511,9 @@ public:
         Vec x = x0;
         for (int d = 1; d <= hi; ++d) {
           x = m.step(x, u, kDt);
-          if (const double e = m.difference(x, target).squaredNorm(); d >= lo && e < best[i][d]) {
+          // The first candidate is always kept, so that every d has a control.
+          if (const double e = m.difference(x, target).squaredNorm();
+              d >= lo && (e < best[i][d] || bestU[i][d].size() == 0)) {
             best[i][d] = e;
             bestU[i][d] = u;
           }

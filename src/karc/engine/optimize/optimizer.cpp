@@ -184,7 +184,28 @@ struct Context {
   std::vector<Motion> motions;      ///< keep-outs as the NLP sees them
   /// Rows already present, (kind, knot, source, sub) -> index in obstacleRows/clearanceRows.
   std::map<std::tuple<int, int, int, int>, size_t> present;
+  /// Obstacles equal to an earlier one: their rows would repeat its rows.
+  std::vector<bool> duplicate;
 };
+
+std::vector<bool> duplicates(const std::vector<Obstacle> &obs) {
+  using Key = std::tuple<int, double, double, double, double, double, double, double>;
+  std::map<Key, size_t> first;
+  std::vector<bool> dup(obs.size(), false);
+  for (size_t o = 0; o < obs.size(); ++o) {
+    const Obstacle &b = obs[o];
+    const Key key{static_cast<int>(b.type),
+                  b.center.x(),
+                  b.center.y(),
+                  b.center.z(),
+                  b.half.x(),
+                  b.half.y(),
+                  b.half.z(),
+                  b.radius};
+    dup[o] = !first.emplace(key, o).second;
+  }
+  return dup;
+}
 
 enum Kind { KObstacle, KMoving, KPostEnd, KTimed };
 
@@ -245,6 +266,8 @@ int addRows(Context &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo, do
     }
   };
   for (size_t o = 0; o < obs.size(); ++o) {
+    if (c.duplicate[o])
+      continue;
     std::vector<bool> near(static_cast<size_t>(c.T + 1), false);
     for (int k = 1; k <= c.T; ++k)
       near[static_cast<size_t>(k)] =
@@ -481,6 +504,9 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
   };
   if (auto why = invalid(p))
     return finish("invalid problem: " + *why);
+  if (p.steps > kMaxOptimizeSteps)
+    return finish("too large: " + std::to_string(p.steps) + " steps (at most " + std::to_string(kMaxOptimizeSteps) +
+                  ")");
   const Model &model = *p.query.model;
   Context c(p, model);
   c.T = p.steps;
@@ -548,6 +574,7 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
   if (p.restAtEnd)
     s.zeroAtEnd = model.restIndices();
   s.obstacles = &p.env->obstacles;
+  c.duplicate = duplicates(p.env->obstacles);
   c.motions = p.keepOuts;
   s.motions = &c.motions;
   for (const Motion &mo : c.motions)
@@ -577,6 +604,9 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
   for (int pass = 0; pass < kMaxPasses; ++pass) {
     if (p.deadline.expired())
       return finish(last.empty() ? "deadline passed before solving" : last + "; deadline passed");
+    if (const size_t rows = s.obstacleRows.size() + s.clearanceRows.size(); rows > kMaxClearanceRows)
+      return finish((last.empty() ? "" : last + "; ") + "too large: " + std::to_string(rows) +
+                    " clearance rows (at most " + std::to_string(kMaxClearanceRows) + ")");
     SolveOutcome out = solve(s, p, options.linearSolver);
     res.iterations += out.iterations;
     if (out.z.empty())

@@ -17,6 +17,12 @@
 
 namespace karc {
 
+/// Problems larger than this are refused before IPOPT starts (status "too large: ..."):
+/// the analysis of the KKT matrix, which no deadline interrupts, and its memory grow with
+/// the problem; at these sizes it takes well under a second (docs/optimizer.md).
+inline constexpr int kMaxOptimizeSteps = 2000;
+inline constexpr size_t kMaxClearanceRows = 20000;
+
 /// A disc/sphere at `center` that must be kept clear during [t0, t1] (absolute time).
 struct TimedKeepOut {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();

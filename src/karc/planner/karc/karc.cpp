@@ -43,7 +43,12 @@ bool segmentGuides(KarcRun &run) {
     guides.push_back(std::move(*paths[static_cast<size_t>(i)]));
     maxLen = std::max(maxLen, guides.back().length);
   }
-  const int m = segmentCount(maxLen, run.opts.segments, run.params);
+  int m = segmentCount(maxLen, run.opts.segments, run.params);
+  if (const int fit = segmentsThatFit(run.inst, guides); fit > m) {
+    run.log("segments raised from " + std::to_string(m) + " to " + std::to_string(fit) +
+            " so that every window fits one optimisation");
+    m = fit;
+  }
   run.segments.emplace(run.inst, std::move(guides), m, run.params);
   run.stats.segments = m;
   run.stats.subgoalsMoved = run.segments->subgoalsMoved();

@@ -1,5 +1,8 @@
 #include "karc/planner/karc/segments.hpp"
 
+#include "karc/engine/optimize/optimizer.hpp"
+#include "karc/engine/optimize/prioritized.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,6 +12,15 @@ int segmentCount(double maxLength, int requested, const KarcParams &params) {
   if (requested > 0)
     return requested;
   return std::clamp(static_cast<int>(std::lround(maxLength / params.segmentLength)), 1, params.maxSegments);
+}
+
+int segmentsThatFit(const Instance &inst, const std::vector<GuidePath> &guides) {
+  int fit = 1;
+  for (size_t i = 0; i < guides.size(); ++i) {
+    const double steps = stepsForWarmStart(*inst.robots[i].model, guides[i].states.size());
+    fit = std::max(fit, static_cast<int>(std::ceil(3.0 * steps / kMaxOptimizeSteps)));
+  }
+  return fit;
 }
 
 std::vector<size_t> equalArcCuts(const std::vector<Eigen::Vector3d> &pos, int m) {

@@ -16,6 +16,11 @@ namespace karc {
 /// clamped to [1, maxSegments].
 int segmentCount(double maxLength, int requested, const KarcParams &params);
 
+/// The fewest segments for which a window of three of them (what adaptation merges) fits
+/// one optimisation (kMaxOptimizeSteps) for every robot's guide: K-ARC raises m to it, so
+/// that a long guide is split instead of making an optimisation too large to finish.
+int segmentsThatFit(const Instance &inst, const std::vector<GuidePath> &guides);
+
 /// Guide state indices of the cuts of a path (footprint positions) into m pieces of equal
 /// arc length: cut[0] = 0, cut[m] = last, non-decreasing.
 std::vector<size_t> equalArcCuts(const std::vector<Eigen::Vector3d> &positions, int m);
