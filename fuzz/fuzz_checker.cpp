@@ -5,6 +5,7 @@
 // solution reader lets through. It must report violations, never crash or hang.
 #include "karc/check/checker.hpp"
 #include "karc/io/error.hpp"
+#include "karc/io/instance.hpp"
 
 #include <fuzzer/FuzzedDataProvider.h>
 

@@ -14,7 +14,9 @@ case "${1:-}" in
   kind=address
   [[ "$1" == --sanitize=thread ]] && kind=thread
   dir=build-${kind:0:1}san
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKARC_SANITIZE=$kind -DKARC_BUILD_BENCH=OFF >/dev/null
+  # -O1 -g1: fast enough to compile and run the suite, with function names and lines in reports.
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
+    -DKARC_SANITIZE=$kind -DKARC_BUILD_BENCH=OFF >/dev/null
   cmake --build "$dir" -j "$(nproc)"
   reports=$PWD/$dir/reports
   rm -rf "$reports" && mkdir -p "$reports"
