@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 /// kLimit seconds and must end within kLimit + kMargin, a margin a machine busy with
 /// parallel builds (or a sanitizer build) keeps.
 constexpr double kLimit = 2.0;
-constexpr double kMargin = 3.0;
+constexpr double kMargin = 4.0;
 
 class CliExtreme : public ::testing::Test {
 protected:

@@ -122,10 +122,12 @@ TEST(Checker, StatesBeyondTheNumericRangeAreViolationsNotOverflows) {
   drive(other, unicycle(), v({0.5, 0}), 10);
   const CheckReport rep = checkSolution(two, solution({wild, other}));
   ASSERT_FALSE(rep.valid());
-  for (const Violation &x : rep.violations)
-    EXPECT_NE(x.kind, "collision") << describe(x);
-  EXPECT_EQ(rep.violations.front().kind, "state");
-  EXPECT_NE(rep.violations.front().message.find("numeric range"), std::string::npos);
+  bool outOfRange = false;
+  for (const Violation &x : rep.violations) {
+    EXPECT_NE(x.kind, ViolationKind::Collision) << describe(x);
+    outOfRange |= x.kind == ViolationKind::State && x.step == 1 && x.message.find("numeric range") != std::string::npos;
+  }
+  EXPECT_TRUE(outOfRange);
 }
 
 TEST(Checker, RejectsGoalNotReached) {

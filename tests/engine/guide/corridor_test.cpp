@@ -89,7 +89,7 @@ TEST(Corridor, HugeGoalToleranceKeepsTheGoalRegionSmall) {
   p.query.goalTolerance = 1e4;
   p.keepOuts = {straight({3, 1, 0}, {3, 5, 0}, 0.5)};
   const CorridorResult r = planCorridor(p);
-  ASSERT_TRUE(r.success) << r.status;
+  ASSERT_TRUE(r.success) << statusName(r.status);
   EXPECT_LE((f.model->position(r.states.back()) - f.model->position(p.query.goal)).norm(), 16 * 0.05 + 1e-9);
 }
 
@@ -100,7 +100,7 @@ TEST(Corridor, GoalsBeyondTheHorizonFailAtOnce) {
   p.keepOuts = {straight({3, 1, 0}, {3, 5, 0}, 0.5)};
   const CorridorResult r = planCorridor(p);
   EXPECT_FALSE(r.success);
-  EXPECT_EQ(r.status, CorridorStatus::BeyondHorizon);
+  EXPECT_TRUE(r.status == CorridorStatus::BeyondHorizon) << statusName(r.status);
   EXPECT_EQ(r.expansions, 0);
 }
 
