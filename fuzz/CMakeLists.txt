@@ -1,9 +1,9 @@
 # libFuzzer targets for the readers and the checker (docs/hardening.md). Configured by the
-# top-level CMakeLists.txt with -DKARC_FUZZ=ON and clang; only the sources they need (no
-# planners, engines or renderers, so no OMPL or IPOPT) are built, with the fuzzer's
-# coverage instrumentation, ASan and UBSan.
+# top-level CMakeLists.txt with -DKARC_FUZZ=ON and clang. Only the folders they need are
+# built (base layer, files, checker, models, geometry, util: no OMPL, IPOPT or SQLite),
+# with the fuzzer's coverage instrumentation, ASan and UBSan.
 file(GLOB_RECURSE KARC_FUZZ_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/karc/*.cpp)
-list(FILTER KARC_FUZZ_LIB_SOURCES EXCLUDE REGEX "/src/karc/(engine|planner|render|scenario)/")
+list(FILTER KARC_FUZZ_LIB_SOURCES INCLUDE REGEX "/src/karc/(check|core|geometry|io|model|util)/")
 add_library(karc_fuzzlib STATIC ${KARC_FUZZ_LIB_SOURCES})
 target_include_directories(karc_fuzzlib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(karc_fuzzlib PUBLIC Eigen3::Eigen yaml-cpp)
