@@ -2,13 +2,15 @@
 
 #include "karc/io/error.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 namespace karc::bench {
 namespace {
 
-bool anyOption(const std::string &name) { return name == "segments"; }
+bool anyOption(const std::string &name) { return name == "segments" || name == "kcbs-low-level"; }
 
 Experiment parse(const std::string &yaml) { return parseExperiment(yaml, "exp.yaml", KARC_DATA_DIR, anyOption); }
 
@@ -121,6 +123,17 @@ TEST(Experiment, ShippedExperimentsRead) {
   const Experiment dbcbs = loadExperiment((bench / "dbcbs.yaml").string(), anyOption);
   EXPECT_GT(dbcbs.cases.size(), 50u);
   EXPECT_EQ(dbcbs.timeLimit, 300.0);
+}
+
+TEST(Experiment, ShippedExperimentsTakeOnlyRealPlanOptions) {
+  // The real check: `karc bench --list` refuses options `karc plan` does not have.
+  const std::filesystem::path bench = std::filesystem::path(KARC_DATA_DIR).parent_path() / "bench";
+  for (const char *file : {"quick.yaml", "paper.yaml", "dbcbs.yaml"}) {
+    const std::string cmd =
+        std::string(KARC_BINARY) + " bench '" + (bench / file).string() + "' --list >/dev/null 2>&1";
+    const int status = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << file;
+  }
 }
 
 TEST(Experiment, Shards) {
