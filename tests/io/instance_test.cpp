@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -41,40 +42,9 @@ std::string loadError(const std::string &name) {
   }
 }
 
-// Files that use models karc does not implement (trailers, single integrators, the
-// unsuffixed unicycle_first_order of bugtrap.yaml).
-const std::set<std::string> kUnknownModel = {"bugtrap",
-                                             "gen_p10_n2_1_hetero",
-                                             "gen_p10_n2_4_hetero",
-                                             "gen_p10_n4_0_hetero",
-                                             "gen_p10_n4_1_hetero",
-                                             "gen_p10_n4_2_hetero",
-                                             "gen_p10_n4_3_hetero",
-                                             "gen_p10_n4_4_hetero",
-                                             "gen_p10_n8_0_hetero",
-                                             "gen_p10_n8_1_hetero",
-                                             "gen_p10_n8_2_hetero",
-                                             "gen_p10_n8_3_hetero",
-                                             "gen_p10_n8_4_hetero",
-                                             "swap1_trailer",
-                                             "swap2_hetero",
-                                             "swap2_trailer",
-                                             "swap3_trailer",
-                                             "swap4_trailer",
-                                             "wall",
-                                             "window4_trailer"};
-
-// Known models but not a valid problem: "file:line: field" and what the message must name.
+// Every file loads with its robots' real footprints (dynobench's boxes, the car's trailer)
+// but one: a valid problem cannot ask two robots to end at the same place.
 const std::map<std::string, std::pair<std::string, std::string>> kInvalid = {
-    {"alcove_unicycle",
-     {"alcove_unicycle.yaml:16: robots[0].start: ",
-      "robot 0 (radius 0.28) collides with obstacle 0 (environment.obstacles[0] at line 5)"}},
-    {"at_goal_unicycle",
-     {"at_goal_unicycle.yaml:13: robots[0].start: ",
-      "robot 0 (radius 0.28) collides with obstacle 0 (environment.obstacles[0] at line 5)"}},
-    {"gen_p10_n16_0",
-     {"gen_p10_n16_0.yaml:77: robots[2].start: ",
-      "robot 2 (radius 0.28) collides with obstacle 4 (environment.obstacles[4] at line 37)"}},
     {"infeasible_0", {"infeasible_0.yaml:11: robots[1].goal: ", "robot 1 overlaps robot 0"}}};
 
 TEST(Instance, EveryDbcbsFileLoadsOrIsRejectedForAKnownReason) {
@@ -84,16 +54,14 @@ TEST(Instance, EveryDbcbsFileLoadsOrIsRejectedForAKnownReason) {
   for (const auto &name : names) {
     SCOPED_TRACE(name);
     const std::string err = loadError(name);
-    if (kUnknownModel.count(name)) {
-      EXPECT_NE(err.find("unknown model"), std::string::npos) << err;
-    } else if (auto it = kInvalid.find(name); it != kInvalid.end()) {
+    if (auto it = kInvalid.find(name); it != kInvalid.end()) {
       EXPECT_NE(err.find(it->second.first + it->second.second), std::string::npos) << err;
     } else {
       EXPECT_EQ(err, "");
       ++loaded;
     }
   }
-  EXPECT_EQ(loaded, 75 - 20 - 4);
+  EXPECT_EQ(loaded, 74);
 }
 
 TEST(Instance, LoadsTheDbcbsFieldsAndAliases) {
@@ -101,9 +69,12 @@ TEST(Instance, LoadsTheDbcbsFieldsAndAliases) {
   ASSERT_EQ(inst.robots.size(), 2u);
   EXPECT_EQ(inst.env.dim, 2);
   EXPECT_EQ(inst.robots[0].type, "unicycle_second_order_0");
-  EXPECT_EQ(inst.robots[0].model->name(), "unicycle2");
+  EXPECT_EQ(inst.robots[0].model->name(), "unicycle_second_order_0");
   EXPECT_EQ(inst.robots[0].start.size(), 5);
-  EXPECT_EQ(inst.robots[0].radius, 0.28);
+  // dynobench's 0.5 x 0.25 m box; planners keep clear the disc that covers it.
+  ASSERT_EQ(inst.robots[0].footprint.parts.size(), 1u);
+  EXPECT_EQ(inst.robots[0].footprint.parts[0].shape, FootprintPart::Shape::Box);
+  EXPECT_DOUBLE_EQ(inst.robots[0].radius, std::hypot(0.25, 0.125));
   EXPECT_EQ(inst.goalTolerance, 0.2);
   EXPECT_GT(inst.robots[0].line, 0);
   const Instance sphere = loadInstance((kDbcbs / "swap1_unicycle_sphere.yaml").string());
@@ -164,7 +135,7 @@ void expectSameInstance(const Instance &a, const Instance &b) {
 
 TEST(Instance, RoundTripsThroughYaml) {
   for (const auto &name : instanceFiles()) {
-    if (kUnknownModel.count(name) || kInvalid.count(name))
+    if (kInvalid.count(name))
       continue;
     SCOPED_TRACE(name);
     const Instance a = loadInstance((kDbcbs / (name + ".yaml")).string());

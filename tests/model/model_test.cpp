@@ -81,12 +81,11 @@ TEST(Model, DimensionsAndBoundsAreConsistent) {
 }
 
 TEST(Model, AliasesResolveToTheCanonicalModel) {
-  const std::vector<std::pair<std::string, std::string>> aliases = {{"unicycle1_v0", "unicycle1"},
-                                                                    {"unicycle_first_order_0", "unicycle1"},
-                                                                    {"unicycle2_v0", "unicycle2"},
-                                                                    {"unicycle_second_order_0", "unicycle2"},
-                                                                    {"double_integrator_0", "double_integrator"},
-                                                                    {"integrator2_2d_v0", "double_integrator"}};
+  const std::vector<std::pair<std::string, std::string>> aliases = {
+      {"unicycle1_v0", "unicycle_first_order_0"},  {"unicycle_first_order", "unicycle_first_order_0"},
+      {"unicycle2_v0", "unicycle_second_order_0"}, {"double_integrator_0", "double_integrator"},
+      {"integrator2_2d_v0", "double_integrator"},  {"single_integrator", "integrator1_2d_v0"},
+      {"single_integrator_0", "integrator1_2d_v0"}};
   for (const auto &[alias, canonical] : aliases) {
     SCOPED_TRACE(alias);
     const ModelPtr a = makeModel(alias);
@@ -101,9 +100,97 @@ TEST(Model, AliasesResolveToTheCanonicalModel) {
   EXPECT_EQ(u->radius(), 0.28);
   EXPECT_EQ(s->controlUpper()[1], 2.0);
   EXPECT_EQ(u->controlUpper()[1], 0.5);
-  for (const char *unknown : {"", "unicycle_first_order", "car_first_order_with_1_trailers_0", "single_integrator",
-                              "Unicycle1", "unicycle1 "})
+  for (const char *unknown :
+       {"", "unicycle_first_order_1", "car_first_order_with_2_trailers_0", "Unicycle1", "unicycle1 "})
     EXPECT_EQ(makeModel(unknown), nullptr) << unknown;
+}
+
+TEST(Model, FootprintsAreDynobenchs) {
+  // karc's own unicycles keep the paper's 0.28 m disc; dynobench's are 0.5 x 0.25 m boxes.
+  for (const char *name : {"unicycle1", "unicycle2"}) {
+    const ModelPtr m = makeModel(name);
+    EXPECT_TRUE(m->footprint().isDisc()) << name;
+    EXPECT_EQ(m->radius(), 0.28);
+  }
+  for (const char *name : {"unicycle_first_order_0", "unicycle_second_order_0"}) {
+    const ModelPtr m = makeModel(name);
+    ASSERT_EQ(m->footprint().parts.size(), 1u) << name;
+    const FootprintPart &p = m->footprint().parts[0];
+    EXPECT_EQ(p.shape, FootprintPart::Shape::Box);
+    EXPECT_EQ(p.half, Eigen::Vector2d(0.25, 0.125));
+    EXPECT_EQ(p.angle, 2);
+    EXPECT_DOUBLE_EQ(m->radius(), std::hypot(0.25, 0.125));
+  }
+  const ModelPtr car = makeModel("car_first_order_with_1_trailers_0");
+  ASSERT_EQ(car->footprint().parts.size(), 2u);
+  const FootprintPart &body = car->footprint().parts[0], &trailer = car->footprint().parts[1];
+  EXPECT_EQ(body.half, Eigen::Vector2d(0.25, 0.125));
+  EXPECT_EQ(body.angle, 2);
+  EXPECT_EQ(trailer.half, Eigen::Vector2d(0.15, 0.125));
+  EXPECT_EQ(trailer.angle, 3);
+  EXPECT_EQ(trailer.offset, Eigen::Vector2d(-0.5, 0.0)); // the hitch length, behind along theta1
+  // The trailer's centre sits 0.5 m behind the car along the trailer's own heading.
+  const PartPose tp = partPose(trailer, {1.0, 2.0, 0.0}, kPi / 2);
+  EXPECT_NEAR(tp.centre.x(), 1.0, 1e-15);
+  EXPECT_NEAR(tp.centre.y(), 1.5, 1e-15);
+  EXPECT_DOUBLE_EQ(car->radius(), std::hypot(0.65, 0.125));
+  for (const char *name : {"double_integrator", "integrator1_2d_v0", "integrator2_3d_v0"}) {
+    EXPECT_TRUE(makeModel(name)->footprint().isDisc()) << name;
+    EXPECT_EQ(makeModel(name)->radius(), 0.1) << name;
+  }
+}
+
+TEST(Model, CarWithTrailerFollowsDynobench) {
+  const ModelPtr m = makeModel("car_first_order_with_1_trailers_0");
+  EXPECT_EQ(m->stateDim(), 4);
+  EXPECT_EQ(m->controlDim(), 2);
+  EXPECT_EQ(m->angleIndices(), (std::vector<int>{2, 3}));
+  EXPECT_EQ(m->controlLower(), (Vec(2) << -0.1, -kPi / 3).finished());
+  EXPECT_EQ(m->controlUpper(), (Vec(2) << 0.5, kPi / 3).finished());
+  EXPECT_FALSE(m->stateLower().allFinite());
+  const auto limits = m->angleLimits();
+  ASSERT_EQ(limits.size(), 1u);
+  EXPECT_EQ(limits[0].a, 2);
+  EXPECT_EQ(limits[0].b, 3);
+  EXPECT_DOUBLE_EQ(limits[0].limit, kPi / 4);
+  Vec x(4), u(2);
+  x << 1.0, 2.0, 0.4, 0.1;
+  u << 0.5, 0.3;
+  const Vec f = m->dynamics(x, u);
+  EXPECT_DOUBLE_EQ(f[0], 0.5 * std::cos(0.4));
+  EXPECT_DOUBLE_EQ(f[1], 0.5 * std::sin(0.4));
+  EXPECT_DOUBLE_EQ(f[2], 0.5 / 0.25 * std::tan(0.3));      // wheelbase l = 0.25
+  EXPECT_DOUBLE_EQ(f[3], 0.5 / 0.5 * std::sin(0.4 - 0.1)); // hitch length 0.5
+  // Driving straight on pulls the trailer into line.
+  Vec y = x;
+  u << 0.5, 0.0;
+  for (int k = 0; k < 200; ++k)
+    y = m->step(y, u, kMaxStepDuration);
+  EXPECT_NEAR(wrapAngle(y[2] - y[3]), 0.0, 1e-3);
+}
+
+TEST(Model, Integrator2_3dFollowsDynobench) {
+  const ModelPtr m = makeModel("integrator2_3d_v0");
+  EXPECT_EQ(m->stateDim(), 6);
+  EXPECT_EQ(m->controlDim(), 3);
+  EXPECT_EQ(m->workspaceDim(), 3);
+  EXPECT_EQ(m->stateUpper().tail<3>(), Eigen::Vector3d::Constant(0.5));
+  EXPECT_EQ(m->stateLower().tail<3>(), Eigen::Vector3d::Constant(-0.5));
+  EXPECT_EQ(m->controlUpper(), Eigen::Vector3d::Constant(2.0));
+  EXPECT_EQ(m->controlLower(), Eigen::Vector3d::Constant(-2.0));
+  EXPECT_FALSE(m->stateUpper().head<3>().allFinite());
+  EXPECT_TRUE(m->angleIndices().empty());
+  Vec x(6), u(3);
+  x << 1, 2, 3, 0.1, -0.2, 0.3;
+  u << 1, -1, 2;
+  EXPECT_EQ(m->dynamics(x, u), (Vec(6) << 0.1, -0.2, 0.3, 1, -1, 2).finished());
+  Vec moving = m->restState({1, 2, 3}, 0);
+  moving[5] = 0.2;
+  EXPECT_FALSE(m->holdControl(moving).has_value());
+  // Braking reaches rest within the control bounds.
+  for (int k = 0; k < 3; ++k)
+    moving = m->step(moving, *m->brakeControl(moving, kMaxStepDuration), kMaxStepDuration);
+  EXPECT_TRUE(m->holdControl(moving).has_value());
 }
 
 TEST(Model, HoldControlKeepsTheStateBitForBit) {
@@ -155,7 +242,7 @@ TEST(Model, RestStateAndPosition) {
     EXPECT_EQ(q.x(), 1.5);
     EXPECT_EQ(q.y(), -2.0);
     EXPECT_EQ(q.z(), m->workspaceDim() == 3 ? 3.0 : 0.0);
-    if (m->name() != "double_integrator")
+    if (m->maxTurnRate() > 0)
       EXPECT_EQ(m->heading(x), 0.7);
   }
 }

@@ -34,11 +34,15 @@ void expectCross(const Instance &inst, int n, double z) {
     EXPECT_EQ(r.start, r.model->restState(s, yaw)) << "robot " << i << " not at rest";
     EXPECT_EQ(r.goal, r.model->restState(g, yaw)) << "robot " << i << " not at rest at the goal";
     EXPECT_DOUBLE_EQ(s.z(), z);
-    // Each robot drives along its lane towards the other end, where its partner starts.
-    const Eigen::Vector3d dir(std::cos(yaw), std::sin(yaw), 0);
-    EXPECT_NEAR((g - s).normalized().dot(dir), 1.0, 1e-12);
+    // Each robot drives along its lane towards the other end, where its partner starts:
+    // planar robots facing that way, aerial ones at zero attitude.
+    const Eigen::Vector3d dir = (g - s).normalized();
+    if (r.model->workspaceDim() == 3)
+      EXPECT_EQ(yaw, 0.0) << "robot " << i;
+    else
+      EXPECT_NEAR(dir.dot(Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0)), 1.0, 1e-12);
     EXPECT_DOUBLE_EQ((g - s).norm(), side - 2);
-    const bool horizontal = std::abs(std::sin(yaw)) < 1e-12;
+    const bool horizontal = std::abs(dir.y()) < 1e-12;
     (horizontal ? rows : cols).insert(horizontal ? s.y() : s.x());
     const double along = horizontal ? s.x() : s.y();
     EXPECT_TRUE(along == 1.0 || along == side - 1) << "robot " << i;
@@ -157,10 +161,10 @@ TEST(Scenario, QuadrotorInletFreeSpaceIsCorridorPlusPocket) {
   EXPECT_GT((parked - passing).norm(), 2 * r);
 }
 
-TEST(Scenario, ModelAliasesResolveToTheCanonicalName) {
-  const Instance inst = makeScenario("open-cross", 4, "unicycle_second_order_0");
-  EXPECT_EQ(inst.robots[0].type, "unicycle2");
-  EXPECT_EQ(inst.name, "open_cross_4_unicycle2");
+TEST(Scenario, DynobenchBoxUnicyclesAreNotThePapersDiscs) {
+  // The paper's scenarios are defined for karc's disc unicycles; dynobench's names are box models.
+  EXPECT_THROW(makeScenario("open-cross", 4, "unicycle_second_order_0"), InputError);
+  EXPECT_EQ(makeScenario("open-cross", 4, "unicycle2").robots[0].type, "unicycle2");
 }
 
 TEST(Scenario, BadRequestsAreInputErrors) {

@@ -82,6 +82,7 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
       out.push_back(make(ViolationKind::Length, robot, -1, t0, "control of wrong dimension"));
       return out;
     }
+  const bool disc = q.footprint.parts.empty() || q.footprint.isDisc();
   if (m.distance(traj.states.front(), q.start) > 1e-9)
     out.push_back(make(ViolationKind::Start, robot, 0, t0, "first state is not the start"));
   double t = t0;
@@ -101,12 +102,18 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
       if (x[i] < m.stateLower()[i] - 1e-9 || x[i] > m.stateUpper()[i] + 1e-9)
         out.push_back(make(ViolationKind::State, robot, ki, t,
                            "component " + std::to_string(i) + " = " + fmt(x[i]) + " out of bounds"));
+    for (const AngleLimit &l : m.angleLimits())
+      if (const double gap = wrapAngle(x[l.a] - x[l.b]); std::abs(gap) > l.limit + 1e-9)
+        out.push_back(make(ViolationKind::State, robot, ki, t,
+                           "components " + std::to_string(l.a) + " and " + std::to_string(l.b) + " differ by " +
+                               fmt(gap) + ", beyond " + fmt(l.limit)));
     const Eigen::Vector3d p = m.position(x);
     if (!env.inside(p))
       out.push_back(make(ViolationKind::Workspace, robot, ki, t, "footprint centre outside the workspace"));
     if (k + 1 == traj.states.size()) {
       if (k == 0)
-        if (int o = env.collidingObstacle(p, q.radius); o >= 0) {
+        if (int o = disc ? env.collidingObstacle(p, q.radius) : place(q.footprint, m, x).collidingObstacle(env);
+            o >= 0) {
           out.push_back(
               make(ViolationKind::Obstacle, robot, ki, t, "footprint overlaps obstacle " + std::to_string(o)));
           out.back().other = o;
@@ -129,7 +136,9 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
     if (!(err <= kDynamicsTolerance))
       out.push_back(make(ViolationKind::Dynamics, robot, ki, t, "Euler step off by " + fmt(err)));
     const Eigen::Vector3d pn = m.position(traj.states[k + 1]);
-    if (int o = env.collidingObstacle(p, pn, q.radius); o >= 0) {
+    if (int o =
+            disc ? env.collidingObstacle(p, pn, q.radius) : sweptObstacle(env, q.footprint, m, x, traj.states[k + 1]);
+        o >= 0) {
       out.push_back(make(ViolationKind::Obstacle, robot, ki, t, "footprint overlaps obstacle " + std::to_string(o)));
       out.back().other = o;
     }
@@ -179,14 +188,30 @@ CheckReport checkSolution(const Instance &inst, const Solution &sol) {
   }
   if (!wellFormed)
     return rep;
-  for (size_t i = 0; i < inst.robots.size(); ++i)
-    motions.push_back(motionOf(*inst.robots[i].model, sol.result[i], inst.robots[i].radius));
+  std::vector<Footprint> shapes;
+  for (const auto &r : inst.robots)
+    shapes.push_back(r.shape());
+  std::vector<BodyMotion> bodies;
+  for (size_t i = 0; i < inst.robots.size(); ++i) {
+    const auto &r = inst.robots[i];
+    // Disc footprints: the closed form; others: the bisection of check/footprint_check.hpp.
+    motions.push_back(motionOf(*r.model, sol.result[i], r.radius));
+    bodies.push_back(bodyMotionOf(*r.model, shapes[i], sol.result[i]));
+  }
+  auto conflict = [&](size_t i, size_t j) {
+    if (shapes[i].isDisc() && shapes[j].isDisc())
+      return firstConflict(motions[i], motions[j], 0.0, rep.makespan);
+    return firstContact(bodies[i], bodies[j], 0.0, rep.makespan);
+  };
   for (size_t i = 0; i < motions.size(); ++i)
     for (size_t j = i + 1; j < motions.size(); ++j)
-      if (auto c = firstConflict(motions[i], motions[j], 0.0, rep.makespan)) {
-        Violation v = make(ViolationKind::Collision, static_cast<int>(i), stepAt(motions[i], c->time), c->time,
-                           "closer than " + fmt(motions[i].radius + motions[j].radius) + " to robot " +
-                               std::to_string(j) + " (min distance " + fmt(c->distance) + ")");
+      if (auto c = conflict(i, j)) {
+        const bool discs = shapes[i].isDisc() && shapes[j].isDisc();
+        Violation v =
+            make(ViolationKind::Collision, static_cast<int>(i), stepAt(motions[i], c->time), c->time,
+                 discs ? "closer than " + fmt(motions[i].radius + motions[j].radius) + " to robot " +
+                             std::to_string(j) + " (min distance " + fmt(c->distance) + ")"
+                       : "footprint meets robot " + std::to_string(j) + "'s (separation " + fmt(c->distance) + ")");
         v.other = static_cast<int>(j);
         rep.violations.push_back(v);
       }

@@ -3,6 +3,7 @@
 // straight Euler motion, and robot-robot clearance in continuous time (check/motion.hpp).
 #pragma once
 
+#include "karc/check/footprint_check.hpp"
 #include "karc/check/motion.hpp"
 #include "karc/core/instance.hpp"
 #include "karc/core/query.hpp"

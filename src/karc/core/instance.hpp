@@ -14,8 +14,13 @@ struct RobotSpec {
   std::string type; ///< the model name as written in the file
   ModelPtr model;
   Vec start, goal;
-  double radius = 0.0; ///< footprint radius (the model's unless overridden)
+  /// What the checker tests: the model's footprint, or a disc of `radius` when the file sets
+  /// one; left empty (robots built in code), the disc of `radius` (shape()).
+  Footprint footprint;
+  double radius = 0.0; ///< radius of the disc covering the footprint (Model::radius unless overridden)
   int line = 0;        ///< line of the robot entry in the problem file (0: generated)
+
+  Footprint shape() const { return footprint.parts.empty() ? Footprint::disc(radius) : footprint; }
 };
 
 struct Instance {

@@ -8,12 +8,13 @@ namespace karc {
 
 struct RobotQuery {
   const Model *model = nullptr;
-  double radius = 0.0;
+  double radius = 0.0; ///< the disc planners keep clear (covers the footprint)
   Vec start, goal;
   double goalTolerance = 0.2;
+  Footprint footprint; ///< what the checker tests; none: the disc of `radius`
 };
 
-/// Robot `robot` of the instance: its model, radius, start, goal and the goal tolerance.
+/// Robot `robot` of the instance: its model, radius, start, goal, the goal tolerance and footprint.
 RobotQuery queryOf(const Instance &inst, int robot);
 
 } // namespace karc

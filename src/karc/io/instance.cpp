@@ -117,8 +117,10 @@ Instance parseInstance(const std::string &text, const std::string &source) {
         (std::string(key) == "start" ? spec.start : spec.goal) = v;
       }
       spec.radius = spec.model->radius();
+      spec.footprint = spec.model->footprint();
       if (r["radius"]) {
         spec.radius = c.length(r["radius"], f + ".radius");
+        spec.footprint = Footprint::disc(spec.radius);
       }
       inst.robots.push_back(std::move(spec));
     }
@@ -142,20 +144,27 @@ void validateInstance(const Instance &inst) {
         if (x[k] < r.model->stateLower()[k] || x[k] > r.model->stateUpper()[k])
           inputError(inst.source, r.line, f,
                      "component " + std::to_string(k) + " = " + formatDouble(x[k]) + " is outside the model's bounds");
+      for (const AngleLimit &l : r.model->angleLimits())
+        if (std::abs(wrapAngle(x[l.a] - x[l.b])) > l.limit)
+          inputError(inst.source, r.line, f,
+                     "components " + std::to_string(l.a) + " and " + std::to_string(l.b) + " differ by more than " +
+                         formatDouble(l.limit));
       const Eigen::Vector3d p = r.model->position(x);
       if (!inst.env.inside(p))
         inputError(inst.source, r.line, f, "position is outside the workspace");
-      if (int o = inst.env.collidingObstacle(p, r.radius); o >= 0)
+      const Footprint shape = r.shape();
+      const PlacedFootprint placed = place(shape, *r.model, x);
+      if (int o = placed.collidingObstacle(inst.env); o >= 0)
         inputError(inst.source, r.line, f,
-                   "robot " + std::to_string(i) + " (radius " + formatDouble(r.radius) + ") collides with obstacle " +
+                   "robot " + std::to_string(i) + " (" + describeFootprint(shape) + ") collides with obstacle " +
                        std::to_string(o) +
                        (inst.env.obstacles[o].line ? " (environment.obstacles[" + std::to_string(o) + "] at line " +
                                                          std::to_string(inst.env.obstacles[o].line) + ")"
                                                    : ""));
       for (size_t j = 0; j < i; ++j) {
         const auto &q = inst.robots[j];
-        const Eigen::Vector3d pj = q.model->position(isStart ? q.start : q.goal);
-        if ((p - pj).norm() < r.radius + q.radius)
+        const Footprint other = q.shape();
+        if (placed.separation(place(other, *q.model, isStart ? q.start : q.goal)) < 0.0)
           inputError(inst.source, r.line, f, "robot " + std::to_string(i) + " overlaps robot " + std::to_string(j));
       }
     }

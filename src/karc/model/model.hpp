@@ -1,8 +1,11 @@
 // Robot dynamics: one interface for every model karc plans for.
-// A model is x' = f(x, u) with box bounds on x and u, a disc (2D) or sphere (3D)
-// footprint centred on the position part of the state, and the explicit Euler step
-// x+ = x + f(x, u) dt that every planner, the optimiser and the checker share.
+// A model is x' = f(x, u) with box bounds on x and u, a footprint (geometry/footprint.hpp:
+// a disc or sphere on the position part of the state, or boxes turned by its angles), and
+// the explicit Euler step x+ = x + f(x, u) dt that every planner, the optimiser and the
+// checker share.
 #pragma once
+
+#include "karc/geometry/footprint.hpp"
 
 #include <Eigen/Dense>
 #include <limits>
@@ -18,6 +21,12 @@ using Mat = Eigen::MatrixXd;
 
 /// Largest duration a control may be held for (db-CBS's dt).
 inline constexpr double kMaxStepDuration = 0.1;
+
+/// |wrap(x[a] - x[b])| <= limit: a bound on the difference of two angles (a hitch angle).
+struct AngleLimit {
+  int a = 0, b = 0;
+  double limit = 0.0;
+};
 
 class Model {
 public:
@@ -43,7 +52,12 @@ public:
 
   /// State components that are angles (wrapped in distances and goal tests).
   const std::vector<int> &angleIndices() const { return angles_; }
-  /// Default footprint radius (an instance may override it per robot).
+  /// Bounds on angle differences (the car's hitch angle), beyond the box bounds.
+  virtual std::vector<AngleLimit> angleLimits() const { return {}; }
+  /// The footprint the checker tests (an instance's `radius` replaces it by a disc).
+  const Footprint &footprint() const { return footprint_; }
+  /// Radius of the disc around the position that covers the footprint: the disc the
+  /// planners keep clear (the footprint's radius when it is a disc).
   double radius() const { return radius_; }
   /// Upper bound on the speed of the footprint centre, from the state/control bounds.
   virtual double maxSpeed() const = 0;
@@ -91,12 +105,21 @@ public:
   Vec difference(const Vec &x, const Vec &y) const;
   /// Euclidean norm of difference(x, y): the goal-region metric of the problem files.
   double distance(const Vec &x, const Vec &y) const { return difference(x, y).norm(); }
+  /// x within the state bounds and the angle limits (exactly, no tolerance).
+  bool withinBounds(const Vec &x) const;
   /// Clamp a control into its bounds.
   Vec clampControl(const Vec &u) const { return u.cwiseMax(ulo_).cwiseMin(uhi_); }
 
 protected:
+  void setFootprint(Footprint f) {
+    footprint_ = std::move(f);
+    radius_ = footprint_.coveringRadius();
+  }
   Vec xlo_, xhi_, ulo_, uhi_;
   std::vector<int> angles_;
+
+private:
+  Footprint footprint_;
   double radius_ = 0.0;
 };
 
@@ -109,5 +132,21 @@ std::vector<std::string> modelNames();
 
 /// Wrap an angle to (-pi, pi].
 double wrapAngle(double a);
+
+/// A footprint at one state of its model: where each part is.
+struct PlacedFootprint {
+  const Footprint *footprint = nullptr;
+  std::vector<PartPose> poses; ///< one per part
+
+  /// Smallest separation (geometry/footprint.hpp) between a part of this and one of `other`.
+  double separation(const PlacedFootprint &other) const;
+  /// Smallest separation of a part from the obstacle.
+  double separation(const Obstacle &o) const;
+  /// Index of the first obstacle a part overlaps (separation < 0), or -1.
+  int collidingObstacle(const Environment &env) const;
+};
+PlacedFootprint place(const Footprint &f, const Model &m, const Vec &x);
+/// "radius 0.28", "0.5 x 0.25 box", "0.5 x 0.25 box + 0.3 x 0.25 box".
+std::string describeFootprint(const Footprint &f);
 
 } // namespace karc

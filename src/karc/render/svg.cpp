@@ -157,6 +157,28 @@ void drawHeading(std::ostream &o, const View &v, const Eigen::Vector3d &p, doubl
     << color << "\"/>\n";
 }
 
+/// A footprint that is not a single disc at state x: each box part as a polygon turned with
+/// its angle (the car's box and its trailer's), each disc as a circle. `style` is appended.
+void drawParts(std::ostream &o, const View &v, const RobotSpec &r, const Vec &x, const std::string &cls,
+               const std::string &style) {
+  const Footprint shape = r.shape();
+  const PlacedFootprint at = place(shape, *r.model, x);
+  for (size_t i = 0; i < shape.parts.size(); ++i) {
+    const FootprintPart &part = shape.parts[i];
+    const PartPose &pose = at.poses[i];
+    if (part.shape == FootprintPart::Shape::Disc) {
+      o << "<circle class=\"" << cls << "\" cx=\"" << num(v.px(pose.centre)) << "\" cy=\"" << num(v.py(pose.centre))
+        << "\" r=\"" << num(part.radius * v.scale) << "\" " << style << "/>\n";
+      continue;
+    }
+    const Eigen::Vector3d ex(std::cos(pose.angle), std::sin(pose.angle), 0), ey(-ex.y(), ex.x(), 0);
+    o << "<polygon class=\"" << cls << "\" points=\"";
+    for (const auto &[sx, sy] : {std::pair{1, 1}, std::pair{-1, 1}, std::pair{-1, -1}, std::pair{1, -1}})
+      o << v.xy(pose.centre + sx * part.half.x() * ex + sy * part.half.y() * ey) << " ";
+    o << "\" " << style << "/>\n";
+  }
+}
+
 /// Goal heading: a hand from near the centre to the dashed goal ring, unlike the start's arrow.
 void drawGoalHeading(std::ostream &o, const View &v, const Eigen::Vector3d &p, double yaw, double ringPx,
                      const std::string &color) {
@@ -358,10 +380,18 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
         o << "<line x1=\"" << num(v.px(s)) << "\" y1=\"" << num(v.py(s)) << "\" x2=\"" << num(v.px(g)) << "\" y2=\""
           << num(v.py(g)) << "\" stroke=\"" << color << "\" stroke-width=\"1\" stroke-dasharray=\"1 3\"/>\n";
       }
-      o << "<circle class=\"goal\" cx=\"" << num(v.px(g)) << "\" cy=\"" << num(v.py(g)) << "\" r=\"" << num(ring)
-        << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>\n";
-      o << "<circle class=\"start\" cx=\"" << num(v.px(s)) << "\" cy=\"" << num(v.py(s)) << "\" r=\"" << num(rp)
-        << "\" fill=\"" << color << "\" fill-opacity=\"0.18\" stroke=\"" << color << "\" stroke-width=\"2\"/>\n";
+      if (!r.shape().isDisc() && v.ay == 1) {
+        // Boxes (and a trailer) drawn as they are, at the goal dashed, at the start filled.
+        drawParts(o, v, r, r.goal, "goal",
+                  "fill=\"none\" stroke=\"" + color + "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"");
+        drawParts(o, v, r, r.start, "start",
+                  "fill=\"" + color + "\" fill-opacity=\"0.18\" stroke=\"" + color + "\" stroke-width=\"2\"");
+      } else {
+        o << "<circle class=\"goal\" cx=\"" << num(v.px(g)) << "\" cy=\"" << num(v.py(g)) << "\" r=\"" << num(ring)
+          << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>\n";
+        o << "<circle class=\"start\" cx=\"" << num(v.px(s)) << "\" cy=\"" << num(v.py(s)) << "\" r=\"" << num(rp)
+          << "\" fill=\"" << color << "\" fill-opacity=\"0.18\" stroke=\"" << color << "\" stroke-width=\"2\"/>\n";
+      }
       // Headings and labels in the top view only: in a side view robots of one height overlap.
       if (v.ay == 1) {
         if (heading) {

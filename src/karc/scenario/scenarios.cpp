@@ -35,6 +35,7 @@ void addRobot(Instance &inst, const ModelPtr &m, const Eigen::Vector3d &from, co
   r.start = m->restState(from, yaw);
   r.goal = m->restState(to, yaw);
   r.radius = m->radius();
+  r.footprint = m->footprint();
   inst.robots.push_back(std::move(r));
 }
 
@@ -50,18 +51,21 @@ CrossLayout crossLayout(int n) {
   return {h, v, static_cast<double>(std::max(6, h + 4))};
 }
 
-/// The swapping pairs of every lane at height z (ignored by planar models).
+/// The swapping pairs of every lane at height z (ignored by planar models). Planar robots
+/// face along their lane; aerial ones start and end at zero attitude (yaw included), as the
+/// foundation spec asks: a quadrotor flies its lane whatever its yaw.
 void addCrossRobots(Instance &inst, const ModelPtr &m, const CrossLayout &c, double z) {
   const double lo = 1.0, hi = c.side - 1.0;
+  auto yaw = [&](double heading) { return m->workspaceDim() == 3 ? 0.0 : heading; };
   for (int i = 0; i < c.horizontal; ++i) {
     const double y = c.lane(i, c.horizontal);
-    addRobot(inst, m, {lo, y, z}, {hi, y, z}, 0.0);
-    addRobot(inst, m, {hi, y, z}, {lo, y, z}, kPi);
+    addRobot(inst, m, {lo, y, z}, {hi, y, z}, yaw(0.0));
+    addRobot(inst, m, {hi, y, z}, {lo, y, z}, yaw(kPi));
   }
   for (int i = 0; i < c.vertical; ++i) {
     const double x = c.lane(i, c.vertical);
-    addRobot(inst, m, {x, lo, z}, {x, hi, z}, kPi / 2);
-    addRobot(inst, m, {x, hi, z}, {x, lo, z}, -kPi / 2);
+    addRobot(inst, m, {x, lo, z}, {x, hi, z}, yaw(kPi / 2));
+    addRobot(inst, m, {x, hi, z}, {x, lo, z}, yaw(-kPi / 2));
   }
 }
 
@@ -142,7 +146,7 @@ Instance quadrotorInlet(int n, const std::string &model) {
   obs.push_back(box({4.7, 1.925, 1}, {2.6, 1.15, 0.7})); // wall after the inlet
   obs.push_back(box({3, 2.325, 1}, {0.8, 0.35, 0.7}));   // back of the inlet
   addRobot(inst, m, {0.5, 1, 1}, {5.5, 1, 1}, 0.0);
-  addRobot(inst, m, {5.5, 1, 1}, {0.5, 1, 1}, kPi);
+  addRobot(inst, m, {5.5, 1, 1}, {0.5, 1, 1}, 0.0); // zero attitude, like the cross
   validateInstance(inst);
   return inst;
 }

@@ -145,9 +145,8 @@ struct Layout {
     for (size_t i = 0; i < size(); ++i) {
       const Model &m = model(i);
       const double r = pb->robots[i].radius;
-      for (Eigen::Index k = 0; k < y[i].size(); ++k)
-        if (!(y[i][k] >= m.stateLower()[k] && y[i][k] <= m.stateUpper()[k]))
-          return false;
+      if (!m.withinBounds(y[i]))
+        return false;
       p[i] = m.position(x[i]);
       q[i] = m.position(y[i]);
       if (!env.inside(q[i]) || env.collidingObstacle(p[i], q[i], r) >= 0)

@@ -132,7 +132,8 @@ TrajectoryNlp::TrajectoryNlp(NlpSetup setup, Deadline deadline)
   goalRow_ = T * n_;
   obstacleRow0_ = goalRow_ + 1;
   clearanceRow0_ = obstacleRow0_ + static_cast<int>(setup_.obstacleRows.size());
-  ng_ = clearanceRow0_ + static_cast<int>(setup_.clearanceRows.size());
+  angleRow0_ = clearanceRow0_ + static_cast<int>(setup_.clearanceRows.size());
+  ng_ = angleRow0_ + T * static_cast<int>(setup_.model->angleLimits().size());
   buildStructure();
 }
 
@@ -189,6 +190,15 @@ void TrajectoryNlp::buildStructure() {
     jacRow_.push_back(clearanceRow0_ + static_cast<int>(r));
     jacCol_.push_back(dtIndex());
   }
+  const auto limits = setup_.model->angleLimits();
+  for (int k = 1; k <= T; ++k)
+    for (size_t l = 0; l < limits.size(); ++l) {
+      const int row = angleRow0_ + (k - 1) * static_cast<int>(limits.size()) + static_cast<int>(l);
+      for (int c : {limits[l].a, limits[l].b}) {
+        jacRow_.push_back(row);
+        jacCol_.push_back(stateIndex(k) + c);
+      }
+    }
 
   // Hessian of the Lagrangian, lower triangle, deduplicated.
   std::unordered_map<long long, int> lookup;
@@ -356,6 +366,16 @@ bool TrajectoryNlp::get_bounds_info(Ipopt::Index, Ipopt::Number *x_l, Ipopt::Num
     g_l[clearanceRow0_ + static_cast<int>(r)] = 0.0;
     g_u[clearanceRow0_ + static_cast<int>(r)] = kNoBound;
   }
+  // x_k[a] - x_k[b] within the limit around the start's full turns (the angles are not wrapped
+  // here), 1e-3 inside it so that the replayed trajectory passes the checker's exact bound.
+  const auto limits = mo.angleLimits();
+  for (int k = 1; k <= T; ++k)
+    for (size_t l = 0; l < limits.size(); ++l) {
+      const double raw = setup_.start[limits[l].a] - setup_.start[limits[l].b], turns = raw - wrapAngle(raw);
+      const int row = angleRow0_ + (k - 1) * static_cast<int>(limits.size()) + static_cast<int>(l);
+      g_l[row] = turns - limits[l].limit + 1e-3;
+      g_u[row] = turns + limits[l].limit - 1e-3;
+    }
   return true;
 }
 
@@ -406,6 +426,10 @@ bool TrajectoryNlp::eval_g(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::In
     const auto &row = setup_.clearanceRows[r];
     g[clearanceRow0_ + static_cast<int>(r)] = clearance(row, position(x, row.knot), dt).value;
   }
+  int row = angleRow0_;
+  for (int k = 1; k <= T; ++k)
+    for (const AngleLimit &l : mo.angleLimits())
+      g[row++] = x[stateIndex(k) + l.a] - x[stateIndex(k) + l.b];
   return true;
 }
 
@@ -459,6 +483,11 @@ bool TrajectoryNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt
       values[e++] = cl.dp[a];
     values[e++] = cl.ddt;
   }
+  for (int k = 1; k <= T; ++k)
+    for (size_t l = 0; l < mo.angleLimits().size(); ++l) {
+      values[e++] = 1.0;
+      values[e++] = -1.0;
+    }
   return true;
 }
 

@@ -6,6 +6,7 @@
 //   goal       |x_T - goal|^2 <= goalRadius^2                          (1 row)
 //   obstacles  sd_o(p_k) >= minDistance                                 (ObstacleRow)
 //   clearance  |p_k - c_k(dt)| - sqrt(base^2 + (rate dt)^2) >= 0        (ClearanceRow)
+//   angles     |x_k[a] - x_k[b] - turns| <= limit, k = 1..T             (Model::angleLimits)
 // where c_k(dt) is a keep-out Motion at t0 + k dt or a fixed point.
 #pragma once
 
@@ -130,7 +131,7 @@ private:
   Deadline deadline_;
   ModelStructure structure_;
   int n_ = 0, m_ = 0, wd_ = 0, nz_ = 0, ng_ = 0;
-  int goalRow_ = 0, obstacleRow0_ = 0, clearanceRow0_ = 0;
+  int goalRow_ = 0, obstacleRow0_ = 0, clearanceRow0_ = 0, angleRow0_ = 0;
   std::vector<std::vector<Entry>> dynEntries_; ///< per state row i, the same at every step
   std::vector<Ipopt::Index> jacRow_, jacCol_;
   // Hessian (lower triangle) and where every contribution goes.

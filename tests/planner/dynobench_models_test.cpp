@@ -1,0 +1,67 @@
+// dynobench's robots as they are (issue 14): a single-robot plan for each new model, a
+// db-CBS hetero instance and a mixed team, all planned by K-ARC and judged by the checker
+// with the real footprints (boxes, the car's trailer).
+#include "karc/check/checker.hpp"
+#include "karc/io/instance.hpp"
+#include "karc/planner/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace karc {
+namespace {
+
+namespace fs = std::filesystem;
+
+void expectSolved(const Instance &inst) {
+  auto planner = makePlanner("karc");
+  ASSERT_NE(planner, nullptr);
+  PlanOptions o;
+  o.timeLimit = 120;
+  o.seed = 1;
+  o.threads = 2;
+  const PlanResult r = planner->solve(inst, o);
+  ASSERT_TRUE(r.solution.solved) << r.stats.dump();
+  const CheckReport rep = checkSolution(inst, r.solution);
+  EXPECT_TRUE(rep.valid()) << (rep.valid() ? "" : describe(rep.violations.front()));
+}
+
+Instance single(const std::string &robot, const std::string &env = "min: [0, 0]\n  max: [5, 5]") {
+  return parseInstance("environment:\n  " + env +
+                           "\n  obstacles:\n    - {type: box, center: [2.5, 2.5], size: [0.5, 0.5]}\nrobots:\n" + robot,
+                       "single.yaml");
+}
+
+TEST(DynobenchModels, CarWithTrailerAlone) {
+  expectSolved(
+      single("  - {type: car_first_order_with_1_trailers_0, start: [1, 1.5, 0, 0], goal: [4, 3.5, 0.5, 0.5]}\n"));
+}
+
+TEST(DynobenchModels, BoxUnicycleAlone) {
+  expectSolved(single("  - {type: unicycle_first_order_0, start: [1, 1, 0], goal: [4, 4, 1.5]}\n"));
+}
+
+TEST(DynobenchModels, SingleIntegratorAlone) {
+  expectSolved(single("  - {type: single_integrator, start: [1, 1], goal: [4, 4]}\n"));
+}
+
+TEST(DynobenchModels, DoubleIntegrator3dAlone) {
+  expectSolved(parseInstance("environment:\n  min: [0, 0, 0]\n  max: [4, 4, 2]\n  obstacles:\n"
+                             "    - {type: box, center: [2, 2, 1], size: [0.6, 0.6, 2]}\n"
+                             "robots:\n  - {type: integrator2_3d_v0, start: [0.5, 0.5, 1, 0, 0, 0], goal: [3.5, 3.5, "
+                             "1.2, 0, 0, 0]}\n",
+                             "drone.yaml"));
+}
+
+TEST(DynobenchModels, DbcbsHeteroSwap) {
+  // A box unicycle and a car with its trailer swap places (db-CBS swap2_hetero).
+  expectSolved(loadInstance((fs::path(KARC_DATA_DIR) / "instances" / "dbcbs" / "swap2_hetero.yaml").string()));
+}
+
+TEST(DynobenchModels, MixedTeam) {
+  expectSolved(loadInstance((fs::path(KARC_DATA_DIR) / "instances" / "karc" / "mixed_team.yaml").string()));
+}
+
+} // namespace
+} // namespace karc
