@@ -38,6 +38,15 @@ TEST(Cbmpc, OpenCross2) {
   EXPECT_GE(r.stats["conflicts_found"].get<int>(), 1);
 }
 
+// All four robots meet at the centre: conflict avoidance (replans clear of the other
+// robots' trajectories) and the cost tie-break take the search to an answer.
+TEST(Cbmpc, OpenCross4) {
+  const Instance inst = makeScenario("open-cross", 4, "unicycle1");
+  const PlanResult r = plan(inst);
+  expectSolved(inst, r);
+  EXPECT_GE(r.stats["replans_clear_of_all"].get<int>(), 1);
+}
+
 TEST(Cbmpc, Swap2UnicycleSphere) {
   const Instance inst = loadInstance(std::string(KARC_DATA_DIR) + "/instances/dbcbs/swap2_unicycle_sphere.yaml");
   expectSolved(inst, plan(inst));
@@ -55,7 +64,7 @@ TEST(Cbmpc, ConstraintChangesTheOptimisedTrajectory) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");
   const auto guides = planGuides(inst, 1, Deadline(10.0), 1);
   const auto low = makeCbmpcLowLevel(inst, guides);
-  const auto first = low->plan({0}, {}, {}, Deadline(30.0));
+  const auto first = low->plan({0}, {}, {}, {}, Deadline(30.0));
   ASSERT_TRUE(first);
   const RobotSpec &r = inst.robots[0];
   const Motion before = motionOf(*r.model, first->front(), r.radius);
@@ -67,11 +76,39 @@ TEST(Cbmpc, ConstraintChangesTheOptimisedTrajectory) {
   c.keepOut.times = {mid - 1.0, mid + 1.0};
   c.keepOut.radius = inst.robots[1].radius;
   ASSERT_TRUE(firstConflict(before, c.keepOut, c.keepOut.start(), c.keepOut.end()));
-  const auto second = low->plan({0}, {&c}, {&first->front()}, Deadline(30.0));
+  const auto second = low->plan({0}, {&c}, {&first->front()}, {}, Deadline(30.0));
   ASSERT_TRUE(second);
   EXPECT_TRUE(checkTrajectory(inst.env, queryOf(inst, 0), second->front()).empty());
   const Motion after = motionOf(*r.model, second->front(), r.radius);
   EXPECT_FALSE(firstConflict(after, c.keepOut, c.keepOut.start(), c.keepOut.end()));
+}
+
+// Given the other robots' motions, a replan keeps clear of them as well as of its constraint.
+TEST(Cbmpc, ReplanAvoidsTheOtherRobots) {
+  const Instance inst = makeScenario("open-cross", 4, "unicycle1");
+  const auto guides = planGuides(inst, 1, Deadline(10.0), 1);
+  const auto low = makeCbmpcLowLevel(inst, guides);
+  std::vector<Motion> motions;
+  std::vector<Trajectory> first;
+  for (int i = 0; i < 4; ++i) {
+    auto t = low->plan({i}, {}, {}, {}, Deadline(30.0));
+    ASSERT_TRUE(t);
+    first.push_back(t->front());
+    const RobotSpec &r = inst.robots[static_cast<size_t>(i)];
+    motions.push_back(motionOf(*r.model, t->front(), r.radius));
+  }
+  // Robot 1 (east to west) meets robot 3 (north to south) at the centre, and robots 0 and 2.
+  const auto c = firstConflict(motions[1], motions[3]);
+  ASSERT_TRUE(c);
+  const Constraint k = constraintFor(1, motions[1], 3, motions[3], *c);
+  ASSERT_TRUE(firstConflict(motions[1], motions[0]) && firstConflict(motions[1], motions[2]));
+  const auto second = low->plan({1}, {&k}, {&first[1]}, {&motions[0], &motions[2], &motions[3]}, Deadline(60.0));
+  ASSERT_TRUE(second);
+  EXPECT_TRUE(checkTrajectory(inst.env, queryOf(inst, 1), second->front()).empty());
+  const Motion after = motionOf(*inst.robots[1].model, second->front(), inst.robots[1].radius);
+  for (int j : {0, 2, 3})
+    EXPECT_FALSE(firstConflict(after, motions[static_cast<size_t>(j)])) << "robot " << j;
+  EXPECT_EQ(low->stats()["replans_clear_of_all"].get<int>(), 1);
 }
 
 } // namespace

@@ -47,7 +47,7 @@ public:
   std::optional<std::vector<Trajectory>> plan(const std::vector<int> &robots,
                                               const std::vector<const Constraint *> &constraints,
                                               const std::vector<const Trajectory *> &,
-                                              const Deadline &deadline) override {
+                                              const std::vector<const Motion *> &, const Deadline &deadline) override {
     SippProblem p;
     p.env = &inst_.env;
     p.roadmap = &roadmaps_[static_cast<size_t>(robots.front())];
@@ -106,7 +106,7 @@ TEST(ConstraintTree, CrossingNeedsOneConstraint) {
 TEST(ConstraintTree, ConstraintCoversTheOtherRobotsMotion) {
   const Instance inst = crossing();
   LineSipp low(inst);
-  const auto t0 = low.plan({0}, {}, {}, Deadline(5.0)), t1 = low.plan({1}, {}, {}, Deadline(5.0));
+  const auto t0 = low.plan({0}, {}, {}, {}, Deadline(5.0)), t1 = low.plan({1}, {}, {}, {}, Deadline(5.0));
   ASSERT_TRUE(t0 && t1);
   const Model &m = *inst.robots[0].model;
   const Motion a = motionOf(m, t0->front(), 0.28), b = motionOf(m, t1->front(), 0.28);

@@ -88,7 +88,7 @@ TEST(KcbsRrt, MergeBoundMergesThePair) {
 void expectConstraintChangesAnswer(const std::string &kind) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");
   const auto low = makeKcbsLowLevel(inst, kind, 3);
-  const auto first = low->plan({0}, {}, {}, Deadline(30.0));
+  const auto first = low->plan({0}, {}, {}, {}, Deadline(30.0));
   ASSERT_TRUE(first);
   const RobotSpec &r = inst.robots[0];
   const Motion before = motionOf(*r.model, first->front(), r.radius);
@@ -100,7 +100,7 @@ void expectConstraintChangesAnswer(const std::string &kind) {
   c.keepOut.times = {mid - 1.0, mid + 1.0};
   c.keepOut.radius = inst.robots[1].radius;
   ASSERT_TRUE(firstConflict(before, c.keepOut, c.keepOut.start(), c.keepOut.end()));
-  const auto second = low->plan({0}, {&c}, {&first->front()}, Deadline(30.0));
+  const auto second = low->plan({0}, {&c}, {&first->front()}, {}, Deadline(30.0));
   ASSERT_TRUE(second);
   EXPECT_TRUE(checkTrajectory(inst.env, queryOf(inst, 0), second->front()).empty());
   const Motion after = motionOf(*r.model, second->front(), r.radius);

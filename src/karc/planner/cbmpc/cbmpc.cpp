@@ -12,6 +12,7 @@
 #include "karc/engine/optimize/optimizer.hpp"
 #include "karc/engine/optimize/prioritized.hpp"
 #include "karc/planner/cbs/constraint_tree.hpp"
+#include "karc/util/log.hpp"
 #include "karc/util/parallel.hpp"
 
 #include <algorithm>
@@ -21,6 +22,12 @@ namespace karc {
 
 namespace {
 
+/// IPOPT iterations per optimisation. Replans that converge take 60-270 iterations at
+/// 3-5 ms each; one that does not can fall back to MUMPS on a nearly singular KKT system at
+/// 0.1-0.2 s an iteration (a 358-step replan on the 4-robot open cross ran 278 iterations,
+/// 48 s, machine loaded): a search is better off trying other nodes.
+constexpr int kIterations = 150;
+
 class OptimizerLowLevel final : public LowLevel {
 public:
   OptimizerLowLevel(const Instance &inst, const std::vector<std::optional<GuidePath>> &guides)
@@ -29,6 +36,7 @@ public:
   std::optional<std::vector<Trajectory>> plan(const std::vector<int> &robots,
                                               const std::vector<const Constraint *> &constraints,
                                               const std::vector<const Trajectory *> &current,
+                                              const std::vector<const Motion *> &others,
                                               const Deadline &deadline) override {
     const int i = robots.front(); // no merging: groups of one
     const Model &model = *inst_.robots[static_cast<size_t>(i)].model;
@@ -36,6 +44,7 @@ public:
     op.env = &inst_.env;
     op.query = queryOf(inst_, i);
     op.deadline = deadline;
+    op.maxIterations = kIterations;
     for (const Constraint *c : constraints)
       for (const KeepOut &k : constraintDiscs(*c))
         op.timedKeepOuts.push_back({k.center, k.radius, k.t0, k.t1});
@@ -46,33 +55,53 @@ public:
       op.warmDt = current.front()->durations.empty() ? 0.0 : current.front()->durations.front();
     }
     const int steps = stepsForWarmStart(model, op.warmStates.size());
-    // The warm start's pace, then twice the steps (room to wait or detour at up to dtMax).
-    for (int k : {1, 2}) {
-      op.steps = std::min(k * steps, kMaxPrioritizedSteps);
-      if (k == 2) {
-        if (op.steps == steps)
+    const double warmDt = op.warmDt;
+    std::vector<Motion> avoid;
+    for (const Motion *m : others)
+      avoid.push_back(*m);
+    // First clear of the other robots' current trajectories as well (conflict avoidance),
+    // then of the constraints only; each at the warm start's pace, then with twice the
+    // steps (room to wait or detour at up to dtMax).
+    for (const bool clear : {true, false}) {
+      if (clear && avoid.empty())
+        continue;
+      op.keepOuts = clear ? avoid : std::vector<Motion>{};
+      for (int k : {1, 2}) {
+        op.steps = std::min(k * steps, kMaxPrioritizedSteps);
+        op.warmDt = k == 1 ? warmDt : 0.0;
+        if (k == 2 && op.steps == steps)
           break;
-        op.warmDt = 0.0;
+        ++optimizations_;
+        OptimizeResult r = optimizeTrajectory(op);
+        if (logEnabled(LogLevel::Debug)) {
+          logLine(LogLevel::Debug, "cbmpc: robot " + std::to_string(i) + ": " + std::to_string(op.steps) + " steps, " +
+                                       std::to_string(op.keepOuts.size()) + " moving and " +
+                                       std::to_string(op.timedKeepOuts.size()) + " timed keep-outs: " + r.status +
+                                       " after " + std::to_string(r.iterations) + " iterations, " +
+                                       std::to_string(r.seconds) + " s");
+        }
+        if (r.success) {
+          avoided_ += clear ? 1 : 0;
+          return std::vector<Trajectory>{std::move(r.traj)};
+        }
+        ++failures_;
+        if (deadline.expired())
+          return std::nullopt;
       }
-      ++optimizations_;
-      OptimizeResult r = optimizeTrajectory(op);
-      if (r.success)
-        return std::vector<Trajectory>{std::move(r.traj)};
-      ++failures_;
-      if (deadline.expired())
-        break;
     }
     return std::nullopt;
   }
 
   nlohmann::json stats() const override {
-    return {{"optimizations", optimizations_.load()}, {"optimizer_failures", failures_.load()}};
+    return {{"optimizations", optimizations_.load()},
+            {"optimizer_failures", failures_.load()},
+            {"replans_clear_of_all", avoided_.load()}};
   }
 
 private:
   const Instance &inst_;
   const std::vector<std::optional<GuidePath>> &guides_;
-  std::atomic<long> optimizations_{0}, failures_{0};
+  std::atomic<long> optimizations_{0}, failures_{0}, avoided_{0};
 };
 
 class CbmpcPlanner final : public Planner {

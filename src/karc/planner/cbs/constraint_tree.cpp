@@ -19,6 +19,8 @@ namespace {
 
 constexpr double kScan = 0.02;   ///< step of the scan for the end of an overlap
 constexpr double kForever = 1e6; ///< length of a constraint whose robots stand overlapping for ever
+/// Relative difference below which two node costs tie (then fewer conflicting pairs first).
+constexpr double kCostTie = 1e-9;
 
 /// The piece of m over [a, b]: knots at a, at m's knots inside, and at b (standing after m ends).
 Motion slice(const Motion &m, double a, double b) {
@@ -143,9 +145,9 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
   const int n = static_cast<int>(inst.robots.size());
   std::mutex statsMutex;
   auto callLow = [&](const std::vector<int> &robots, const std::vector<const Constraint *> &cons,
-                     const std::vector<const Trajectory *> &current) {
+                     const std::vector<const Trajectory *> &current, const std::vector<const Motion *> &others) {
     const Stopwatch sw;
-    auto r = low.plan(robots, cons, current, opt.deadline);
+    auto r = low.plan(robots, cons, current, others, opt.deadline);
     const std::lock_guard<std::mutex> lock(statsMutex);
     ++res.stats.lowLevelCalls;
     res.stats.lowLevelFailures += r ? 0 : 1;
@@ -177,7 +179,7 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
     root.paths.resize(static_cast<size_t>(n));
     root.group.resize(static_cast<size_t>(n));
     std::vector<std::optional<std::vector<Trajectory>>> first(static_cast<size_t>(n));
-    parallelFor(n, opt.threads, [&](int i) { first[static_cast<size_t>(i)] = callLow({i}, {}, {}); });
+    parallelFor(n, opt.threads, [&](int i) { first[static_cast<size_t>(i)] = callLow({i}, {}, {}, {}); });
     for (int i = 0; i < n; ++i) {
       auto &t = first[static_cast<size_t>(i)];
       if (!t) {
@@ -214,7 +216,11 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
     std::vector<const Trajectory *> current;
     for (int r : robots)
       current.push_back(&parent.paths[static_cast<size_t>(r)]->traj);
-    auto trajs = callLow(robots, cons, current);
+    std::vector<const Motion *> others;
+    for (int r = 0; r < n; ++r)
+      if (std::find(robots.begin(), robots.end(), r) == robots.end())
+        others.push_back(&parent.paths[static_cast<size_t>(r)]->motion);
+    auto trajs = callLow(robots, cons, current, others);
     if (!trajs)
       return std::nullopt;
     Node child;
@@ -241,7 +247,7 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
   // focal times the least, the one with the fewest conflicting pairs (then cost, index).
   std::set<std::pair<double, int>> open{{nodes.front().cost, 0}};
   auto pop = [&] {
-    const double bound = open.begin()->first * opt.focal;
+    const double bound = open.begin()->first * std::max(opt.focal, 1.0 + kCostTie);
     auto best = open.begin();
     size_t fewest = nodes[static_cast<size_t>(best->second)].conflicts.size();
     for (auto it = std::next(best); it != open.end() && it->first <= bound && fewest > 0; ++it)

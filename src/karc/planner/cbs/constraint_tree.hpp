@@ -53,12 +53,15 @@ public:
   /// Trajectories for `robots` (in that order), robot r clear of the constraints with
   /// robot == r among `constraints`, and with several robots collision-free among
   /// themselves; `current` holds their trajectories in the node being expanded (empty at
-  /// the root). nullopt when none is found before the deadline. Called concurrently only
-  /// for disjoint groups; what a call returns may depend on earlier calls for the same
-  /// robots (a kept tree), never on calls for others.
+  /// the root) and `others` the motions of the node's other robots (empty at the root),
+  /// which a low level may try to keep clear of too (CBS's conflict avoidance). nullopt when
+  /// none is found before the deadline. Called concurrently only for disjoint groups; what
+  /// a call returns may depend on earlier calls for the same robots (a kept tree), never on
+  /// calls for others.
   virtual std::optional<std::vector<Trajectory>> plan(const std::vector<int> &robots,
                                                       const std::vector<const Constraint *> &constraints,
                                                       const std::vector<const Trajectory *> &current,
+                                                      const std::vector<const Motion *> &others,
                                                       const Deadline &deadline) = 0;
   /// The low level's own counters for the planner's stats.
   virtual nlohmann::json stats() const { return nlohmann::json::object(); }

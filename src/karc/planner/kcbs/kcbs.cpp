@@ -90,7 +90,7 @@ public:
   std::optional<std::vector<Trajectory>> plan(const std::vector<int> &robots,
                                               const std::vector<const Constraint *> &constraints,
                                               const std::vector<const Trajectory *> &,
-                                              const Deadline &deadline) override {
+                                              const std::vector<const Motion *> &, const Deadline &deadline) override {
     const unsigned seed = seed_ + 104729u * static_cast<unsigned>(robots[0]) + 7919u * ++calls_[robots[0]];
     if (robots.size() > 1) // a merged group: the composite RRT
       return planRrt(inst_, robots, constraints, seed, deadline, counters_);
@@ -208,7 +208,7 @@ public:
   std::optional<std::vector<Trajectory>> plan(const std::vector<int> &robots,
                                               const std::vector<const Constraint *> &constraints,
                                               const std::vector<const Trajectory *> &current,
-                                              const Deadline &deadline) override {
+                                              const std::vector<const Motion *> &, const Deadline &deadline) override {
     // calls_[robots[0]] is only touched by calls for its group: no two run at once.
     unsigned &calls = calls_[static_cast<size_t>(robots.front())];
     // At the root a robot must get a trajectory: new seeds until the deadline.

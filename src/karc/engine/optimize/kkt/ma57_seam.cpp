@@ -25,6 +25,13 @@ constexpr int kUseCommWorld = -987654;
 // IPOPT's MUMPS settings, and karc's (docs/optimizer.md): workspace +5% (doubled on MUMPS's
 // out-of-memory codes, at most 20 times), no MUMPS scaling (IPOPT scales the problem).
 constexpr int kMemPercent = 5, kMemRetries = 20;
+// Largest frontal matrix (MUMPS's INFOG(11)) a retry with more workspace may factorise. When
+// delayed pivots merge the fronts of a nearly singular KKT system, a retry with enough memory
+// factorises one dense front, which no deadline interrupts: a front of 4852 rows took 26 s
+// with Debian's reference BLAS (a CB-MPC replan on the 4-robot open cross, machine loaded).
+// 1500 rows are about 1e9 flops, well under a second; larger, the factorisation fails
+// (IPOPT ends that solve with an error) instead of outlasting the time limit.
+constexpr int kMaxRetryFront = 1500;
 
 std::atomic<long> kktCount{0}, mumpsCount{0};
 thread_local Scope *current = nullptr;
@@ -59,8 +66,9 @@ public:
   Mumps(const Mumps &) = delete;
   Mumps &operator=(const Mumps &) = delete;
 
-  /// An MA57 status; `negative` is set on success.
-  int factorise(double *a, double pivtol, int &negative) {
+  /// An MA57 status; `negative` is set on success. Retries with more workspace only while
+  /// `late` says no and the front MUMPS reached stays below kMaxRetryFront.
+  template <class Late> int factorise(double *a, double pivtol, int &negative, Late late) {
     s_.cntl[0] = pivtol;
     s_.a = a;
     if (!analysed_) {
@@ -75,6 +83,8 @@ public:
     s_.job = kFactorise;
     call();
     for (int retry = 0; retry < kMemRetries && (s_.info[0] == kLowOnMemory1 || s_.info[0] == kLowOnMemory2); ++retry) {
+      if (s_.infog[10] > kMaxRetryFront || late())
+        return kError;
       s_.icntl[13] *= 2;
       call();
     }
@@ -210,7 +220,7 @@ void ma57bd(int *, int *, double *a, double *fact, int *, int *, int *, int *, i
   if (!in->mumps)
     in->mumps = std::make_unique<Mumps>(in->n, in->irn, in->jcn);
   int negative = 0;
-  info[0] = in->mumps->factorise(a, cntl[0], negative);
+  info[0] = in->mumps->factorise(a, cntl[0], negative, [] { return Access::late(); });
   info[23] = negative;
   mumpsCount.fetch_add(1, std::memory_order_relaxed);
 }
