@@ -207,5 +207,40 @@ TEST(FootprintCheck, CrossingBoxesCollideAndTheRadiusOverrideIsADisc) {
   EXPECT_EQ(discs.robots[0].radius, 0.1);
 }
 
+/// The planners keep a box's cover discs clear (Footprint::cover): every point of every part
+/// lies in a cover disc at any pose, and each disc is much smaller than the covering disc.
+TEST(Footprint, CoverDiscsContainEveryPartAtAnyPose) {
+  for (const char *name : {"unicycle_first_order_0", "car_first_order_with_1_trailers_0"}) {
+    const ModelPtr m = makeModel(name);
+    const Footprint &f = m->footprint();
+    const Footprint c = f.cover();
+    EXPECT_LT(c.coverRadius(), 0.6 * f.coveringRadius()) << name;
+    for (double a0 : {0.0, 0.7, -2.0})
+      for (double a1 : {0.0, 0.5, -0.6}) {
+        Vec x = m->restState({1.0, 2.0, 0.0}, a0);
+        if (x.size() == 4)
+          x[3] = a0 + a1;
+        const PlacedFootprint pf = place(f, *m, x), pc = place(c, *m, x);
+        for (size_t i = 0; i < f.parts.size(); ++i) {
+          const FootprintPart &part = f.parts[i];
+          const double ca = std::cos(pf.poses[i].angle), sa = std::sin(pf.poses[i].angle);
+          for (double u = -1.0; u <= 1.0; u += 0.125)
+            for (double v = -1.0; v <= 1.0; v += 0.25) {
+              const Eigen::Vector2d local(u * part.half.x(), v * part.half.y());
+              const Eigen::Vector2d p = pf.poses[i].centre.head<2>() + Eigen::Vector2d(ca * local.x() - sa * local.y(),
+                                                                                       sa * local.x() + ca * local.y());
+              bool inside = false;
+              for (size_t j = 0; j < c.parts.size() && !inside; ++j)
+                inside = (pc.poses[j].centre.head<2>() - p).norm() <= c.parts[j].radius + 1e-12;
+              EXPECT_TRUE(inside) << name << " part " << i << " point " << u << "," << v;
+            }
+        }
+      }
+  }
+  const Footprint disc = Footprint::disc(0.3);
+  EXPECT_EQ(disc.cover().parts.size(), 1u);
+  EXPECT_DOUBLE_EQ(disc.coverRadius(), 0.3);
+}
+
 } // namespace
 } // namespace karc

@@ -59,6 +59,16 @@ TEST(DynobenchModels, DbcbsHeteroSwap) {
   expectSolved(loadInstance((fs::path(KARC_DATA_DIR) / "instances" / "dbcbs" / "swap2_hetero.yaml").string()));
 }
 
+// Corridors 0.5 m wide: narrower than the 0.56 m covering disc of the 0.5 x 0.25 m box, so
+// K-ARC found no guide path before its planners kept the box's cover discs clear.
+TEST(DynobenchModels, DbcbsAtGoalThroughACorridorNarrowerThanTheCoveringDisc) {
+  expectSolved(loadInstance((fs::path(KARC_DATA_DIR) / "instances" / "dbcbs" / "at_goal_unicycle.yaml").string()));
+}
+
+TEST(DynobenchModels, DbcbsAlcoveThroughACorridorNarrowerThanTheCoveringDisc) {
+  expectSolved(loadInstance((fs::path(KARC_DATA_DIR) / "instances" / "dbcbs" / "alcove_unicycle.yaml").string()));
+}
+
 TEST(DynobenchModels, MixedTeam) {
   expectSolved(loadInstance((fs::path(KARC_DATA_DIR) / "instances" / "karc" / "mixed_team.yaml").string()));
 }

@@ -49,6 +49,33 @@ double Footprint::coveringRadius() const {
   return r;
 }
 
+Footprint Footprint::cover() const {
+  Footprint out;
+  for (const auto &p : parts) {
+    if (p.shape == FootprintPart::Shape::Disc) {
+      out.parts.push_back(p);
+      continue;
+    }
+    const double length = 2.0 * p.half.x(), width = 2.0 * p.half.y();
+    const int n = static_cast<int>(std::ceil(length / width)) + 1;
+    const double cell = length / n, radius = std::hypot(0.5 * cell, 0.5 * width);
+    for (int i = 0; i < n; ++i) {
+      FootprintPart d = FootprintPart::disc(radius);
+      d.angle = p.angle;
+      d.offset = p.offset + Eigen::Vector2d(-p.half.x() + (i + 0.5) * cell, 0.0);
+      out.parts.push_back(d);
+    }
+  }
+  return out;
+}
+
+double Footprint::coverRadius() const {
+  double r = 0.0;
+  for (const auto &p : cover().parts)
+    r = std::max(r, p.radius);
+  return r;
+}
+
 PartPose partPose(const FootprintPart &part, const Eigen::Vector3d &position, double angle) {
   PartPose pose;
   pose.angle = part.angle >= 0 ? angle : 0.0;

@@ -36,6 +36,13 @@ struct Footprint {
   bool isDisc() const;
   /// Radius of the smallest disc around the position that covers every part at any heading.
   double coveringRadius() const;
+  /// Discs that together cover every part at every pose, each turning with its part: a disc
+  /// part as it is, a box of length L and width W as n = ceil(L / W) + 1 discs of radius
+  /// sqrt((L / 2n)^2 + (W / 2)^2) centred along its length (n cells each covered by its
+  /// circumscribed disc). The planners keep these clear; the checker tests the parts.
+  Footprint cover() const;
+  /// Largest radius of the discs of cover().
+  double coverRadius() const;
 };
 
 /// Where a part is: its centre (z = 0 in the plane) and the angle its box is turned by.

@@ -89,6 +89,12 @@ public:
   }
   /// Bound on the heading rate (0 where the model has no heading).
   virtual double maxTurnRate() const { return 0.0; }
+  /// Bound on the rate of angle component i (the heading's maxTurnRate unless a model says
+  /// otherwise: the trailer's angle).
+  virtual double maxAngleRate(int i) const {
+    (void)i;
+    return maxTurnRate();
+  }
   /// A state at position p with heading yaw, its centre moving with velocity v and its heading
   /// turning at rate w, as far as the state holds velocities (restState where it holds none).
   virtual Vec movingState(const Eigen::Vector3d &p, double yaw, const Eigen::Vector3d &v, double w) const {

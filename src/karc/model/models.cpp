@@ -350,6 +350,8 @@ public:
   Vec restState(const Eigen::Vector3d &p, double yaw) const override { return vec({p.x(), p.y(), yaw, yaw}); }
   double heading(const Vec &x) const override { return x[2]; }
   double maxTurnRate() const override { return uhi_[0] / kWheelbase * std::tan(uhi_[1]); }
+  /// theta1' = v / d sin(theta0 - theta1), |v| <= 0.5.
+  double maxAngleRate(int i) const override { return i == 3 ? uhi_[0] / kHitch : maxTurnRate(); }
 };
 
 } // namespace

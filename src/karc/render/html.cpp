@@ -165,6 +165,31 @@ std::string dataJson(const Instance &inst, const Solution &sol, const CheckRepor
       o += std::to_string(m.angleIndices()[a]);
     }
     o += "],\"sd\":" + std::to_string(m.stateDim()) + ",\"cd\":" + std::to_string(m.controlDim());
+    // A footprint that is not one disc: its parts (box half sides or disc radius, the state
+    // component that turns it, the centre's offset in that angle's frame), drawn as the SVG does.
+    if (const Footprint shape = spec.shape(); !shape.isDisc()) {
+      o += ",\"parts\":[";
+      for (size_t j = 0; j < shape.parts.size(); ++j) {
+        const FootprintPart &part = shape.parts[j];
+        o += j ? ",{" : "{";
+        if (part.shape == FootprintPart::Shape::Box) {
+          o += "\"b\":[";
+          number(o, part.half.x());
+          o += ',';
+          number(o, part.half.y());
+          o += ']';
+        } else {
+          o += "\"r\":";
+          number(o, part.radius);
+        }
+        o += ",\"a\":" + std::to_string(part.angle) + ",\"o\":[";
+        number(o, part.offset.x());
+        o += ',';
+        number(o, part.offset.y());
+        o += "]}";
+      }
+      o += ']';
+    }
     o += ",\"goal\":";
     point(o, m.position(spec.goal), dim);
     o += ",\"gh\":";

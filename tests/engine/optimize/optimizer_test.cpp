@@ -323,9 +323,14 @@ void checkDerivatives(const char *modelName, int dim) {
   s.stateUpper = m.stateUpper();
   s.obstacles = &env.obstacles;
   s.motions = &motions;
+  // A box footprint: obstacle rows for each disc of its cover (turned by the state's angles).
+  if (!m.footprint().isDisc())
+    s.discs = m.footprint().cover().parts;
   for (int k = 1; k <= s.steps; ++k) {
-    s.obstacleRows.push_back({k, 0, 0.3});
-    s.obstacleRows.push_back({k, 1, 0.3});
+    for (int d = -1; d < static_cast<int>(s.discs.size()); ++d) {
+      s.obstacleRows.push_back({k, 0, 0.3, d});
+      s.obstacleRows.push_back({k, 1, 0.3, d});
+    }
     s.clearanceRows.push_back({k, 0, {}, 0.5, 0.8});
   }
   s.clearanceRows.push_back({s.steps, -1, {2.5, 1.5, dim == 3 ? 1.0 : 0.0}, 0.4, 0.25});
@@ -395,6 +400,20 @@ TEST(OptimizerNlp, DerivativesUnicycle1) { checkDerivatives("unicycle1", 2); }
 TEST(OptimizerNlp, DerivativesUnicycle2) { checkDerivatives("unicycle2", 2); }
 TEST(OptimizerNlp, DerivativesDoubleIntegrator) { checkDerivatives("double_integrator", 2); }
 TEST(OptimizerNlp, DerivativesQuadrotor) { checkDerivatives("quadrotor", 3); }
+TEST(OptimizerNlp, DerivativesBoxUnicycle) { checkDerivatives("unicycle_first_order_0", 2); }
+TEST(OptimizerNlp, DerivativesCarWithTrailer) { checkDerivatives("car_first_order_with_1_trailers_0", 2); }
+
+/// A corridor 0.4 m wide: narrower than the 0.56 m covering disc of the 0.5 x 0.25 m box, wide
+/// enough for the box lengthwise. The optimiser keeps the box's cover discs clear and the
+/// checker, testing the box itself, accepts the answer.
+TEST(Optimizer, BoxUnicyclePassesACorridorNarrowerThanItsCoveringDisc) {
+  Environment env = world(2, 4);
+  env.obstacles = {box(2.0, 0.9, 1.0, 0.9), box(2.0, 3.1, 1.0, 0.9)};
+  auto p = problem(env, "unicycle_first_order_0", vec({0.4, 2.0, 0.0}), vec({3.6, 2.0, 0.0}), 100);
+  p.query.footprint = p.query.model->footprint();
+  ASSERT_GT(2.0 * p.query.radius, 0.4);
+  expectValid(p, optimizeTrajectory(p));
+}
 
 TEST(Optimizer, ConcurrentSolvesMatchSequentialOnes) {
   const Environment boxes = fiveBoxes(), open3 = world(3, 5);

@@ -341,7 +341,11 @@ std::optional<std::vector<GuidePath>> plan(const Environment &env, const std::ve
     // The margin shrinks where a start or goal is closer than that to an obstacle.
     const double tight = std::min(env.obstacleDistance(start.back()), env.obstacleDistance(goal.back()));
     g.radius.push_back(q.radius);
-    g.obstacle.push_back(std::max(q.radius, std::min(q.radius + opt.clearance, tight)));
+    // A box footprint's centre path keeps its cover discs' radius from the obstacles (the
+    // optimiser then keeps each cover disc clear), or less where a start or goal has less.
+    const bool disc = q.footprint.parts.empty() || q.footprint.isDisc();
+    const double r = disc ? q.radius : std::min(q.footprint.coverRadius(), tight);
+    g.obstacle.push_back(std::max(r, std::min(r + opt.clearance, tight)));
   }
   g.pairMargin = opt.clearance;
   for (size_t i = 0; i < qs.size(); ++i)

@@ -2,8 +2,9 @@
 // own seeded RNGs). The state is every robot's model state plus the absolute time; a tree
 // edge holds one control for 1..10 Euler steps of exactly 0.1 s, and every step is checked
 // exactly as the solution checker will see it: the footprint moves straight during a step
-// (obstacles via segment distance, keep-outs and the other robots via the closed-form
-// closest approach of linear motions). The extension picks, per robot, the best of a few
+// (obstacles via segment distance, or for a box footprint the checker's own swept-footprint
+// test; keep-outs and the other robots via the closed-form closest approach of linear
+// motions of the covering discs). The extension picks, per robot, the best of a few
 // random controls (and the hold control) towards the sampled state, OMPL's best-of-k
 // directed sampling done robot by robot: the robots' dynamics are independent, so the
 // choices combine. The samples are goal-biased per robot and near the goal (see
@@ -12,6 +13,7 @@
 #include "karc/engine/kinorrt/kinorrt.hpp"
 
 #include "karc/check/checker.hpp"
+#include "karc/check/footprint_check.hpp"
 
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -46,6 +48,14 @@ constexpr double kGoalBias = 0.05;     ///< all robots' goals at once
 constexpr double kRobotGoalBias = 0.2; ///< one robot's goal, independently per robot
 constexpr double kNearGoalMode = 0.2;  ///< every robot at or near its goal
 constexpr double kNearGoal = 0.5;      ///< half width of "near" in every state component
+
+/// Whether robot q's footprint touches an obstacle on the Euler step x -> y: the covering
+/// disc's segment test for a disc footprint, the checker's swept-footprint test otherwise.
+bool hitsObstacle(const Environment &env, const RobotQuery &q, const Vec &x, const Vec &y) {
+  if (q.footprint.parts.empty() || q.footprint.isDisc())
+    return env.collidingObstacle(q.model->position(x), q.model->position(y), q.radius) >= 0;
+  return sweptObstacle(env, q.footprint, *q.model, x, y) >= 0;
+}
 
 std::uint_fast32_t mixSeed(unsigned seed, std::uint64_t salt) {
   std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32 | salt) + 0x9E3779B97F4A7C15ull;
@@ -149,7 +159,7 @@ struct Layout {
         return false;
       p[i] = m.position(x[i]);
       q[i] = m.position(y[i]);
-      if (!env.inside(q[i]) || env.collidingObstacle(p[i], q[i], r) >= 0)
+      if (!env.inside(q[i]) || hitsObstacle(env, pb->robots[i], x[i], y[i]))
         return false;
       if (!pb->keepOuts.empty()) {
         Motion piece;
@@ -559,7 +569,7 @@ bool validStart(const Layout &l) {
     x.push_back(q.start);
   for (size_t i = 0; i < l.size(); ++i) {
     const Eigen::Vector3d s = p.robots[i].model->position(x[i]);
-    if (!p.env->inside(s) || p.env->collidingObstacle(s, p.robots[i].radius) >= 0)
+    if (!p.env->inside(s) || hitsObstacle(*p.env, p.robots[i], x[i], x[i]))
       return false;
   }
   // A zero-length step at the start: pairwise and keep-out clearance at t0.

@@ -179,7 +179,10 @@ struct Context {
   const Model &model;
   int T = 0, n = 0, m = 0, wd = 0;
   double vmax = 0.0;
-  double obstacleClearance = 0.0;   ///< sd(p_k) required at knots
+  double obstacleClearance = 0.0; ///< sd(p_k) required at knots (a disc footprint)
+  /// Discs covering a footprint that is not one disc, and the sd(q_k) each needs at knots.
+  std::vector<FootprintPart> discs;
+  std::vector<double> discClearance;
   std::vector<double> keepOutSpeed; ///< max speed of each keep-out motion
   std::vector<Motion> motions;      ///< keep-outs as the NLP sees them
   /// Rows already present, (kind, knot, source, sub) -> index in obstacleRows/clearanceRows.
@@ -212,8 +215,6 @@ enum Kind { KObstacle, KMoving, KPostEnd, KTimed };
 // Every clearance row asks the knots for sqrt(D^2 + (L/2)^2) where a straight relative motion
 // of length L between two knots must stay D apart: a segment whose ends are that far from a
 // point (or convex set) keeps D from it everywhere.
-
-ObstacleRow obstacleRow(const Context &c, int k, int o) { return {k, o, c.obstacleClearance}; }
 
 ClearanceRow movingRow(const Context &c, int k, int j) {
   // Relative motion between knots: L <= (v_i + v_j) dt (straight when the keep-out has no
@@ -265,20 +266,31 @@ int addRows(Context &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo, do
       ++added;
     }
   };
+  // Disc -1: the footprint centre (a disc footprint); otherwise each disc of its cover.
+  const int firstDisc = c.discs.empty() ? -1 : 0, endDisc = c.discs.empty() ? 0 : static_cast<int>(c.discs.size());
   for (size_t o = 0; o < obs.size(); ++o) {
     if (c.duplicate[o])
       continue;
-    std::vector<bool> near(static_cast<size_t>(c.T + 1), false);
-    for (int k = 1; k <= c.T; ++k)
-      near[static_cast<size_t>(k)] =
-          obs[o].signedDistance(c.model.position(xs[static_cast<size_t>(k)])) < c.obstacleClearance + slack;
-    for (int k = 1; k <= c.T; ++k) {
-      bool use = false;
-      for (int d = -dilation; d <= dilation && !use; ++d)
-        use = k + d >= 1 && k + d <= c.T && near[static_cast<size_t>(k + d)];
-      if (use && c.present.try_emplace({KObstacle, k, static_cast<int>(o), 0}, s.obstacleRows.size()).second) {
-        s.obstacleRows.push_back(obstacleRow(c, k, static_cast<int>(o)));
-        ++added;
+    for (int disc = firstDisc; disc < endDisc; ++disc) {
+      const double need = disc < 0 ? c.obstacleClearance : c.discClearance[static_cast<size_t>(disc)];
+      std::vector<bool> near(static_cast<size_t>(c.T + 1), false);
+      for (int k = 1; k <= c.T; ++k) {
+        const Vec &x = xs[static_cast<size_t>(k)];
+        Eigen::Vector3d q = c.model.position(x);
+        if (disc >= 0) {
+          const FootprintPart &part = c.discs[static_cast<size_t>(disc)];
+          q = partPose(part, q, part.angle >= 0 ? x[part.angle] : 0.0).centre;
+        }
+        near[static_cast<size_t>(k)] = obs[o].signedDistance(q) < need + slack;
+      }
+      for (int k = 1; k <= c.T; ++k) {
+        bool use = false;
+        for (int d = -dilation; d <= dilation && !use; ++d)
+          use = k + d >= 1 && k + d <= c.T && near[static_cast<size_t>(k + d)];
+        if (use && c.present.try_emplace({KObstacle, k, static_cast<int>(o), disc}, s.obstacleRows.size()).second) {
+          s.obstacleRows.push_back({k, static_cast<int>(o), need, disc});
+          ++added;
+        }
       }
     }
   }
@@ -583,6 +595,17 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
   // ends are D from a set stays sqrt(D^2 - L^2/4) away, with L <= vmax dtMax.
   const double half = 0.5 * c.vmax * p.dtMax, want = p.query.radius + p.margin;
   c.obstacleClearance = std::sqrt(want * want + half * half);
+  // A box footprint keeps its cover discs clear; a disc's centre moves at most
+  // vmax + (angle rate) |offset|.
+  if (!p.query.footprint.parts.empty() && !p.query.footprint.isDisc()) {
+    c.discs = p.query.footprint.cover().parts;
+    s.discs = c.discs;
+    for (const FootprintPart &d : c.discs) {
+      const double rate = d.angle >= 0 ? model.maxAngleRate(d.angle) : 0.0;
+      const double h = 0.5 * (c.vmax + rate * d.offset.norm()) * p.dtMax, w = d.radius + p.margin;
+      c.discClearance.push_back(std::sqrt(w * w + h * h));
+    }
+  }
 
   const double dtLo = std::max(p.dtMin, (1 - kTimeWindow) * warmDt);
   const double dtHi = std::min(p.dtMax, (1 + kTimeWindow) * warmDt);

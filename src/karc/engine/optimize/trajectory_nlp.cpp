@@ -177,11 +177,17 @@ void TrajectoryNlp::buildStructure() {
     jacRow_.push_back(goalRow_);
     jacCol_.push_back(stateIndex(T) + i);
   }
-  for (size_t r = 0; r < setup_.obstacleRows.size(); ++r)
+  for (size_t r = 0; r < setup_.obstacleRows.size(); ++r) {
+    const auto &row = setup_.obstacleRows[r];
     for (int a = 0; a < wd_; ++a) {
       jacRow_.push_back(obstacleRow0_ + static_cast<int>(r));
-      jacCol_.push_back(stateIndex(setup_.obstacleRows[r].knot) + a);
+      jacCol_.push_back(stateIndex(row.knot) + a);
     }
+    if (const int ang = rowAngle(row); ang >= 0) {
+      jacRow_.push_back(obstacleRow0_ + static_cast<int>(r));
+      jacCol_.push_back(stateIndex(row.knot) + ang);
+    }
+  }
   for (size_t r = 0; r < setup_.clearanceRows.size(); ++r) {
     for (int a = 0; a < wd_; ++a) {
       jacRow_.push_back(clearanceRow0_ + static_cast<int>(r));
@@ -250,8 +256,17 @@ void TrajectoryNlp::buildStructure() {
       for (int b = 0; b <= a; ++b)
         h[static_cast<size_t>(e++)] = index(stateIndex(k) + a, stateIndex(k) + b);
   };
-  for (const auto &r : setup_.obstacleRows)
-    positionBlock(r.knot);
+  angleHess_.assign(setup_.obstacleRows.size(), {-1, -1, -1, -1});
+  for (size_t r = 0; r < setup_.obstacleRows.size(); ++r) {
+    const auto &row = setup_.obstacleRows[r];
+    positionBlock(row.knot);
+    if (const int ang = rowAngle(row); ang >= 0) {
+      auto &h = angleHess_[r];
+      for (int a = 0; a < wd_; ++a)
+        h[static_cast<size_t>(a)] = index(stateIndex(row.knot) + ang, stateIndex(row.knot) + a);
+      h[3] = index(stateIndex(row.knot) + ang, stateIndex(row.knot) + ang);
+    }
+  }
   for (const auto &r : setup_.clearanceRows) {
     positionBlock(r.knot);
     for (int a = 0; a < wd_; ++a)
@@ -271,6 +286,31 @@ Eigen::Vector3d TrajectoryNlp::position(const double *z, int k) const {
   for (int a = 0; a < wd_; ++a)
     p[a] = z[stateIndex(k) + a];
   return p;
+}
+
+int TrajectoryNlp::rowAngle(const ObstacleRow &row) const {
+  if (row.disc < 0)
+    return -1;
+  const FootprintPart &d = setup_.discs[static_cast<size_t>(row.disc)];
+  return d.angle >= 0 && !d.offset.isZero(0.0) ? d.angle : -1;
+}
+
+TrajectoryNlp::DiscPoint TrajectoryNlp::discPoint(const double *z, const ObstacleRow &row) const {
+  DiscPoint out;
+  out.q = position(z, row.knot);
+  out.t.setZero();
+  out.r.setZero();
+  if (row.disc < 0)
+    return out;
+  const FootprintPart &d = setup_.discs[static_cast<size_t>(row.disc)];
+  const double a = d.angle >= 0 ? z[stateIndex(row.knot) + d.angle] : 0.0;
+  const double c = std::cos(a), s = std::sin(a);
+  out.r.head<2>() = Eigen::Vector2d(c * d.offset.x() - s * d.offset.y(), s * d.offset.x() + c * d.offset.y());
+  out.q += out.r;
+  out.angle = rowAngle(row);
+  if (out.angle >= 0)
+    out.t.head<2>() = Eigen::Vector2d(-out.r.y(), out.r.x());
+  return out;
 }
 
 void TrajectoryNlp::clearanceCentre(const ClearanceRow &r, double dt, Eigen::Vector3d &c, Eigen::Vector3d &w) const {
@@ -419,8 +459,8 @@ bool TrajectoryNlp::eval_g(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::In
   Eigen::Matrix3d hess;
   for (size_t r = 0; r < setup_.obstacleRows.size(); ++r) {
     const auto &row = setup_.obstacleRows[r];
-    g[obstacleRow0_ + static_cast<int>(r)] = obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)],
-                                                              position(x, row.knot), wd_, grad, hess);
+    g[obstacleRow0_ + static_cast<int>(r)] =
+        obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)], discPoint(x, row).q, wd_, grad, hess);
   }
   for (size_t r = 0; r < setup_.clearanceRows.size(); ++r) {
     const auto &row = setup_.clearanceRows[r];
@@ -473,9 +513,12 @@ bool TrajectoryNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt
   Eigen::Vector3d grad;
   Eigen::Matrix3d hess;
   for (const auto &row : setup_.obstacleRows) {
-    obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)], position(x, row.knot), wd_, grad, hess);
+    const DiscPoint dp = discPoint(x, row);
+    obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)], dp.q, wd_, grad, hess);
     for (int a = 0; a < wd_; ++a)
       values[e++] = grad[a];
+    if (dp.angle >= 0)
+      values[e++] = grad.dot(dp.t);
   }
   for (const auto &row : setup_.clearanceRows) {
     const Clearance cl = clearance(row, position(x, row.knot), dt);
@@ -559,8 +602,18 @@ bool TrajectoryNlp::eval_h(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::Nu
   Eigen::Matrix3d hess;
   for (size_t r = 0; r < setup_.obstacleRows.size(); ++r) {
     const auto &row = setup_.obstacleRows[r];
-    obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)], position(x, row.knot), wd_, grad, hess);
-    addPosition(row.knot, lambda[obstacleRow0_ + static_cast<int>(r)] * hess);
+    const DiscPoint dp = discPoint(x, row);
+    obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)], dp.q, wd_, grad, hess);
+    const double l = lambda[obstacleRow0_ + static_cast<int>(r)];
+    addPosition(row.knot, l * hess);
+    if (dp.angle >= 0) {
+      // q = p + R(a) o: d2/dp da = H t, d2/da2 = t^T H t - g . R(a) o.
+      const auto &h = angleHess_[r];
+      const Eigen::Vector3d ht = hess * dp.t;
+      for (int a = 0; a < wd_; ++a)
+        values[h[static_cast<size_t>(a)]] += l * ht[a];
+      values[h[3]] += l * (dp.t.dot(ht) - grad.dot(dp.r));
+    }
   }
   for (size_t r = 0; r < setup_.clearanceRows.size(); ++r) {
     const auto &row = setup_.clearanceRows[r];

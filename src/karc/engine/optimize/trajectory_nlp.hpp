@@ -4,10 +4,11 @@
 // bound-scaled controls u_k = S v_k (S = diag of max |bound|); constraints in this order:
 //   dynamics   x_{k+1} - x_k - f(x_k, S v_k) dt = 0                    (T n rows)
 //   goal       |x_T - goal|^2 <= goalRadius^2                          (1 row)
-//   obstacles  sd_o(p_k) >= minDistance                                 (ObstacleRow)
+//   obstacles  sd_o(q_k) >= minDistance                                 (ObstacleRow)
 //   clearance  |p_k - c_k(dt)| - sqrt(base^2 + (rate dt)^2) >= 0        (ClearanceRow)
 //   angles     |x_k[a] - x_k[b] - turns| <= limit, k = 1..T             (Model::angleLimits)
-// where c_k(dt) is a keep-out Motion at t0 + k dt or a fixed point.
+// where c_k(dt) is a keep-out Motion at t0 + k dt or a fixed point, and q_k the centre of
+// one of the discs covering the footprint: p_k + R(x_k[angle]) offset (Footprint::cover).
 #pragma once
 
 #include "karc/engine/optimize/optimizer.hpp"
@@ -19,11 +20,13 @@
 
 namespace karc::detail {
 
-/// Signed distance from knot k's footprint centre to obstacle `obstacle` >= minDistance.
+/// Signed distance from the centre of cover disc `disc` (NlpSetup::discs) at knot k to
+/// obstacle `obstacle` >= minDistance; disc -1 is the footprint centre itself.
 struct ObstacleRow {
   int knot = 0;
   int obstacle = 0;
   double minDistance = 0.0;
+  int disc = -1;
 };
 
 /// |p_k - c| >= sqrt(base^2 + (rate dt)^2), c = motions[motion].at(t0 + k dt), or `point` when motion < 0.
@@ -49,6 +52,8 @@ struct NlpSetup {
   std::vector<int> zeroAtEnd; ///< components of x_T fixed to 0 (OptimizeProblem::restAtEnd)
   const std::vector<Obstacle> *obstacles = nullptr;
   const std::vector<Motion> *motions = nullptr;
+  /// Discs covering the footprint (offset and turning angle; their radii are in the rows).
+  std::vector<FootprintPart> discs;
   std::vector<ObstacleRow> obstacleRows;
   std::vector<ClearanceRow> clearanceRows;
   std::vector<double> initial; ///< starting point z (numVariables() values)
@@ -116,6 +121,14 @@ private:
   Vec state(const double *z, int k) const;
   Vec control(const double *z, int k) const;
   Eigen::Vector3d position(const double *z, int k) const;
+  /// Centre q of an obstacle row's disc at its knot, with dq/dangle (t) and R(angle) offset
+  /// (r, so that d2q/dangle2 = -r); angle: the state component that turns it, or -1.
+  struct DiscPoint {
+    Eigen::Vector3d q, t, r;
+    int angle = -1;
+  };
+  DiscPoint discPoint(const double *z, const ObstacleRow &row) const;
+  int rowAngle(const ObstacleRow &row) const;
   /// Keep-out centre and its velocity at t0 + k dt (velocity 0 outside the motion).
   void clearanceCentre(const ClearanceRow &r, double dt, Eigen::Vector3d &c, Eigen::Vector3d &w) const;
   /// A clearance row's value with its first and second derivatives in (p_k, dt).
@@ -144,6 +157,8 @@ private:
   std::vector<int> goalHess_;
   std::vector<std::array<int, 6>> posHess_; ///< per knot: lower triangle of the position block
   std::vector<std::array<int, 3>> dtPosHess_;
+  /// Per obstacle row with a turning disc: Hessian entries (angle, p_a) a < wd, then (angle, angle).
+  std::vector<std::array<int, 4>> angleHess_;
   int dtdtHess_ = -1;
 
   std::vector<double> solution_;

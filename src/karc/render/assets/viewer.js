@@ -21,6 +21,7 @@ const wrap = (a) => a - 2 * Math.PI * Math.round(a / (2 * Math.PI));
 
 const R = D.robots.map((r, i) => ({
   i, type: r.type, r: r.r, color: r.color, heading: r.heading, ang: r.ang, sd: r.sd, cd: r.cd,
+  parts: r.parts || null,
   goal: r.goal, gh: r.gh, n: r.n,
   t: decode(r.t, 1), p: decode(r.p, DIM), h: r.heading ? decode(r.h, 1) : null,
   x: decode(r.x, r.sd), u: r.cd > 0 ? decode(r.u, r.cd) : new Float64Array(0),
@@ -52,6 +53,33 @@ function locate(r, t) {
   const a = k * DIM, b = Math.min(k + 1, n - 1) * DIM;
   for (let c = 0; c < DIM; c++) r.pos[c] = r.p[a + c] + s * (r.p[b + c] - r.p[a + c]);
   if (r.heading) r.yaw = r.h[k] + s * wrap(r.h[Math.min(k + 1, n - 1)] - r.h[k]);
+}
+
+// Angle component a of robot r at its current step: linear inside the step the shorter
+// way, as the checker turns it.
+function angleAt(r, a) {
+  const k = r.k, b = Math.min(k + 1, r.n - 1), x0 = r.x[k * r.sd + a];
+  return x0 + r.s * wrap(r.x[b * r.sd + a] - x0);
+}
+
+// The path of a footprint's parts (boxes turned by their angle, a trailer behind its car)
+// at the robot's current place, as the SVG draws them.
+function footprintPath(g, v, r) {
+  for (const p of r.parts) {
+    const th = p.a >= 0 ? angleAt(r, p.a) : 0, c = Math.cos(th), s = Math.sin(th);
+    const cx = r.pos[0] + c * p.o[0] - s * p.o[1], cy = r.pos[1] + s * p.o[0] + c * p.o[1];
+    if (!p.b) {
+      g.moveTo(X(v, [cx + p.r, cy, 0]), Y(v, [cx, cy, 0]));
+      g.arc(X(v, [cx, cy, 0]), Y(v, [cx, cy, 0]), p.r * v.k, 0, 2 * Math.PI);
+      continue;
+    }
+    [[1, 1], [-1, 1], [-1, -1], [1, -1]].forEach(([sx, sy], j) => {
+      const px = cx + sx * p.b[0] * c - sy * p.b[1] * s, py = cy + sx * p.b[0] * s + sy * p.b[1] * c;
+      if (j) g.lineTo(X(v, [px, py, 0]), Y(v, [px, py, 0]));
+      else g.moveTo(X(v, [px, py, 0]), Y(v, [px, py, 0]));
+    });
+    g.closePath();
+  }
 }
 
 // ---- views: one for planar problems, top and side for aerial ones ----
@@ -262,7 +290,8 @@ function drawFrame() {
     for (const r of order) {
       const x = X(v, r.pos), y = Y(v, r.pos), rr = Math.max(r.r * v.k, 2 * dpr);
       g.beginPath();
-      g.arc(x, y, rr, 0, 2 * Math.PI);
+      if (r.parts && v.top) footprintPath(g, v, r);
+      else g.arc(x, y, rr, 0, 2 * Math.PI);
       g.fillStyle = r.color;
       g.fill();
       g.strokeStyle = r.bad ? BAD : 'rgba(0, 0, 0, .55)';
