@@ -61,6 +61,30 @@ Lanes lanes() {
 }
 
 /// The JSON embedded in the page.
+/// A car with its trailer turning left across the picture and a box unicycle driving along
+/// +x (the real footprints of dynobench's models, drawn as boxes).
+Lanes boxes() {
+  Lanes l;
+  l.inst = parseInstance("environment:\n  min: [0, 0]\n  max: [5, 5]\n  obstacles: []\nrobots:\n"
+                         "  - {type: car_first_order_with_1_trailers_0, start: [1.5, 1, 0, 0], goal: [1.5, 1, 0, 0]}\n"
+                         "  - {type: unicycle_first_order_0, start: [1, 3, 0], goal: [1, 3, 0]}\n",
+                         "boxes.yaml");
+  const Vec controls[2] = {(Vec(2) << 0.4, 0.3).finished(), (Vec(2) << 0.3, 0.0).finished()};
+  for (size_t i = 0; i < 2; ++i) {
+    RobotSpec &r = l.inst.robots[i];
+    Trajectory t;
+    t.states.push_back(r.start);
+    for (int k = 0; k < 30; ++k)
+      t.push(*r.model, controls[i], 0.1);
+    r.goal = t.states.back();
+    l.sol.result.push_back(t);
+  }
+  l.sol.planner = "test";
+  l.sol.solved = true;
+  l.sol.updateCost();
+  return l;
+}
+
 json embedded(const std::string &html) {
   const std::string open = "<script type=\"application/json\" id=\"karc-data\">";
   const size_t a = html.find(open);
@@ -187,6 +211,24 @@ TEST(HtmlViewer, DrawsWhatIsDrawableOfABrokenSolution) {
   EXPECT_EQ(d["robots"][2]["n"], 10);
   EXPECT_EQ(d["robots"][3]["n"], 1); // no trajectory: stays at its start
   EXPECT_EQ(d["violations"].size(), rep.violations.size());
+}
+
+TEST(HtmlViewer, EmbedsTheBoxFootprintsParts) {
+  const Lanes l = boxes();
+  ASSERT_TRUE(checkSolution(l.inst, l.sol).valid());
+  const json d = embedded(renderHtml(l.inst, l.sol, checkSolution(l.inst, l.sol)));
+  ASSERT_EQ(d["robots"].size(), 2u);
+  const json &car = d["robots"][0]["parts"];
+  ASSERT_EQ(car.size(), 2u);
+  EXPECT_DOUBLE_EQ(car[0]["b"][0].get<double>(), 0.25);
+  EXPECT_EQ(car[0]["a"].get<int>(), 2);
+  EXPECT_EQ(car[1]["a"].get<int>(), 3);
+  EXPECT_DOUBLE_EQ(car[1]["o"][0].get<double>(), -0.5);
+  EXPECT_EQ(d["robots"][1]["parts"].size(), 1u);
+  // A disc footprint has no parts: the viewer draws its disc.
+  const Lanes discs = lanes();
+  EXPECT_FALSE(
+      embedded(renderHtml(discs.inst, discs.sol, checkSolution(discs.inst, discs.sol)))["robots"][0].contains("parts"));
 }
 
 TEST(HtmlViewer, KarcRenderWritesThePage) {
@@ -338,6 +380,25 @@ TEST_F(Browser, QuadrotorPageShowsTopAndSideViews) {
   EXPECT_NE(dom.find("top view (x, y)"), std::string::npos);
   EXPECT_NE(dom.find("side view (x, z)"), std::string::npos);
   EXPECT_NE(dom.find("t = 1.00 s"), std::string::npos);
+}
+
+TEST_F(Browser, BoxesAndTrailerPageAnimatesWithoutScriptErrors) {
+  const Lanes l = boxes();
+  const fs::path page = dir_ / "boxes.html";
+  std::ofstream(page) << renderHtml(l.inst, l.sol, checkSolution(l.inst, l.sol));
+  for (const char *instant : {"t=0", "t=1.5", "t=3"}) {
+    const std::string dom = run(page, instant, "--dump-dom");
+    EXPECT_EQ(preText(dom, "errors"), "") << instant;
+    const std::string p = preText(dom, "probe");
+    ASSERT_FALSE(p.empty()) << instant;
+    if (std::string(instant) == "t=0") {
+      // The car's box covers its start position: robot 0's colour (#1f77b4) there.
+      const json probe = json::parse(p);
+      const std::vector<int> body = {0x1f, 0x77, 0xb4, 255};
+      for (size_t c = 0; c < 4; ++c)
+        EXPECT_NEAR(probe["rgba"][c].get<int>(), body[c], 2) << "channel " << c;
+    }
+  }
 }
 
 TEST_F(Browser, BrokenSolutionPageListsViolationsWithoutScriptErrors) {
