@@ -13,6 +13,7 @@
 // whole. docs/karc.md describes the whole as built.
 #include "karc/planner/karc/karc.hpp"
 
+#include "karc/check/footprint_check.hpp"
 #include "karc/engine/guide/guide.hpp"
 #include "karc/planner/karc/run.hpp"
 #include "karc/planner/karc/subproblem.hpp"
@@ -80,6 +81,36 @@ bool planWindow(KarcRun &run, Window &w) {
   return true;
 }
 
+/// The window's first conflict in [from, to] as the checker sees it: between discs the
+/// closed form on the covering discs, otherwise the exact footprint test (boxes whose
+/// covering discs overlap while the boxes stay apart are no conflict). Ties: lowest pair.
+std::optional<Conflict> firstWindowConflict(const KarcRun &run, const Window &w, double from, double to) {
+  const auto ms = w.motions(run.inst);
+  std::vector<Footprint> shapes;
+  bool discs = true;
+  for (const auto &r : run.inst.robots) {
+    shapes.push_back(r.shape());
+    discs = discs && shapes.back().isDisc();
+  }
+  if (discs)
+    return firstConflict(ms, from, to);
+  std::vector<BodyMotion> bodies;
+  for (size_t i = 0; i < w.traj.size(); ++i)
+    bodies.push_back(bodyMotionOf(*run.inst.robots[i].model, shapes[i], w.traj[i], w.t0));
+  std::optional<Conflict> first;
+  for (size_t i = 0; i < bodies.size(); ++i)
+    for (size_t j = i + 1; j < bodies.size(); ++j) {
+      auto c = shapes[i].isDisc() && shapes[j].isDisc() ? firstConflict(ms[i], ms[j], from, to)
+                                                        : firstContact(bodies[i], bodies[j], from, to);
+      if (c && (!first || c->time < first->time)) {
+        c->a = static_cast<int>(i);
+        c->b = static_cast<int>(j);
+        first = c;
+      }
+    }
+  return first;
+}
+
 /// Alg. 1 lines 18-25 for one window: repeat until conflict-free.
 bool resolveConflicts(KarcRun &run, Window &w) {
   if (!padWindow(run, w))
@@ -90,9 +121,8 @@ bool resolveConflicts(KarcRun &run, Window &w) {
       return false;
     }
     const Stopwatch sw;
-    const auto ms = w.motions(run.inst);
     const double to = run.segments->isLast(w.e) ? 1e300 : w.t0 + w.duration();
-    const auto c = firstConflict(ms, w.t0, to);
+    const auto c = firstWindowConflict(run, w, w.t0, to);
     run.stats.phases["conflicts"] += sw.seconds();
     if (!c)
       return true;
