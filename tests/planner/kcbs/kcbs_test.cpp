@@ -12,7 +12,7 @@ namespace karc {
 namespace {
 
 PlanResult plan(const Instance &inst, const std::string &lowLevel = "sipp", int threads = 2, unsigned seed = 1,
-                int mergeBound = 0) {
+                int mergeBound = 0, double focal = 1.0) {
   auto planner = makePlanner("kcbs");
   EXPECT_NE(planner, nullptr);
   PlanOptions o;
@@ -21,6 +21,7 @@ PlanResult plan(const Instance &inst, const std::string &lowLevel = "sipp", int 
   o.threads = threads;
   o.kcbsLowLevel = lowLevel;
   o.mergeBound = mergeBound;
+  o.focal = focal;
   return planner->solve(inst, o);
 }
 
@@ -44,6 +45,13 @@ TEST(Kcbs, OpenCross2) {
 TEST(Kcbs, OpenCross4) {
   const Instance inst = makeScenario("open-cross", 4, "unicycle1");
   expectSolved(inst, plan(inst));
+}
+
+// Plain best-first CBS does not finish the 8-robot open cross in minutes (node costs rise
+// by fractions of a second per constraint); the focal list goes deep where few pairs conflict.
+TEST(Kcbs, OpenCross8WithFocal) {
+  const Instance inst = makeScenario("open-cross", 8, "unicycle1");
+  expectSolved(inst, plan(inst, "sipp", 2, 1, 0, 1.5));
 }
 
 TEST(Kcbs, Swap2UnicycleSphere) {
