@@ -11,35 +11,10 @@
 #include "karc/util/log.hpp"
 
 #include <algorithm>
-#include <filesystem>
 #include <iostream>
 #include <memory>
-#include <unistd.h>
 
 namespace karc::cli {
-
-namespace {
-
-/// Write the solution; when that fails after all (the disk filled up, the directory went
-/// away), keep it in the temporary directory and say where. False when not written to `path`.
-bool saveOrRescue(const Solution &sol, const std::string &path) {
-  try {
-    saveSolution(sol, path);
-    return true;
-  } catch (const std::runtime_error &e) {
-    namespace fs = std::filesystem;
-    const fs::path rescue = fs::temp_directory_path() / ("karc-solution-" + std::to_string(::getpid()) + ".yaml");
-    try {
-      saveSolution(sol, rescue.string());
-      std::cerr << "error: " << e.what() << "; the solution was saved to " << rescue.string() << "\n";
-    } catch (const std::runtime_error &) {
-      std::cerr << "error: " << e.what() << "; the solution could not be saved elsewhere either\n";
-    }
-    return false;
-  }
-}
-
-} // namespace
 
 void addPlanCommand(CLI::App &app, Runner &run) {
   struct Opts {
@@ -113,8 +88,16 @@ void addPlanCommand(CLI::App &app, Runner &run) {
         std::cout << ", cost " << res.solution.cost << ", makespan " << res.solution.makespan;
       std::cout << "\n";
       int rc = res.solution.solved ? 0 : 1;
-      if (res.solution.solved && !saveOrRescue(res.solution, o->output))
-        rc = 3;
+      if (res.solution.solved) {
+        const SolutionSave saved = saveSolutionOrRescue(res.solution, o->output);
+        if (!saved.saved) {
+          std::cerr << "error: " << saved.error
+                    << (saved.rescue.empty() ? "; the solution could not be saved elsewhere either"
+                                             : "; the solution was saved to " + saved.rescue)
+                    << "\n";
+          rc = 3;
+        }
+      }
       if (!o->stats.empty()) {
         try {
           writeFileAtomic(o->stats, res.stats.dump(2) + "\n");

@@ -2,7 +2,10 @@
 
 #include "karc/io/yaml_util.hpp"
 
+#include <filesystem>
 #include <sstream>
+#include <stdexcept>
+#include <unistd.h>
 
 namespace karc {
 
@@ -106,5 +109,25 @@ std::string solutionToYaml(const Solution &sol) {
 }
 
 void saveSolution(const Solution &sol, const std::string &path) { writeFileAtomic(path, solutionToYaml(sol)); }
+
+SolutionSave saveSolutionOrRescue(const Solution &sol, const std::string &path) {
+  SolutionSave out;
+  try {
+    saveSolution(sol, path);
+    out.saved = true;
+    return out;
+  } catch (const std::runtime_error &e) {
+    out.error = e.what();
+  }
+  try {
+    const std::filesystem::path rescue =
+        std::filesystem::temp_directory_path() / ("karc-solution-" + std::to_string(::getpid()) + ".yaml");
+    saveSolution(sol, rescue.string());
+    out.rescue = rescue.string();
+  } catch (const std::exception &) {
+    out.rescue.clear();
+  }
+  return out;
+}
 
 } // namespace karc
