@@ -60,8 +60,9 @@ add_custom_command(
   VERBATIM)
 add_library(karclib STATIC ${KARC_SOURCES} ${KARC_ASSETS_CPP})
 set_target_properties(karclib PROPERTIES OUTPUT_NAME karc)
-target_include_directories(karclib PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_include_directories(karclib SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
+target_include_directories(karclib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
+                           $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(karclib SYSTEM PUBLIC "$<BUILD_INTERFACE:${OMPL_INCLUDE_DIRS}>")
 target_compile_options(karclib PRIVATE -Wall -Wextra)
 target_link_libraries(karclib PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
                       ${OMPL_LIBRARIES} PkgConfig::IPOPT Threads::Threads SQLite::SQLite3)
@@ -127,3 +128,6 @@ if(KARC_BUILD_BENCH)
     target_compile_definitions(karc_bench PRIVATE KARC_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
   endif()
 endif()
+
+# cmake --install: the library, its public headers and the package config (cmake/install.cmake).
+include(cmake/install.cmake)

@@ -43,5 +43,6 @@ case "${1:-}" in
 esac
 bash scripts/build.sh
 ctest --test-dir build -j "$(nproc)" --output-on-failure
+bash scripts/check-install.sh
 # Short fuzz runs; scripts/fuzz.sh --runs 1000000 is the long one (docs/hardening.md).
 bash scripts/fuzz.sh 45

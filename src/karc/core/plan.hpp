@@ -5,6 +5,7 @@
 #include "karc/core/trajectory.hpp"
 
 #include <nlohmann/json.hpp>
+#include <atomic>
 #include <string>
 
 namespace karc {
@@ -21,6 +22,9 @@ struct PlanOptions {
   /// K-CBS, CB-MPC (>= 1): expand, among the constraint-tree nodes of cost at most this
   /// times the least, the one with the fewest conflicting pairs; 1: plain best-first CBS.
   double focal = 1.0;
+  /// When set, the run stops as at its time limit once `*cancel` is true (set from any
+  /// thread); the result is then the planner's answer so far (usually unsolved).
+  const std::atomic<bool> *cancel = nullptr;
 };
 
 struct PlanResult {

@@ -20,8 +20,10 @@ struct RunBudget {
   double guideShare = 0.2;
   double guideMinimum = 2.0;
 
-  /// The run's deadline, from now.
-  Deadline run(double timeLimit) const { return Deadline(std::max(minimum, timeLimit - reserve)); }
+  /// The run's deadline, from now; `cancel` as in PlanOptions.
+  Deadline run(double timeLimit, const std::atomic<bool> *cancel = nullptr) const {
+    return Deadline(std::max(minimum, timeLimit - reserve), cancel);
+  }
   /// The guide paths' deadline within the run's.
   Deadline guides(const Deadline &run, double timeLimit) const {
     return run.sub(std::max(guideMinimum, guideShare * timeLimit));

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 
 namespace karc {
@@ -11,13 +12,17 @@ public:
   using Clock = std::chrono::steady_clock;
   /// A deadline `seconds` from now.
   explicit Deadline(double seconds) : end_(Clock::now() + toDuration(seconds)) {}
+  /// A deadline `seconds` from now that also passes as soon as `*cancel` is true (set from
+  /// any thread; null: never). Deadlines derived with sub() share the flag.
+  Deadline(double seconds, const std::atomic<bool> *cancel)
+      : end_(Clock::now() + toDuration(seconds)), cancel_(cancel) {}
   static Deadline never() { return Deadline(1e9); }
 
-  double remaining() const { return std::chrono::duration<double>(end_ - Clock::now()).count(); }
-  bool expired() const { return Clock::now() >= end_; }
+  double remaining() const { return cancelled() ? 0.0 : std::chrono::duration<double>(end_ - Clock::now()).count(); }
+  bool expired() const { return cancelled() || Clock::now() >= end_; }
   /// The earlier of this deadline and `seconds` from now.
   Deadline sub(double seconds) const {
-    Deadline d(seconds);
+    Deadline d(seconds, cancel_);
     d.end_ = std::min(d.end_, end_);
     return d;
   }
@@ -26,7 +31,9 @@ private:
   static Clock::duration toDuration(double s) {
     return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::clamp(s, 0.0, 1e9)));
   }
+  bool cancelled() const { return cancel_ != nullptr && cancel_->load(std::memory_order_relaxed); }
   Clock::time_point end_;
+  const std::atomic<bool> *cancel_ = nullptr;
 };
 
 /// Seconds since construction.

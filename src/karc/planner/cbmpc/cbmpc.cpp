@@ -110,7 +110,7 @@ public:
 
   PlanResult solve(const Instance &inst, const PlanOptions &opts) override {
     const Stopwatch clock;
-    const Deadline deadline(std::max(0.05, opts.timeLimit - 0.25));
+    const Deadline deadline(std::max(0.05, opts.timeLimit - 0.25), opts.cancel);
     PlanResult res;
     const auto guides = planGuides(inst, opts.seed, deadline.sub(std::max(2.0, 0.2 * opts.timeLimit)), opts.threads);
     const double guideSeconds = clock.seconds();

@@ -21,7 +21,7 @@ std::vector<std::string> levelNames(const Hierarchy &levels) {
 } // namespace
 
 KarcRun::KarcRun(const Instance &inst_, const PlanOptions &opts_, const KarcParams &params_)
-    : inst(inst_), opts(opts_), params(params_), deadline(params_.budget.run(opts_.timeLimit)),
+    : inst(inst_), opts(opts_), params(params_), deadline(params_.budget.run(opts_.timeLimit, opts_.cancel)),
       threads(resolveThreads(opts_.threads)), n(static_cast<int>(inst_.robots.size())),
       levels(defaultHierarchy(params_)), stats(levelNames(levels)) {
   stats.threads = threads;

@@ -236,7 +236,7 @@ public:
   PlanResult solve(const Instance &inst, const PlanOptions &opts) override {
     const Stopwatch clock;
     CbsOptions o;
-    o.deadline = Deadline(std::max(0.05, opts.timeLimit - 0.2));
+    o.deadline = Deadline(std::max(0.05, opts.timeLimit - 0.2), opts.cancel);
     o.threads = resolveThreads(opts.threads);
     o.mergeBound = opts.mergeBound;
     o.focal = opts.focal;

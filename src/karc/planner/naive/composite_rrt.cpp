@@ -22,7 +22,7 @@ public:
     for (size_t i = 0; i < inst.robots.size(); ++i)
       p.robots.push_back(queryOf(inst, static_cast<int>(i)));
     p.seed = opts.seed;
-    p.deadline = Deadline(opts.timeLimit);
+    p.deadline = Deadline(opts.timeLimit, opts.cancel);
     const KinoRrtResult r = planKinoRrt(p);
     if (logEnabled(LogLevel::Info)) {
       std::ostringstream line;

@@ -23,7 +23,7 @@ public:
   std::string name() const override { return "decoupled-rrt"; }
   PlanResult solve(const Instance &inst, const PlanOptions &opts) override {
     const Stopwatch clock;
-    const Deadline deadline(opts.timeLimit);
+    const Deadline deadline(opts.timeLimit, opts.cancel);
     const size_t n = inst.robots.size();
     std::vector<int> order(n);
     std::iota(order.begin(), order.end(), 0);

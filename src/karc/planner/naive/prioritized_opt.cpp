@@ -27,7 +27,7 @@ public:
   PlanResult solve(const Instance &inst, const PlanOptions &opts) override {
     const Stopwatch clock;
     const RunBudget budget;
-    const Deadline deadline = budget.run(opts.timeLimit);
+    const Deadline deadline = budget.run(opts.timeLimit, opts.cancel);
     const int n = static_cast<int>(inst.robots.size());
     PlanResult res;
     const auto guides = planGuides(inst, opts.seed, budget.guides(deadline, opts.timeLimit), opts.threads);
