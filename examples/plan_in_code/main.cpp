@@ -1,5 +1,5 @@
 // Plans a problem built in code: two unicycles swapping ends of a 4 m square with a box in
-// the middle, with K-ARC; prints the checker's verdict, the cost and the makespan.
+// the middle, with K-ARC; prints its progress, the checker's verdict, the cost and the makespan.
 #include <karc/karc.hpp>
 
 #include <cstdio>
@@ -30,6 +30,7 @@ int main() {
     karc::PlanOptions options;
     options.timeLimit = 30;
     options.seed = 1;
+    options.progress = [](const karc::PlanProgress &p) { std::printf("%6.2f s  %s\n", p.elapsed, p.message.c_str()); };
     const karc::PlanResult result = karc::makePlanner("karc")->solve(inst, options);
     const karc::CheckReport report = karc::checkSolution(inst, result.solution);
     std::printf("solved %s, valid %s, cost %.2f, makespan %.2f\n", result.solution.solved ? "yes" : "no",

@@ -2,7 +2,8 @@
 //   karc::Instance inst = karc::loadInstance("problem.yaml");       // or built in code, or
 //   karc::Instance inst = karc::makeScenario("open-cross", 8);       // a benchmark scenario
 //   karc::PlanOptions opts;                                          // time limit, seed, threads,
-//   opts.timeLimit = 60; opts.seed = 1;                              // opts.cancel (another thread)
+//   opts.timeLimit = 60; opts.seed = 1;                              // opts.cancel (another thread),
+//   opts.progress = [](const karc::PlanProgress &p) { ... };         // milestones, calling thread
 //   karc::PlanResult r = karc::makePlanner("karc")->solve(inst, opts);
 //   karc::CheckReport report = karc::checkSolution(inst, r.solution);  // r.solution is checked already
 // Bad input throws karc::InputError, whose what() is the CLI's one-line message. None of

@@ -4,11 +4,21 @@
 
 #include "karc/core/trajectory.hpp"
 
-#include <nlohmann/json.hpp>
 #include <atomic>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace karc {
+
+/// A planner's report of where its run stands (PlanOptions::progress; docs/library.md lists
+/// each planner's phases).
+struct PlanProgress {
+  std::string phase;      ///< what just finished: "guides", "segment", "robot", "order", "node"
+  double elapsed = 0.0;   ///< seconds since solve() began
+  double fraction = -1.0; ///< share of the run's work done, in [0, 1]; -1 when the planner cannot tell
+  std::string message;    ///< one line, as `karc plan --verbose` prints it
+};
 
 struct PlanOptions {
   double timeLimit = 600.0; ///< wall-clock seconds
@@ -25,7 +35,18 @@ struct PlanOptions {
   /// When set, the run stops as at its time limit once `*cancel` is true (set from any
   /// thread); the result is then the planner's answer so far (usually unsolved).
   const std::atomic<bool> *cancel = nullptr;
+  /// When set, called at the planner's milestones, always on the thread that called
+  /// solve() and one call at a time (never from its worker threads); the run waits for it,
+  /// so it should return quickly. It may set `*cancel`.
+  std::function<void(const PlanProgress &)> progress;
 };
+
+/// What planners call at a milestone: opts.progress, when set, with these values.
+inline void reportProgress(const PlanOptions &opts, double elapsed, const char *phase, double fraction,
+                           const std::string &message) {
+  if (opts.progress)
+    opts.progress(PlanProgress{phase, elapsed, fraction, message});
+}
 
 struct PlanResult {
   /// solved is true only when the checker accepted the trajectories.

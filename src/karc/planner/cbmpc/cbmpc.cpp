@@ -114,6 +114,7 @@ public:
     PlanResult res;
     const auto guides = planGuides(inst, opts.seed, deadline.sub(std::max(2.0, 0.2 * opts.timeLimit)), opts.threads);
     const double guideSeconds = clock.seconds();
+    reportProgress(opts, guideSeconds, "guides", -1.0, "guides planned");
     CbsResult r;
     nlohmann::json lowStats = nlohmann::json::object();
     if (std::all_of(guides.begin(), guides.end(), [](const auto &g) { return g.has_value(); })) {
@@ -123,6 +124,7 @@ public:
       o.threads = resolveThreads(opts.threads);
       o.focal = opts.focal;
       o.name = name();
+      o.onExpand = [&](const std::string &line) { reportProgress(opts, clock.seconds(), "node", -1.0, line); };
       r = searchConstraintTree(inst, *low, o);
       lowStats = low->stats();
     } else {

@@ -278,12 +278,16 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
     }
     ++res.stats.conflictsFound;
     const Conflict c = *node.conflict;
-    if (logEnabled(LogLevel::Info) && (res.stats.expanded <= 10 || res.stats.expanded % 100 == 0)) {
+    const bool logged = logEnabled(LogLevel::Info) && (res.stats.expanded <= 10 || res.stats.expanded % 100 == 0);
+    if (logged || opt.onExpand) {
       std::ostringstream line;
       line << opt.name << ": node " << id << " (expanded " << res.stats.expanded << ", open " << open.size()
            << "): cost " << node.cost << ", " << node.conflicts.size() << " conflicting pairs, first " << c.a << "-"
            << c.b << " at t=" << c.time;
-      logLine(LogLevel::Info, line.str());
+      if (logged)
+        logLine(LogLevel::Info, line.str());
+      if (opt.onExpand)
+        opt.onExpand(line.str());
     }
     if (node.group[static_cast<size_t>(c.a)] == node.group[static_cast<size_t>(c.b)])
       continue; // a merged group's own plan collides: the low level failed it, drop the node

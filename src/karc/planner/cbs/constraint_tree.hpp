@@ -15,6 +15,7 @@
 #include "karc/engine/sipp/sipp.hpp"
 #include "karc/util/deadline.hpp"
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -76,6 +77,9 @@ struct CbsOptions {
   /// ECBS, Barer, Sharon, Stern, Felner 2014); 1: plain best-first CBS.
   double focal = 1.0;
   std::string name = "cbs"; ///< prefix of the progress lines (logged at Info)
+  /// When set, called with a progress line after each node with a conflict is expanded,
+  /// on the thread that called searchConstraintTree.
+  std::function<void(const std::string &line)> onExpand;
 };
 
 struct CbsStats {

@@ -53,7 +53,9 @@ bool segmentGuides(KarcRun &run) {
   run.segments.emplace(run.inst, std::move(guides), m, run.params);
   run.stats.segments = m;
   run.stats.subgoalsMoved = run.segments->subgoalsMoved();
-  run.log("guides: " + std::to_string(run.n) + " robots, m = " + std::to_string(m) + " segments");
+  const std::string line = "guides: " + std::to_string(run.n) + " robots, m = " + std::to_string(m) + " segments";
+  run.log(line);
+  reportProgress(run.opts, run.clock.seconds(), "guides", 0.0, line);
   return true;
 }
 
@@ -159,8 +161,11 @@ bool construct(KarcRun &run) {
     for (const auto &t : w.traj)
       nextStart.push_back(t.states.back());
     const bool last = run.segments->isLast(w.e);
-    run.log("segment " + std::to_string(w.s) + (w.e > w.s ? "-" + std::to_string(w.e) : "") + ": t0 " + fmt(w.t0) +
-            " s, duration " + fmt(w.duration()) + " s, " + std::to_string(w.groups.size()) + " subproblems");
+    const std::string line = "segment " + std::to_string(w.s) + (w.e > w.s ? "-" + std::to_string(w.e) : "") + ": t0 " +
+                             fmt(w.t0) + " s, duration " + fmt(w.duration()) + " s, " +
+                             std::to_string(w.groups.size()) + " subproblems";
+    run.log(line);
+    reportProgress(run.opts, run.clock.seconds(), "segment", double(w.e + 1) / run.segments->count(), line);
     run.done.push_back(std::move(w));
     if (last)
       return true;

@@ -241,6 +241,7 @@ public:
     o.mergeBound = opts.mergeBound;
     o.focal = opts.focal;
     o.name = name();
+    o.onExpand = [&](const std::string &line) { reportProgress(opts, clock.seconds(), "node", -1.0, line); };
     const auto low = makeKcbsLowLevel(inst, opts.kcbsLowLevel, opts.seed);
     CbsResult r = searchConstraintTree(inst, *low, o);
     PlanResult res;

@@ -61,8 +61,10 @@ public:
                                     inst.robots[static_cast<size_t>(i)].radius));
       }
       ++attempts;
-      logLine(LogLevel::Info, name() + ": attempt " + std::to_string(attempts) +
-                                  (failed < 0 ? " solved" : " failed at robot " + std::to_string(failed)));
+      const std::string line = name() + ": attempt " + std::to_string(attempts) +
+                               (failed < 0 ? " solved" : " failed at robot " + std::to_string(failed));
+      logLine(LogLevel::Info, line);
+      reportProgress(opts, clock.seconds(), "attempt", failed < 0 ? 1.0 : -1.0, line);
       if (failed < 0) {
         res.solution.solved = true;
         res.solution.result = std::move(trajs);

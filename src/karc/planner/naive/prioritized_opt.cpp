@@ -32,6 +32,7 @@ public:
     PlanResult res;
     const auto guides = planGuides(inst, opts.seed, budget.guides(deadline, opts.timeLimit), opts.threads);
     const double guideTime = clock.seconds();
+    reportProgress(opts, guideTime, "guides", 0.0, "guides planned");
     PrioritizedProblem p;
     p.env = &inst.env;
     bool haveGuides = true;
@@ -62,6 +63,8 @@ public:
       lastStatus = r.status;
       if (!r.success && attempts <= 3)
         res.stats["first_failures"].push_back(r.status);
+      reportProgress(opts, clock.seconds(), "order", r.success ? 1.0 : -1.0,
+                     "order " + std::to_string(attempts) + ": " + (r.success ? "solved" : r.status));
       if (r.success) {
         res.solution.result = std::move(r.trajs);
         res.solution.solved = true;
