@@ -6,6 +6,8 @@
 #include "karc/io/error.hpp"
 #include "karc/io/instance.hpp"
 #include "karc/io/solution.hpp"
+#include "karc/planner/free_flow.hpp"
+#include "karc/planner/improve/improve.hpp"
 #include "karc/planner/planner.hpp"
 #include "karc/util/deadline.hpp"
 #include "karc/util/log.hpp"
@@ -21,6 +23,7 @@ void addPlanCommand(CLI::App &app, Runner &run) {
     std::string instance, output, stats, planner = "karc";
     PlanOptions plan;
     int verbose = 0;
+    bool freeFlow = false;
   };
   auto o = std::make_shared<Opts>();
   auto *sub = app.add_subcommand("plan", "Plan trajectories for every robot of an instance");
@@ -50,8 +53,18 @@ void addPlanCommand(CLI::App &app, Runner &run) {
                   "conflicts (1: plain best-first)")
       ->capture_default_str()
       ->check(numberIn(1.0, 100.0));
+  sub->add_option("--effort-weight", o->plan.effortWeight,
+                  "optimiser effort weight beta: 0 plans for time alone, larger is smoother and slower")
+      ->capture_default_str()
+      ->check(numberIn(0.0, 100.0));
+  sub->add_option("--improve", o->plan.improveRounds,
+                  "rounds of anytime improvement after the first solution (0: none), within the time limit")
+      ->capture_default_str()
+      ->check(integerIn(0, 100));
   sub->add_option("-o,--output", o->output, "solution file to write (YAML)")->required();
   sub->add_option("--stats", o->stats, "statistics file to write (JSON)");
+  sub->add_flag("--free-flow", o->freeFlow,
+                "also plan every robot alone with the same options; stats free_flow and the ratios to it");
   sub->add_flag("-v,--verbose", o->verbose, "progress on stderr (-vv: and details)");
   sub->callback([o, &run] {
     run = [o] {
@@ -75,7 +88,7 @@ void addPlanCommand(CLI::App &app, Runner &run) {
       }
       PlanOptions plan = o->plan;
       plan.timeLimit = std::max(1e-3, plan.timeLimit - clock.seconds());
-      PlanResult res = planner->solve(inst, plan);
+      PlanResult res = planAndImprove(*planner, inst, plan);
       // The planner already checked its answer; check again here so that nothing
       // unchecked is ever written as solved.
       if (res.solution.solved && !checkSolution(inst, res.solution).valid())
@@ -86,6 +99,22 @@ void addPlanCommand(CLI::App &app, Runner &run) {
                 << clock.seconds() << " s";
       if (res.solution.solved)
         std::cout << ", cost " << res.solution.cost << ", makespan " << res.solution.makespan;
+      if (o->freeFlow) {
+        const LogLevel level = logLevel();
+        setLogLevel(LogLevel::Warn); // the robots planned alone are not this plan's progress
+        const nlohmann::json ff = freeFlow(inst, o->planner, o->plan);
+        setLogLevel(level);
+        res.stats["free_flow"] = ff;
+        const double cost = ff["cost"], makespan = ff["makespan"];
+        const bool all = ff["solved"] == inst.robots.size();
+        std::cout << "; free flow" << (all ? "" : " (not every robot alone)") << ": cost " << cost << ", makespan "
+                  << makespan;
+        if (res.solution.solved && all && cost > 0.0) {
+          res.stats["cost_vs_free_flow"] = res.solution.cost / cost;
+          res.stats["makespan_vs_free_flow"] = res.solution.makespan / makespan;
+          std::cout << " (x" << res.solution.cost / cost << ", x" << res.solution.makespan / makespan << ")";
+        }
+      }
       std::cout << "\n";
       int rc = res.solution.solved ? 0 : 1;
       if (res.solution.solved) {

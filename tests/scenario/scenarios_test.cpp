@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <set>
 
 namespace karc {
@@ -161,6 +162,44 @@ TEST(Scenario, QuadrotorInletFreeSpaceIsCorridorPlusPocket) {
   EXPECT_GT((parked - passing).norm(), 2 * r);
 }
 
+TEST(Scenario, PocketIsACorridorTooNarrowToPassWithSidePockets) {
+  for (const int n : {2, 4, 10, 20}) {
+    const Instance inst = roundTrip(makeScenario("pocket", n, ""));
+    const int k = n / 2;
+    const double length = 3 * k;
+    ASSERT_EQ(static_cast<int>(inst.robots.size()), n);
+    EXPECT_EQ(inst.name, "pocket_" + std::to_string(n));
+    EXPECT_EQ(inst.env.max, Eigen::Vector3d(length, 3, 0));
+    // Free exactly inside the corridor y in (1, 2) or a pocket: above for even j, below for odd.
+    auto in = [](double v, double lo, double hi) { return v > lo && v < hi; };
+    for (double x = 0.0125; x < length; x += 0.05)
+      for (double y = 0.0125; y < 3; y += 0.05) {
+        bool free = in(y, 1, 2);
+        for (int j = 0; j < k; ++j)
+          free = free || (in(x, k + j, k + j + 1) && (j % 2 == 0 ? in(y, 2, 3) : in(y, 0, 1)));
+        ASSERT_EQ(inst.env.obstacleDistance({x, y, 0}) > 0, free) << n << ": " << x << " " << y;
+      }
+    // Too narrow for two 0.28 m robots side by side; one in a pocket lets the other pass.
+    const double r = inst.robots[0].radius;
+    EXPECT_GT(2 * (2 * r), 1.0);
+    const Eigen::Vector3d parked(k + 0.5, 2.5, 0), passing(k + 0.5, 1.5, 0);
+    EXPECT_LT(inst.env.collidingObstacle(parked, r), 0);
+    EXPECT_GT((parked - passing).norm(), 2 * r);
+    // Each queue of k robots moves to the other end in order: far goals.
+    for (int i = 0; i < n; ++i) {
+      const RobotSpec &rb = inst.robots[static_cast<size_t>(i)];
+      const Eigen::Vector3d s = rb.model->position(rb.start), g = rb.model->position(rb.goal);
+      EXPECT_DOUBLE_EQ(s.y(), 1.5);
+      EXPECT_DOUBLE_EQ(std::abs(g.x() - s.x()), 2 * k);
+      EXPECT_EQ(rb.model->heading(rb.start), i % 2 == 0 ? 0.0 : std::numbers::pi);
+    }
+  }
+  EXPECT_EQ(makeScenario("pocket", 4, "unicycle2").name, "pocket_4_unicycle2");
+  for (const int n : {0, 3, kMaxPocketRobots + 2})
+    EXPECT_THROW(makeScenario("pocket", n, ""), InputError) << n;
+  EXPECT_THROW(makeScenario("pocket", 4, "quadrotor"), InputError);
+}
+
 TEST(Scenario, DynobenchBoxUnicyclesAreNotThePapersDiscs) {
   // The paper's scenarios are defined for karc's disc unicycles; dynobench's names are box models.
   EXPECT_THROW(makeScenario("open-cross", 4, "unicycle_second_order_0"), InputError);
@@ -186,9 +225,9 @@ TEST(Scenario, BadRequestsAreInputErrors) {
   }
 }
 
-TEST(Scenario, NamesAreTheFourScenarios) {
-  EXPECT_EQ(scenarioNames(),
-            (std::vector<std::string>{"open-cross", "cluttered-cross", "quadrotor-cross", "quadrotor-inlet"}));
+TEST(Scenario, NamesAreThePapersFourAndPocket) {
+  EXPECT_EQ(scenarioNames(), (std::vector<std::string>{"open-cross", "cluttered-cross", "quadrotor-cross",
+                                                       "quadrotor-inlet", "pocket"}));
   for (const auto &name : scenarioNames())
     EXPECT_NO_THROW(makeScenario(name, 2, ""));
 }

@@ -20,6 +20,10 @@ struct PlanProgress {
   std::string message;    ///< one line, as `karc plan --verbose` prints it
 };
 
+/// Default weight of the control effort against time in the trajectory optimiser's
+/// objective (OptimizeProblem::beta; docs/optimizer.md, "Objective").
+inline constexpr double kDefaultEffortWeight = 0.1;
+
 struct PlanOptions {
   double timeLimit = 600.0; ///< wall-clock seconds
   unsigned seed = 0;
@@ -39,6 +43,12 @@ struct PlanOptions {
   /// solve() and one call at a time (never from its worker threads); the run waits for it,
   /// so it should return quickly. It may set `*cancel`.
   std::function<void(const PlanProgress &)> progress;
+  /// Trajectory optimiser's effort weight beta in [0, 100] (OptimizeProblem::beta):
+  /// 0 plans for time alone, larger values trade time for smoother, slower motions.
+  double effortWeight = kDefaultEffortWeight;
+  /// Rounds of anytime improvement after the first solution (planAndImprove,
+  /// planner/improve/improve.hpp), 0 to 100; 0: the first solution as it is.
+  int improveRounds = 0;
 };
 
 /// What planners call at a milestone: opts.progress, when set, with these values.

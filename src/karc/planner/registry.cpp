@@ -2,6 +2,7 @@
 // factory; adding a planner adds one line here.
 #include "karc/check/checker.hpp"
 #include "karc/planner/cbmpc/cbmpc.hpp"
+#include "karc/planner/free_flow.hpp"
 #include "karc/planner/karc/karc.hpp"
 #include "karc/planner/kcbs/kcbs.hpp"
 #include "karc/planner/naive/naive.hpp"
@@ -58,6 +59,7 @@ void finalizeResult(const Instance &inst, const std::string &planner, double run
   res.stats["runtime"] = runtime;
   res.stats["cost"] = sol.cost;
   res.stats["makespan"] = sol.makespan;
+  res.stats["straight_line"] = straightLineBound(inst);
 }
 
 } // namespace karc

@@ -1,4 +1,5 @@
-// Scenario generator: exact geometry of the four benchmark scenarios (docs/scenarios.md).
+// Scenario generator: exact geometry of the paper's four benchmark scenarios and of the
+// tight-space `pocket` scenario (docs/scenarios.md).
 #include "karc/scenario/scenarios.hpp"
 
 #include "karc/io/error.hpp"
@@ -151,10 +152,50 @@ Instance quadrotorInlet(int n, const std::string &model) {
   return inst;
 }
 
+/// A 1 m corridor with 1 m square side pockets (docs/scenarios.md): N/2 robots queued at
+/// each end swap ends. Two robots cannot pass in the corridor, so one of every meeting
+/// pair must back or turn into a pocket.
+Instance pocketScenario(int n, const std::string &model) {
+  const std::string scenario = "pocket";
+  if (n < 2 || n % 2 != 0 || n > kMaxPocketRobots)
+    inputError("scenario " + scenario, 0, "robots",
+               "needs an even number of robots from 2 to " + std::to_string(kMaxPocketRobots) + ", got " +
+                   std::to_string(n));
+  const ModelPtr m = resolveModel(scenario, model, {"unicycle1", "unicycle2"});
+  const int k = n / 2, pockets = k;
+  const double length = 2 * k + pockets;
+  Instance inst;
+  inst.source = "scenario " + scenario;
+  inst.name = "pocket_" + std::to_string(n) + (m->name() == "unicycle1" ? "" : "_" + m->name());
+  inst.env.dim = 2;
+  inst.env.max = {length, 3.0, 0.0};
+  // Walls above (y in [2, 3]) and below (y in [0, 1]) the corridor, except at the pockets:
+  // pocket j spans x in [k + j, k + j + 1], above for even j, below for odd j.
+  for (const bool above : {true, false}) {
+    const double y = above ? 2.5 : 0.5;
+    double from = 0.0;
+    for (int j = 0; j < pockets; ++j) {
+      if ((j % 2 == 0) != above)
+        continue;
+      const double x0 = k + j;
+      if (x0 > from)
+        inst.env.obstacles.push_back(box({(from + x0) / 2, y, 0.0}, {x0 - from, 1.0, 0.0}));
+      from = x0 + 1.0;
+    }
+    inst.env.obstacles.push_back(box({(from + length) / 2, y, 0.0}, {length - from, 1.0, 0.0}));
+  }
+  for (int i = 0; i < k; ++i) {
+    addRobot(inst, m, {0.5 + i, 1.5, 0.0}, {0.5 + i + k + pockets, 1.5, 0.0}, 0.0);
+    addRobot(inst, m, {0.5 + i + k + pockets, 1.5, 0.0}, {0.5 + i, 1.5, 0.0}, kPi);
+  }
+  validateInstance(inst);
+  return inst;
+}
+
 } // namespace
 
 std::vector<std::string> scenarioNames() {
-  return {"open-cross", "cluttered-cross", "quadrotor-cross", "quadrotor-inlet"};
+  return {"open-cross", "cluttered-cross", "quadrotor-cross", "quadrotor-inlet", "pocket"};
 }
 
 Instance makeScenario(const std::string &name, int robots, const std::string &model) {
@@ -164,6 +205,8 @@ Instance makeScenario(const std::string &name, int robots, const std::string &mo
     return quadrotorCross(robots, model);
   if (name == "quadrotor-inlet")
     return quadrotorInlet(robots, model);
+  if (name == "pocket")
+    return pocketScenario(robots, model);
   inputError("scenario", 0, "name", "unknown scenario '" + name + "' (known: " + joined(scenarioNames()) + ")");
 }
 

@@ -86,6 +86,30 @@ TEST(Optimizer, Unicycle1EmptyWorld) {
   expectValid(p, r);
 }
 
+// The objective is the time integral of 1 + beta |v|^2 (v: bound-normalised controls): for
+// beta <= 1 cruising at the speed limit is cheapest, so a 4 m trip at 0.5 m/s takes about
+// 8 s, whatever the step count; a larger beta trades time for gentler controls.
+TEST(Optimizer, PlansNearTheSpeedLimitAndEffortWeightSlowsDown) {
+  const Environment env = world(2, 5);
+  double last = 0.0;
+  for (const double beta : {0.0, 0.1, 1.0, 4.0}) {
+    for (const int steps : {100, 250}) {
+      auto p = problem(env, "unicycle1", vec({0.5, 2.5, 0}), vec({4.5, 2.5, 0}), steps);
+      p.beta = beta;
+      const auto r = optimizeTrajectory(p);
+      expectValid(p, r);
+      const double minimum = (4.0 - p.query.goalTolerance) / p.query.model->maxSpeed();
+      if (beta <= 0.1)
+        EXPECT_LT(r.traj.duration(), 1.02 * minimum) << "beta " << beta << " T " << steps;
+      if (steps == 250) {
+        EXPECT_GE(r.traj.duration(), last - 1e-6) << "beta " << beta;
+        last = r.traj.duration();
+      }
+    }
+  }
+  EXPECT_GT(last, 1.2 * (4.0 - 0.2) / 0.5); // beta = 4: cruise at half the speed limit
+}
+
 TEST(Optimizer, Unicycle1GoesAroundTheBoxItsWarmStartCrosses) {
   const Environment env = fiveBoxes();
   auto p = problem(env, "unicycle1", vec({0.5, 2.5, 0}), vec({4.5, 2.5, 0}), 100);

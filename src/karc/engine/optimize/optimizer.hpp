@@ -1,5 +1,5 @@
 // Free-time trajectory optimisation for one robot, the K-ARC paper's Eq. 2:
-//   min  sum_k beta |u_k|^2 + T dt
+//   min  sum_k dt (1 + beta |v_k|^2), v_k = u_k / S the bound-normalised controls
 //   s.t. x_0 = start, |x_T - goal| <= tol (angles wrapped), x_{k+1} = x_k + f(x_k, u_k) dt,
 //        control and state bounds, dt in [dtMin, dtMax], obstacle clearance,
 //        clearance from other robots' fixed trajectories (keep-outs) at t0 + k dt,
@@ -8,6 +8,7 @@
 #pragma once
 
 #include "karc/check/motion.hpp"
+#include "karc/core/plan.hpp"
 #include "karc/core/query.hpp"
 #include "karc/geometry/environment.hpp"
 #include "karc/util/deadline.hpp"
@@ -37,7 +38,7 @@ struct OptimizeProblem {
   double t0 = 0.0;     ///< absolute time of x_0 (keep-outs are in absolute time)
   double dtMin = 0.01; ///< dtMin == dtMax fixes the duration
   double dtMax = kMaxStepDuration;
-  double beta = 1.0; ///< control effort weight
+  double beta = kDefaultEffortWeight; ///< effort weight, >= 0
   /// Warm start: states (T+1 of them, or any number: resampled to T+1) and optional
   /// controls (T) and dt. Typically the time-parameterised guide path.
   std::vector<Vec> warmStates;

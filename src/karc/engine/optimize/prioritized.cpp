@@ -89,6 +89,7 @@ OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vecto
   }
   op.keepOuts = keepOuts;
   op.margin = p.margin;
+  op.beta = p.beta;
   op.restAtEnd = p.restAtEnd;
   op.deadline = p.deadline;
   if (op.steps > kMaxPrioritizedSteps) {

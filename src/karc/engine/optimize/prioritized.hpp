@@ -40,7 +40,8 @@ struct PrioritizedProblem {
   std::vector<Motion> keepOuts;       ///< fixed trajectories of robots outside the group
   std::vector<int> order;             ///< priority order (indices into robots)
   double margin = 0.02;
-  bool restAtEnd = false; ///< every robot ends at rest (OptimizeProblem::restAtEnd)
+  double beta = kDefaultEffortWeight; ///< OptimizeProblem::beta of every robot
+  bool restAtEnd = false;             ///< every robot ends at rest (OptimizeProblem::restAtEnd)
   Deadline deadline = Deadline::never();
 };
 

@@ -234,13 +234,16 @@ void TrajectoryNlp::buildStructure() {
   dynHess_.assign(static_cast<size_t>(T), {});
   dynDtHess_.assign(static_cast<size_t>(T), {});
   objHess_.assign(static_cast<size_t>(T), {});
+  objDtHess_.assign(static_cast<size_t>(T), {});
   for (int k = 0; k < T; ++k) {
     for (auto [a, b] : dynHessPairs_)
       dynHess_[static_cast<size_t>(k)].push_back(index(var(k, a), var(k, b)));
     for (int b : dynDtCols_)
       dynDtHess_[static_cast<size_t>(k)].push_back(index(dtIndex(), var(k, b)));
-    for (int c = 0; c < m_; ++c)
+    for (int c = 0; c < m_; ++c) {
       objHess_[static_cast<size_t>(k)].push_back(index(controlIndex(k) + c, controlIndex(k) + c));
+      objDtHess_[static_cast<size_t>(k)].push_back(index(dtIndex(), controlIndex(k) + c));
+    }
   }
   goalHess_.clear();
   for (int i = 0; i < n_; ++i)
@@ -431,16 +434,20 @@ bool TrajectoryNlp::eval_f(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::Nu
   double effort = 0.0;
   for (int j = controlIndex(0); j < controlIndex(0) + T * m_; ++j)
     effort += x[j] * x[j];
-  obj_value = setup_.beta * effort + T * x[dtIndex()];
+  obj_value = x[dtIndex()] * (T + setup_.beta * effort);
   return true;
 }
 
 bool TrajectoryNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number *x, bool, Ipopt::Number *grad_f) {
   const int T = setup_.steps;
   std::fill(grad_f, grad_f + n, 0.0);
-  for (int j = controlIndex(0); j < controlIndex(0) + T * m_; ++j)
-    grad_f[j] = 2.0 * setup_.beta * x[j];
-  grad_f[dtIndex()] = T;
+  const double dt = x[dtIndex()];
+  double effort = 0.0;
+  for (int j = controlIndex(0); j < controlIndex(0) + T * m_; ++j) {
+    grad_f[j] = 2.0 * setup_.beta * dt * x[j];
+    effort += x[j] * x[j];
+  }
+  grad_f[dtIndex()] = T + setup_.beta * effort;
   return true;
 }
 
@@ -548,8 +555,11 @@ bool TrajectoryNlp::eval_h(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::Nu
   const double dt = x[dtIndex()];
   const Vec &S = setup_.controlScale;
   for (int k = 0; k < T; ++k)
-    for (int c = 0; c < m_; ++c)
-      values[objHess_[static_cast<size_t>(k)][static_cast<size_t>(c)]] += obj_factor * 2.0 * setup_.beta;
+    for (int c = 0; c < m_; ++c) {
+      values[objHess_[static_cast<size_t>(k)][static_cast<size_t>(c)]] += obj_factor * 2.0 * setup_.beta * dt;
+      values[objDtHess_[static_cast<size_t>(k)][static_cast<size_t>(c)]] +=
+          obj_factor * 2.0 * setup_.beta * x[controlIndex(k) + c];
+    }
 
   // Dynamics: lambda^T (x_{k+1} - x_k - f dt) has Hessian -dt d2(lambda^T f) in (x, v) and
   // -(J^T lambda) in the (dt, (x, v)) row; d2(lambda^T f) by central differences of the

@@ -154,6 +154,7 @@ private:
   std::vector<int> dynDtCols_;                    ///< (x, u) columns of df/d(x,u) that can be nonzero
   std::vector<std::vector<int>> dynDtHess_;       ///< per step: (dt, column) for each dynDtCols_
   std::vector<std::vector<int>> objHess_;         ///< per step: v_k diagonal
+  std::vector<std::vector<int>> objDtHess_;       ///< per step: (dt, v_k)
   std::vector<int> goalHess_;
   std::vector<std::array<int, 6>> posHess_; ///< per knot: lower triangle of the position block
   std::vector<std::array<int, 3>> dtPosHess_;

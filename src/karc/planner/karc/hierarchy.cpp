@@ -63,6 +63,7 @@ public:
     pp.t0 = sp.t0;
     pp.keepOuts = sp.keepOuts;
     pp.restAtEnd = sp.restAtEnd;
+    pp.beta = sp.effortWeight;
     GuideOptions go;
     go.seed = sp.seed;
     go.deadline = sp.deadline.sub(params_.groupGuideBudget * sp.scale);

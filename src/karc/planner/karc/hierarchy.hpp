@@ -4,6 +4,7 @@
 #pragma once
 
 #include "karc/check/motion.hpp"
+#include "karc/core/plan.hpp"
 #include "karc/core/query.hpp"
 #include "karc/planner/karc/params.hpp"
 #include "karc/util/deadline.hpp"
@@ -23,6 +24,7 @@ struct Subproblem {
   double t0 = 0.0;                              ///< absolute start time of every member
   std::vector<Motion> keepOuts;                 ///< the robots outside the subproblem
   bool restAtEnd = false;                       ///< members end at rest (below the last segment)
+  double effortWeight = kDefaultEffortWeight;   ///< the optimiser's beta (PlanOptions::effortWeight)
   unsigned seed = 0;                            ///< the subproblem's seed
   double scale = 1.0;                           ///< budget multiplier (KarcParams::scaleGrowth)
   int threads = 1;                              ///< worker threads a level may use

@@ -48,6 +48,7 @@ std::optional<Trajectory> planSingle(KarcRun &run, int i, double t0, const Vec &
   op.steps = stepsForWarmStart(*q.model, op.warmStates.size());
   op.t0 = t0;
   op.restAtEnd = !run.segments->isLast(e);
+  op.beta = run.opts.effortWeight;
   op.deadline = run.deadline.sub(P.optimizeBudget);
   OptimizeResult r = optimizeTrajectory(op);
   ++run.stats.optimizations;

@@ -17,6 +17,7 @@ Subproblem makeSubproblem(KarcRun &run, const Window &w, const std::vector<int> 
   sp.env = &run.inst.env;
   sp.t0 = w.t0;
   sp.restAtEnd = !run.segments->isLast(w.e);
+  sp.effortWeight = run.opts.effortWeight;
   const auto ms = w.motions(run.inst);
   for (int i = 0; i < run.n; ++i)
     if (std::find(members.begin(), members.end(), i) == members.end())

@@ -27,6 +27,7 @@ bool resolveFixed(KarcRun &run, Window &w, int i, double D) {
       op.warmStates = t.states;
       op.t0 = w.t0;
       op.restAtEnd = !run.segments->isLast(w.e);
+      op.beta = run.opts.effortWeight;
       op.deadline = run.deadline.sub(run.params.optimizeBudget);
       ++run.stats.optimizations;
       ++run.stats.resolves;

@@ -35,6 +35,7 @@ public:
     reportProgress(opts, guideTime, "guides", 0.0, "guides planned");
     PrioritizedProblem p;
     p.env = &inst.env;
+    p.beta = opts.effortWeight;
     bool haveGuides = true;
     for (int i = 0; i < n; ++i) {
       p.robots.push_back(queryOf(inst, i));

@@ -1,0 +1,42 @@
+// Anytime improvement of a valid plan, after any planner (docs/improve.md). Every robot's
+// whole trajectory is re-optimised by the free-time optimiser (engine/optimize) with all
+// other robots' trajectories as moving keep-outs, warm-started from its current
+// trajectory sampled at equal times; a change is kept only when the checker accepts the
+// whole plan with it and the robot's duration, hence the cost, falls. Rounds optimise
+// every robot against the same plan (in parallel) and accept in index order, so the
+// answer does not depend on the thread count.
+#pragma once
+
+#include "karc/planner/planner.hpp"
+#include "karc/util/deadline.hpp"
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+namespace karc {
+
+struct ImproveOptions {
+  double effortWeight = kDefaultEffortWeight; ///< the optimiser's beta
+  int maxRounds = 8;                          ///< rounds over all robots; stops early when one changes nothing
+  int threads = 0;                            ///< 0: all cores
+  Deadline deadline = Deadline::never();
+  double clockOffset = 0.0; ///< added to the times of costOverTime (time already spent planning)
+};
+
+struct ImproveStats {
+  int rounds = 0, attempts = 0, accepted = 0;
+  /// (seconds since planning began, cost) after the first plan and after every round.
+  std::vector<std::pair<double, double>> costOverTime;
+};
+
+/// Improves `sol` (valid for `inst`) in place; it stays valid and its cost never rises.
+ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveOptions &opts);
+
+/// planner.solve(inst, opts), then, when solved and opts.improveRounds > 0, improveSolution
+/// within what is left of opts.timeLimit. Stats gain `first_solution` ({runtime, cost,
+/// makespan}: the planner's answer), `cost_over_time` ([{t, cost}]) and `improve`
+/// ({rounds, attempts, accepted, runtime}); `runtime`, `cost` and `makespan` are then the
+/// final plan's.
+PlanResult planAndImprove(Planner &planner, const Instance &inst, const PlanOptions &opts);
+
+} // namespace karc

@@ -1,0 +1,91 @@
+// Anytime improvement: never a worse or invalid plan than the first one, a fleet's
+// makespan near free flow, the same answer at any thread count.
+#include "karc/check/checker.hpp"
+#include "karc/planner/free_flow.hpp"
+#include "karc/planner/improve/improve.hpp"
+#include "karc/scenario/scenarios.hpp"
+
+#include <gtest/gtest.h>
+
+namespace karc {
+namespace {
+
+PlanOptions options(unsigned seed, int threads = 2) {
+  PlanOptions o;
+  o.seed = seed;
+  o.threads = threads;
+  o.timeLimit = 300;
+  return o;
+}
+
+struct Case {
+  const char *scenario;
+  int robots;
+  const char *model;
+  unsigned seed;
+};
+
+// Property over several scenarios and seeds: the improved plan is accepted by the checker
+// and costs no more than the first one, and the recorded cost never rises.
+TEST(Improve, NeverWorseNorInvalidThanTheFirstPlan) {
+  for (const Case c : {Case{"open-cross", 4, "unicycle1", 1}, Case{"open-cross", 4, "unicycle1", 2},
+                       Case{"open-cross", 4, "unicycle2", 1}, Case{"cluttered-cross", 4, "unicycle1", 1},
+                       Case{"quadrotor-cross", 2, "quadrotor", 1}}) {
+    SCOPED_TRACE(std::string(c.scenario) + " " + std::to_string(c.robots) + " " + c.model + " seed " +
+                 std::to_string(c.seed));
+    const Instance inst = makeScenario(c.scenario, c.robots, c.model);
+    const PlanResult first = makePlanner("karc")->solve(inst, options(c.seed));
+    ASSERT_TRUE(first.solution.solved);
+    Solution sol = first.solution;
+    ImproveOptions io;
+    io.threads = 2;
+    const ImproveStats st = improveSolution(inst, sol, io);
+    const CheckReport rep = checkSolution(inst, sol);
+    ASSERT_TRUE(rep.valid()) << describe(rep.violations.front());
+    EXPECT_LE(sol.cost, first.solution.cost);
+    EXPECT_NEAR(sol.cost, rep.cost, 1e-9);
+    ASSERT_GE(st.costOverTime.size(), 2u);
+    EXPECT_DOUBLE_EQ(st.costOverTime.front().second, first.solution.cost);
+    for (size_t k = 1; k < st.costOverTime.size(); ++k) {
+      EXPECT_LE(st.costOverTime[k].second, st.costOverTime[k - 1].second);
+      EXPECT_GE(st.costOverTime[k].first, st.costOverTime[k - 1].first);
+    }
+    EXPECT_DOUBLE_EQ(st.costOverTime.back().second, sol.cost);
+  }
+}
+
+TEST(Improve, OpenCross4MakespanWithinOneAndAHalfFreeFlow) {
+  const Instance inst = makeScenario("open-cross", 4, "unicycle1");
+  PlanOptions o = options(1);
+  o.improveRounds = 8;
+  auto planner = makePlanner("karc");
+  const PlanResult r = planAndImprove(*planner, inst, o);
+  ASSERT_TRUE(r.solution.solved);
+  ASSERT_TRUE(checkSolution(inst, r.solution).valid());
+  const nlohmann::json ff = freeFlow(inst, "karc", o);
+  ASSERT_EQ(ff["solved"], 4);
+  EXPECT_LE(r.solution.makespan, 1.5 * ff["makespan"].get<double>()) << r.stats.dump();
+  EXPECT_LE(r.stats["cost"].get<double>(), r.stats["first_solution"]["cost"].get<double>());
+  EXPECT_GE(r.stats["cost_over_time"].size(), 2u);
+  EXPECT_GE(r.stats["improve"]["accepted"].get<int>(), 1);
+}
+
+TEST(Improve, SameAnswerWithOneAndTwoThreads) {
+  const Instance inst = makeScenario("open-cross", 4, "unicycle1");
+  const PlanResult first = makePlanner("karc")->solve(inst, options(2));
+  ASSERT_TRUE(first.solution.solved);
+  Solution a = first.solution, b = first.solution;
+  ImproveOptions io;
+  io.threads = 1;
+  improveSolution(inst, a, io);
+  io.threads = 2;
+  improveSolution(inst, b, io);
+  ASSERT_EQ(a.result.size(), b.result.size());
+  for (size_t i = 0; i < a.result.size(); ++i) {
+    EXPECT_EQ(a.result[i].states, b.result[i].states) << "robot " << i;
+    EXPECT_EQ(a.result[i].durations, b.result[i].durations) << "robot " << i;
+  }
+}
+
+} // namespace
+} // namespace karc
