@@ -30,8 +30,8 @@ constexpr int kIterations = 150;
 
 class OptimizerLowLevel final : public LowLevel {
 public:
-  OptimizerLowLevel(const Instance &inst, const std::vector<std::optional<GuidePath>> &guides)
-      : inst_(inst), guides_(guides) {}
+  OptimizerLowLevel(const Instance &inst, const std::vector<std::optional<GuidePath>> &guides, double effortWeight)
+      : inst_(inst), guides_(guides), effortWeight_(effortWeight) {}
 
   std::optional<std::vector<Trajectory>> plan(const std::vector<int> &robots,
                                               const std::vector<const Constraint *> &constraints,
@@ -45,6 +45,7 @@ public:
     op.query = queryOf(inst_, i);
     op.deadline = deadline;
     op.maxIterations = kIterations;
+    op.beta = effortWeight_;
     for (const Constraint *c : constraints)
       for (const KeepOut &k : constraintDiscs(*c))
         op.timedKeepOuts.push_back({k.center, k.radius, k.t0, k.t1});
@@ -101,6 +102,7 @@ public:
 private:
   const Instance &inst_;
   const std::vector<std::optional<GuidePath>> &guides_;
+  const double effortWeight_;
   std::atomic<long> optimizations_{0}, failures_{0}, avoided_{0};
 };
 
@@ -118,7 +120,7 @@ public:
     CbsResult r;
     nlohmann::json lowStats = nlohmann::json::object();
     if (std::all_of(guides.begin(), guides.end(), [](const auto &g) { return g.has_value(); })) {
-      const auto low = makeCbmpcLowLevel(inst, guides);
+      const auto low = makeCbmpcLowLevel(inst, guides, opts.effortWeight);
       CbsOptions o;
       o.deadline = deadline;
       o.threads = resolveThreads(opts.threads);
@@ -146,8 +148,9 @@ public:
 
 std::unique_ptr<Planner> makeCbmpcPlanner() { return std::make_unique<CbmpcPlanner>(); }
 
-std::unique_ptr<LowLevel> makeCbmpcLowLevel(const Instance &inst, const std::vector<std::optional<GuidePath>> &guides) {
-  return std::make_unique<OptimizerLowLevel>(inst, guides);
+std::unique_ptr<LowLevel> makeCbmpcLowLevel(const Instance &inst, const std::vector<std::optional<GuidePath>> &guides,
+                                            double effortWeight) {
+  return std::make_unique<OptimizerLowLevel>(inst, guides, effortWeight);
 }
 
 } // namespace karc

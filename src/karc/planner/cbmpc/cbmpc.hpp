@@ -15,6 +15,7 @@ std::unique_ptr<Planner> makeCbmpcPlanner();
 
 /// CB-MPC's low level for `inst` with one guide path per robot (planGuides); both must
 /// outlive it. Plans single robots only (CB-MPC does not merge).
-std::unique_ptr<LowLevel> makeCbmpcLowLevel(const Instance &inst, const std::vector<std::optional<GuidePath>> &guides);
+std::unique_ptr<LowLevel> makeCbmpcLowLevel(const Instance &inst, const std::vector<std::optional<GuidePath>> &guides,
+                                            double effortWeight = kDefaultEffortWeight);
 
 } // namespace karc
