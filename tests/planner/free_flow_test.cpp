@@ -46,9 +46,9 @@ TEST(FreeFlow, EachRobotAloneWithTheSameOptions) {
   EXPECT_DOUBLE_EQ(ff["cost"].get<double>(), sum);
   EXPECT_DOUBLE_EQ(ff["makespan"].get<double>(), longest);
   const nlohmann::json sl = straightLineBound(inst);
-  EXPECT_DOUBLE_EQ(sl["makespan"].get<double>(), 4.0 / 0.5);
-  EXPECT_DOUBLE_EQ(sl["cost"].get<double>(), 4 * 4.0 / 0.5);
-  EXPECT_LT(sl["cost"].get<double>(), sum + 4 * inst.goalTolerance / 0.5);
+  EXPECT_DOUBLE_EQ(sl["makespan"].get<double>(), (4.0 - inst.goalTolerance) / 0.5);
+  EXPECT_DOUBLE_EQ(sl["cost"].get<double>(), 4 * (4.0 - inst.goalTolerance) / 0.5);
+  EXPECT_LE(sl["cost"].get<double>(), sum);
 }
 
 } // namespace

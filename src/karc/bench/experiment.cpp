@@ -42,7 +42,9 @@ void fillStraightLine(Case &c) {
   std::set<std::string> models;
   for (const RobotSpec &r : c.instance.robots) {
     const int d = r.model->workspaceDim();
-    const double t = (r.goal.head(d) - r.start.head(d)).norm() / r.model->maxSpeed();
+    // The checker accepts a goal within the tolerance: no plan is faster than this.
+    const double gap = (r.goal.head(d) - r.start.head(d)).norm() - c.instance.goalTolerance;
+    const double t = std::max(0.0, gap) / r.model->maxSpeed();
     c.straightCost += t;
     c.straightMakespan = std::max(c.straightMakespan, t);
     models.insert(r.model->name());

@@ -46,7 +46,9 @@ nlohmann::json freeFlow(const Instance &inst, const std::string &planner, const 
 nlohmann::json straightLineBound(const Instance &inst) {
   double cost = 0.0, makespan = 0.0;
   for (const auto &r : inst.robots) {
-    const double t = (r.model->position(r.goal) - r.model->position(r.start)).norm() / r.model->maxSpeed();
+    // The checker accepts a goal within the tolerance: no plan is faster than this.
+    const double gap = (r.model->position(r.goal) - r.model->position(r.start)).norm() - inst.goalTolerance;
+    const double t = std::max(0.0, gap) / r.model->maxSpeed();
     cost += t;
     makespan = std::max(makespan, t);
   }

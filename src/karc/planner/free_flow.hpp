@@ -1,6 +1,7 @@
 // Yardsticks for a plan's cost and makespan (docs/results.md): free flow, each robot
 // planned alone by the same planner with the same options (what its trip costs without
-// the others), and the straight-line bound, start-goal distance over the model's top speed.
+// the others), and the straight-line bound, start-goal distance less the goal tolerance over
+// the model's top speed (no plan the checker accepts is faster).
 #pragma once
 
 #include "karc/planner/planner.hpp"
@@ -17,7 +18,8 @@ namespace karc {
 /// over the solved ones), `durations` (per robot, null when not solved), `runtime`.
 nlohmann::json freeFlow(const Instance &inst, const std::string &planner, const PlanOptions &opts);
 
-/// JSON `cost` and `makespan` of the straight-line bound |goal - start| / maxSpeed.
+/// JSON `cost` and `makespan` of the straight-line bound max(0, |goal - start| - goal
+/// tolerance) / maxSpeed.
 nlohmann::json straightLineBound(const Instance &inst);
 
 } // namespace karc

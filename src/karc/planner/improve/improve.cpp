@@ -130,6 +130,7 @@ PlanResult planAndImprove(Planner &planner, const Instance &inst, const PlanOpti
   if (!res.solution.solved || opts.improveRounds <= 0)
     return res;
   const double first = clock.seconds();
+  res.stats["first_solution_time"] = res.stats["runtime"]; // the benchmark harness's key (docs/bench.md)
   res.stats["first_solution"] = {
       {"runtime", res.stats["runtime"]}, {"cost", res.solution.cost}, {"makespan", res.solution.makespan}};
   ImproveOptions io;
