@@ -2,6 +2,7 @@
 
 #include "karc/io/error.hpp"
 #include "karc/io/yaml_util.hpp"
+#include "karc/planner/free_flow.hpp"
 #include "karc/planner/planner.hpp"
 #include "karc/scenario/scenarios.hpp"
 
@@ -39,16 +40,12 @@ std::string sanitize(const std::string &s) {
 
 void fillStraightLine(Case &c) {
   c.robots = static_cast<int>(c.instance.robots.size());
+  const FreeFlowTotals t = straightLineTotals(c.instance);
+  c.straightCost = t.cost;
+  c.straightMakespan = t.makespan;
   std::set<std::string> models;
-  for (const RobotSpec &r : c.instance.robots) {
-    const int d = r.model->workspaceDim();
-    // The checker accepts a goal within the tolerance: no plan is faster than this.
-    const double gap = (r.goal.head(d) - r.start.head(d)).norm() - c.instance.goalTolerance;
-    const double t = std::max(0.0, gap) / r.model->maxSpeed();
-    c.straightCost += t;
-    c.straightMakespan = std::max(c.straightMakespan, t);
+  for (const RobotSpec &r : c.instance.robots)
     models.insert(r.model->name());
-  }
   c.model = models.size() == 1 ? *models.begin() : "mixed";
 }
 

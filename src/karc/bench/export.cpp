@@ -1,6 +1,7 @@
 #include "karc/bench/export.hpp"
 
 #include "karc/io/error.hpp"
+#include "karc/planner/free_flow.hpp"
 
 #include <algorithm>
 #include <sstream>
@@ -55,11 +56,12 @@ Results readResults(const std::string &path) {
       const bool all = static_cast<int>(v.size()) == c->robots &&
                        std::all_of(v.begin(), v.end(), [](const TrialRow *s) { return s->status == "solved"; });
       if (all) {
-        f = {0.0, 0.0};
-        for (const TrialRow *s : v) {
-          f.cost += s->cost;
-          f.makespan = std::max(f.makespan, s->makespan);
-        }
+        // A robot alone: its trial's cost is its trajectory's duration.
+        std::vector<double> durations;
+        for (const TrialRow *s : v)
+          durations.push_back(s->cost);
+        const FreeFlowTotals totals = freeFlowTotals(durations);
+        f = {totals.cost, totals.makespan};
       }
     }
     r.freeFlow[t.key] = f;

@@ -11,8 +11,9 @@
 
 namespace karc::bench {
 
-/// Free-flow reference of a plan trial: its robots planned alone with the same planner,
-/// options and seed; cost = sum, makespan = max of their durations. NaN unless every
+/// Free-flow reference of a plan trial: its robots planned alone (planner/free_flow.hpp's
+/// robotAlone) with the same planner, options and seed; cost = sum, makespan = max of their
+/// durations (freeFlowTotals). NaN unless every
 /// robot was solved alone (a one-robot case is its own reference).
 struct FreeFlow {
   double cost = kNone, makespan = kNone;

@@ -5,6 +5,7 @@
 #include "karc/io/error.hpp"
 #include "karc/io/instance.hpp"
 #include "karc/io/solution.hpp"
+#include "karc/planner/free_flow.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -261,12 +262,8 @@ private:
       return c.instance;
     const std::string k = c.name + "#" + std::to_string(t.robot);
     auto it = solo_.find(k);
-    if (it == solo_.end()) {
-      Instance one = c.instance;
-      one.robots = {c.instance.robots[static_cast<size_t>(t.robot)]};
-      one.name = c.instance.name + ", robot " + std::to_string(t.robot) + " alone";
-      it = solo_.emplace(k, std::move(one)).first;
-    }
+    if (it == solo_.end())
+      it = solo_.emplace(k, robotAlone(c.instance, t.robot)).first;
     return it->second;
   }
 

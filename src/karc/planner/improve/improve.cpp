@@ -14,9 +14,9 @@ namespace karc {
 
 namespace {
 
-/// Largest re-optimisation (steps of at most kMaxStepDuration); longer trajectories are left
-/// as they are (IPOPT on larger problems takes seconds, see kMaxPrioritizedSteps).
-constexpr int kMaxImproveSteps = 3000;
+/// Largest re-optimisation (steps of at most kMaxStepDuration): the optimiser's own limit,
+/// longer trajectories are left as they are.
+constexpr int kMaxImproveSteps = kMaxOptimizeSteps;
 /// A re-optimisation may shorten the step to this share of the warm start's, the time window
 /// over which the optimiser selects its keep-out rows (optimizer.cpp, kTimeWindow = 0.3);
 /// larger gains come over several rounds.
