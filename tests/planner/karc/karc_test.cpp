@@ -96,5 +96,21 @@ TEST(Karc, SameSeedSameAnswerWithOneAndTwoThreads) {
       << "cost " << a.solution.cost << " vs " << b.solution.cost;
 }
 
+// Three windows: robots that reach their sub-goals early are padded with holds, which
+// the assembled plan loses again where nobody needs them (docs/karc.md, "Waits cut"); the
+// cut is serial, so the answer is the same at any thread count.
+TEST(Karc, WindowWaitsAreCutTheSameAtAnyThreadCount) {
+  const Instance inst = makeScenario("open-cross", 4, "unicycle1");
+  const PlanResult a = plan(inst, 1, 1, 3);
+  const PlanResult b = plan(inst, 1, 2, 3);
+  expectSolved(inst, a);
+  EXPECT_GE(a.stats["holds"].get<int>(), 1);
+  EXPECT_GE(a.stats["waits_cut"].get<int>(), 1);
+  EXPECT_GT(a.stats["wait_saved"].get<double>(), 0.0);
+  ASSERT_TRUE(b.solution.solved);
+  EXPECT_TRUE(solutionToYaml(a.solution) == solutionToYaml(b.solution))
+      << "cost " << a.solution.cost << " vs " << b.solution.cost;
+}
+
 } // namespace
 } // namespace karc

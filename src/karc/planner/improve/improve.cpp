@@ -2,6 +2,7 @@
 
 #include "karc/check/checker.hpp"
 #include "karc/engine/optimize/optimizer.hpp"
+#include "karc/planner/improve/waits.hpp"
 #include "karc/util/deadline.hpp"
 #include "karc/util/log.hpp"
 #include "karc/util/parallel.hpp"
@@ -96,6 +97,9 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
   const int threads = resolveThreads(opts.threads);
   while (st.rounds < opts.maxRounds && !opts.deadline.expired()) {
     ++st.rounds;
+    // Waits first: exact and cheap, and what they leave is what the optimiser starts from.
+    const WaitStats ws = cutWaits(inst, sol, 4, opts.deadline);
+    st.waitsCut += ws.cut;
     // Every robot against the same plan, so that the candidates do not depend on scheduling.
     std::vector<std::optional<Trajectory>> cand(static_cast<size_t>(n));
     parallelFor(n, threads, [&](int i) { cand[static_cast<size_t>(i)] = reoptimize(inst, sol, i, opts); });
@@ -115,10 +119,12 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
     }
     st.accepted += accepted;
     if (logEnabled(LogLevel::Info))
-      logLine(LogLevel::Info, "[improve] round " + std::to_string(st.rounds) + ": " + std::to_string(accepted) +
-                                  " of " + std::to_string(n) + " robots shorter, cost " + std::to_string(sol.cost));
+      logLine(LogLevel::Info, "[improve] round " + std::to_string(st.rounds) + ": " + std::to_string(ws.cut) +
+                                  " waits cut, " + std::to_string(accepted) + " of " + std::to_string(n) +
+                                  " robots shorter, cost " + std::to_string(sol.cost));
     st.costOverTime.push_back({opts.clockOffset + clock.seconds(), sol.cost});
-    if (accepted == 0 || st.costOverTime[st.costOverTime.size() - 2].second - sol.cost < kMinRoundGain * sol.cost)
+    if ((accepted == 0 && ws.cut == 0) ||
+        st.costOverTime[st.costOverTime.size() - 2].second - sol.cost < kMinRoundGain * sol.cost)
       break;
   }
   return st;
@@ -146,6 +152,7 @@ PlanResult planAndImprove(Planner &planner, const Instance &inst, const PlanOpti
   res.stats["improve"] = {{"rounds", st.rounds},
                           {"attempts", st.attempts},
                           {"accepted", st.accepted},
+                          {"waits_cut", st.waitsCut},
                           {"runtime", clock.seconds() - first}};
   finalizeResult(inst, planner.name(), clock.seconds(), res);
   return res;

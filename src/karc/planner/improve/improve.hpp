@@ -1,4 +1,5 @@
-// Anytime improvement of a valid plan, after any planner (docs/improve.md). Every robot's
+// Anytime improvement of a valid plan, after any planner (docs/improve.md). A round first
+// cuts waits out of the plan where the others allow (waits.hpp), then every robot's
 // whole trajectory is re-optimised by the free-time optimiser (engine/optimize) with all
 // other robots' trajectories as moving keep-outs, warm-started from its current
 // trajectory sampled at equal times; a change is kept only when the checker accepts the
@@ -25,6 +26,7 @@ struct ImproveOptions {
 
 struct ImproveStats {
   int rounds = 0, attempts = 0, accepted = 0;
+  int waitsCut = 0; ///< waits cut out at the start of the rounds (cutWaits)
   /// (seconds since planning began, cost) after the first plan and after every round.
   std::vector<std::pair<double, double>> costOverTime;
 };

@@ -15,6 +15,7 @@
 
 #include "karc/check/footprint_check.hpp"
 #include "karc/engine/guide/guide.hpp"
+#include "karc/planner/improve/waits.hpp"
 #include "karc/planner/karc/run.hpp"
 #include "karc/planner/karc/subproblem.hpp"
 #include "karc/planner/karc/timing.hpp"
@@ -192,12 +193,20 @@ public:
     PlanResult res;
     res.solution.result.resize(static_cast<size_t>(run.n));
     const bool ok = segmentGuides(run) && construct(run);
-    if (ok)
+    WaitStats waits;
+    if (ok) {
       for (int i = 0; i < run.n; ++i)
         for (const auto &w : run.done)
           res.solution.result[static_cast<size_t>(i)].append(w.traj[static_cast<size_t>(i)]);
+      // The windows' waits at sub-goals, cut where the others allow (docs/karc.md, "Waits cut").
+      const Stopwatch sw;
+      waits = cutWaits(inst, res.solution, 4, run.deadline);
+      run.stats.phases["timing"] += sw.seconds();
+    }
     res.solution.solved = ok;
     res.stats = run.stats.toJson();
+    res.stats["waits_cut"] = waits.cut;
+    res.stats["wait_saved"] = waits.saved;
     finalizeResult(inst, name(), run.clock.seconds(), res);
     if (!res.solution.solved)
       res.solution.result.clear();
