@@ -12,6 +12,7 @@ endif()
 option(KARC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(KARC_BUILD_BENCH "Build the Google Benchmark target" ON)
 option(KARC_KKT_SOLVER "Factorise IPOPT's KKT systems with karc's KktSolver (OFF: IPOPT's MUMPS)" ON)
+option(KARC_PYTHON "Build the Python module karc when pybind11 and numpy are installed (docs/python.md)" ON)
 option(KARC_FUZZ "Build only the libFuzzer targets of fuzz/ (clang; docs/hardening.md)" OFF)
 set(KARC_SANITIZE "" CACHE STRING "Build with sanitizers: address (ASan+UBSan) or thread (TSan); docs/hardening.md")
 
@@ -63,7 +64,10 @@ set_target_properties(karclib PROPERTIES OUTPUT_NAME karc)
 target_include_directories(karclib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
                            $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(karclib SYSTEM PUBLIC "$<BUILD_INTERFACE:${OMPL_INCLUDE_DIRS}>")
-target_compile_options(karclib PRIVATE -Wall -Wextra)
+# Position-independent, so that libkarc.a also links into shared objects (a user's plugin,
+# the Python module); -fno-semantic-interposition keeps the inlining of a non-PIC build.
+set_target_properties(karclib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(karclib PRIVATE -Wall -Wextra -fno-semantic-interposition)
 target_link_libraries(karclib PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
                       ${OMPL_LIBRARIES} PkgConfig::IPOPT Threads::Threads SQLite::SQLite3)
 if(KARC_KKT_SOLVER)
@@ -87,6 +91,13 @@ target_compile_options(karc PRIVATE -Wall -Wextra)
 
 if(KARC_BUILD_TESTS)
   enable_testing()
+endif()
+# The Python module (python/CMakeLists.txt skips it, saying so, when pybind11 or numpy is missing).
+if(KARC_PYTHON)
+  add_subdirectory(python)
+endif()
+
+if(KARC_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE KARC_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   if(NOT KARC_KKT_SOLVER)

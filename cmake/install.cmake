@@ -1,4 +1,4 @@
-# Installs libkarc.a (and libkarc_kkt.a), the public headers (include/karc/karc.hpp and the
+# Installs the karc command, libkarc.a (and libkarc_kkt.a), the public headers (include/karc/karc.hpp and the
 # headers it includes; no OMPL, IPOPT or yaml-cpp header among them) and a package config:
 #   find_package(karc REQUIRED)  +  target_link_libraries(app PRIVATE karc::karc)
 # See docs/library.md.
@@ -21,6 +21,7 @@ if(KARC_KKT_SOLVER)
   list(APPEND KARC_INSTALL_TARGETS karc_kkt)
 endif()
 install(TARGETS ${KARC_INSTALL_TARGETS} EXPORT karcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS karc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set(KARC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/karc)
 install(EXPORT karcTargets NAMESPACE karc:: DESTINATION ${KARC_CMAKE_DIR})
 configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/karcConfig.cmake.in
