@@ -142,7 +142,8 @@ template <class T> void requireIn(const char *name, T v, T lo, T hi) {
 }
 
 PySolution plan(const Instance &inst, const std::string &plannerName, double timeLimit, unsigned seed, int threads,
-                int segments, const std::string &kcbsLowLevel, int mergeBound, double focal, py::object progress) {
+                int segments, const std::string &kcbsLowLevel, int mergeBound, double focal, double effortWeight,
+                int improve, py::object progress) {
   auto planner = makePlanner(plannerName);
   if (!planner) {
     std::string known;
@@ -155,6 +156,8 @@ PySolution plan(const Instance &inst, const std::string &plannerName, double tim
   requireIn("segments", segments, 0, 10000);
   requireIn("merge_bound", mergeBound, 0, 1000000);
   requireIn("focal", focal, 1.0, 100.0);
+  requireIn("effort_weight", effortWeight, 0.0, 100.0);
+  requireIn("improve", improve, 0, 100);
   if (kcbsLowLevel != "sipp" && kcbsLowLevel != "rrt")
     inputError("kcbs_low_level", 0, "", "expected 'sipp' or 'rrt', got '" + kcbsLowLevel + "'");
 
@@ -171,6 +174,8 @@ PySolution plan(const Instance &inst, const std::string &plannerName, double tim
   opts.kcbsLowLevel = kcbsLowLevel;
   opts.mergeBound = mergeBound;
   opts.focal = focal;
+  opts.effortWeight = effortWeight;
+  opts.improveRounds = improve;
   opts.cancel = &cancel;
   if (!progress.is_none())
     opts.progress = [&](const PlanProgress &p) {
@@ -186,7 +191,7 @@ PySolution plan(const Instance &inst, const std::string &plannerName, double tim
   std::exception_ptr failure;
   std::thread worker([&] {
     try {
-      result = planner->solve(inst, opts);
+      result = planAndImprove(*planner, inst, opts);
     } catch (...) {
       failure = std::current_exception();
     }
@@ -440,9 +445,10 @@ PYBIND11_MODULE(karc, m) {
        joined(scenarioNames()) + "; model '' is the scenario's own.")
           .c_str());
   m.def("plan", &plan, "instance"_a, "planner"_a = "karc", "time_limit"_a = 60.0, "seed"_a = 1, "threads"_a = 0,
-        "segments"_a = 0, "kcbs_low_level"_a = "sipp", "merge_bound"_a = 0, "focal"_a = 1.0, "progress"_a = py::none(),
+        "segments"_a = 0, "kcbs_low_level"_a = "sipp", "merge_bound"_a = 0, "focal"_a = 1.0,
+        "effort_weight"_a = kDefaultEffortWeight, "improve"_a = 0, "progress"_a = py::none(),
         ("plan(instance, planner='karc', time_limit=60, seed=1, threads=0, segments=0, kcbs_low_level='sipp', "
-         "merge_bound=0, focal=1.0, progress=None) -> Solution\n\n"
+         "merge_bound=0, focal=1.0, effort_weight=0.1, improve=0, progress=None) -> Solution\n\n"
          "Plans every robot of the instance, as `karc plan` does (docs/karc.md, docs/planners.md):\n"
          "  planner         " +
          joined(plannerNames()) +
@@ -452,6 +458,8 @@ PYBIND11_MODULE(karc, m) {
          "  threads         worker threads, 0: all cores\n"
          "  segments        K-ARC's m, 0: its default\n"
          "  kcbs_low_level  K-CBS: 'sipp' or 'rrt'; merge_bound, focal: K-CBS and CB-MPC\n"
+         "  effort_weight   optimiser effort weight beta (0 to 100): 0 plans for time alone\n"
+         "  improve         rounds of anytime improvement after the first solution (0 to 100)\n"
          "  progress        None, or a function called with a karc.Progress at the planner's\n"
          "                  milestones, on this thread; an exception it raises stops the run\n"
          "The GIL is released while planning; Ctrl-C stops the planner and raises\n"

@@ -19,6 +19,8 @@
 #include "karc/io/instance.hpp"
 #include "karc/io/solution.hpp"
 #include "karc/model/model.hpp"
+#include "karc/planner/free_flow.hpp"
+#include "karc/planner/improve/improve.hpp"
 #include "karc/planner/planner.hpp"
 #include "karc/scenario/scenarios.hpp"
 #include "karc/util/log.hpp"
