@@ -123,12 +123,15 @@ TEST(Experiment, ShippedExperimentsRead) {
   const Experiment dbcbs = loadExperiment((bench / "dbcbs.yaml").string(), anyOption);
   EXPECT_GT(dbcbs.cases.size(), 50u);
   EXPECT_EQ(dbcbs.timeLimit, 300.0);
+  const Experiment scale = loadExperiment((bench / "scale.yaml").string(), anyOption);
+  EXPECT_EQ(scale.cases.size(), 6u);
+  EXPECT_EQ(scale.threads, 2);
 }
 
 TEST(Experiment, ShippedExperimentsTakeOnlyRealPlanOptions) {
   // The real check: `karc bench --list` refuses options `karc plan` does not have.
   const std::filesystem::path bench = std::filesystem::path(KARC_DATA_DIR).parent_path() / "bench";
-  for (const char *file : {"quick.yaml", "paper.yaml", "dbcbs.yaml"}) {
+  for (const char *file : {"quick.yaml", "paper.yaml", "dbcbs.yaml", "scale.yaml"}) {
     const std::string cmd =
         std::string(KARC_BINARY) + " bench '" + (bench / file).string() + "' --list >/dev/null 2>&1";
     const int status = std::system(cmd.c_str());
