@@ -448,7 +448,7 @@ PYBIND11_MODULE(karc, m) {
         "segments"_a = 0, "kcbs_low_level"_a = "sipp", "merge_bound"_a = 0, "focal"_a = 1.0,
         "effort_weight"_a = kDefaultEffortWeight, "improve"_a = 0, "progress"_a = py::none(),
         ("plan(instance, planner='karc', time_limit=60, seed=1, threads=0, segments=0, kcbs_low_level='sipp', "
-         "merge_bound=0, focal=1.0, effort_weight=0.1, improve=0, progress=None) -> Solution\n\n"
+         "merge_bound=0, focal=1.0, effort_weight=1.0, improve=0, progress=None) -> Solution\n\n"
          "Plans every robot of the instance, as `karc plan` does (docs/karc.md, docs/planners.md):\n"
          "  planner         " +
          joined(plannerNames()) +

@@ -22,7 +22,7 @@ struct PlanProgress {
 
 /// Default weight of the control effort against time in the trajectory optimiser's
 /// objective (OptimizeProblem::beta; docs/optimizer.md, "Objective").
-inline constexpr double kDefaultEffortWeight = 0.1;
+inline constexpr double kDefaultEffortWeight = 1.0;
 
 struct PlanOptions {
   double timeLimit = 600.0; ///< wall-clock seconds
