@@ -2,12 +2,14 @@
 // tested both ways (a valid motion passes, a touching one is caught), including contacts
 // that only rotation makes and corners that graze an obstacle between two clear knots.
 #include "karc/check/checker.hpp"
+#include "karc/geometry/footprint.hpp"
 #include "karc/io/error.hpp"
 #include "karc/io/instance.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace karc {
@@ -209,6 +211,27 @@ TEST(FootprintCheck, CrossingBoxesCollideAndTheRadiusOverrideIsADisc) {
 
 /// The planners keep a box's cover discs clear (Footprint::cover): every point of every part
 /// lies in a cover disc at any pose, and each disc is much smaller than the covering disc.
+TEST(FootprintCheck, FirstContactIsBoundedAndConservative) {
+  // A gap of 1 mm over a 10 km sweep would take 10^7 evaluations to prove: the bound stops
+  // it early and counts the step as a possible contact, as does a gap that is not a number.
+  int calls = 0;
+  const auto grazing = [&](double) {
+    ++calls;
+    return 1e-3;
+  };
+  const double at = firstContact(grazing, 0.0, 1.0, 1e4, kFootprintTolerance);
+  EXPECT_GE(at, 0.0); // the start of the first stretch not proven clear
+  EXPECT_LT(at, 1.0);
+  EXPECT_LE(calls, kMaxContactEvaluations + 1);
+  EXPECT_EQ(firstContact([](double) { return std::nan(""); }, 2.0, 3.0, 1.0, kFootprintTolerance), 2.0);
+  EXPECT_EQ(
+      firstContact([](double) { return 1.0; }, 0.0, 1.0, std::numeric_limits<double>::infinity(), kFootprintTolerance),
+      0.0);
+  // A real step stays exact: clear when the gap exceeds the reach, the contact found otherwise.
+  EXPECT_EQ(firstContact([](double) { return 0.5; }, 0.0, 1.0, 0.5, kFootprintTolerance), -1.0);
+  EXPECT_NEAR(firstContact([](double t) { return 0.5 - t; }, 0.0, 1.0, 1.0, kFootprintTolerance), 0.5, 1e-5);
+}
+
 TEST(Footprint, CoverDiscsContainEveryPartAtAnyPose) {
   for (const char *name : {"unicycle_first_order_0", "car_first_order_with_1_trailers_0"}) {
     const ModelPtr m = makeModel(name);

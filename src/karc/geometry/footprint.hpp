@@ -8,6 +8,7 @@
 #include "karc/geometry/environment.hpp"
 
 #include <array>
+#include <cmath>
 #include <vector>
 
 namespace karc {
@@ -66,26 +67,37 @@ double separation(const FootprintPart &a, const PartPose &pa, const Obstacle &o)
 /// whole interval is clear; otherwise the start of the first interval that is neither
 /// clear nor longer than the tolerance (speed * length / 2 <= tolerance), which is within
 /// 2 * tolerance / speed of the first contact when there is one. Sound: a returned -1
-/// means d >= 0 throughout.
+/// means d >= 0 throughout. A gap it cannot bound (d or speed not finite) or cannot prove
+/// clear within kMaxContactEvaluations evaluations of d (a clearance far below the motion's
+/// length, e.g. a step far beyond any model's limits) counts as a possible contact there.
 template <class Separation>
 double firstContact(const Separation &d, double t0, double t1, double speed, double tolerance);
 
 /// Distance tolerance of the box tests (kFootprintTolerance in docs/formats.md).
 inline constexpr double kFootprintTolerance = 1e-6;
+/// Work bound of one firstContact call (docs/formats.md): a real plan's step needs a few
+/// dozen evaluations; a step of 10 km grazing a box at 1 mm would need 10^7.
+inline constexpr int kMaxContactEvaluations = 100000;
 
 template <class Separation>
 double firstContact(const Separation &d, double t0, double t1, double speed, double tolerance) {
   // Depth-first, left half first: everything left of the interval on top is clear. Once a
   // contact is proven at `mid`, the first one lies in [a, mid]; only that is refined.
+  if (!std::isfinite(speed) || !std::isfinite(t0) || !std::isfinite(t1))
+    return t0;
   std::vector<std::array<double, 2>> stack{{t0, t1}};
   double contact = -1.0;
-  while (!stack.empty()) {
+  for (int evaluations = 0; !stack.empty(); ++evaluations) {
     const auto [a, b] = stack.back();
     stack.pop_back();
     const double mid = 0.5 * (a + b), reach = 0.5 * speed * (b - a);
+    if (evaluations >= kMaxContactEvaluations)
+      return a;
     if (reach <= tolerance && (contact >= 0.0 || d(mid) < reach))
       return a;
     const double dm = d(mid);
+    if (std::isnan(dm))
+      return a;
     if (dm < 0.0) {
       contact = mid;
       stack.clear();
