@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Same answers from two karc binaries: plans a fixed set of cases with OLD and NEW (same
 # seeds, 1 and 2 threads, a time limit far above the solve time so that K-ARC's wall-clock
-# deadlines never decide anything) and compares the solution files byte for byte.
+# deadlines never decide anything) and compares the solution files byte for byte: K-ARC on
+# the scenarios and db-CBS instances (a box-robot one among them), K-CBS and CB-MPC on
+# open cross 4.
 # For refactorings that must not change behaviour (docs/karc.md, "Checking a refactoring").
 #   scripts/compare-answers.sh OLD_KARC NEW_KARC [WORKDIR]
 # Exit 0 when every case gives identical files (or is unsolved by both), 1 otherwise.
@@ -19,6 +21,7 @@ work=${3:-$(mktemp -d)}
 mkdir -p "$work"
 limit=${KARC_COMPARE_TIME_LIMIT:-300}
 
+# A case: instance file, then the planner options (none: K-ARC).
 cases=()
 for spec in "open-cross 4 unicycle1" "open-cross 8 unicycle1" "open-cross 4 unicycle2" "open-cross 8 unicycle2" \
   "cluttered-cross 4 unicycle1" "quadrotor-cross 4 quadrotor"; do
@@ -27,20 +30,28 @@ for spec in "open-cross 4 unicycle1" "open-cross 8 unicycle1" "open-cross 4 unic
   "$new" scenario "$name" -n "$n" -m "$model" -o "$f" >/dev/null
   cases+=("$f")
 done
-for f in swap2_unicycle_sphere swap1_double_integrator gen_p10_n4_1_unicycle_sphere gen_p10_n8_0_unicycle_sphere; do
+for f in swap2_unicycle_sphere swap1_double_integrator gen_p10_n4_1_unicycle_sphere gen_p10_n8_0_unicycle_sphere \
+  window2_unicycle; do
   cases+=("$root/data/instances/dbcbs/$f.yaml")
 done
+cases+=("$work/open-cross-4-unicycle1.yaml --planner kcbs --focal 1.5" "$work/open-cross-4-unicycle1.yaml --planner cbmpc")
 
 status=0
-for inst in "${cases[@]}"; do
+for spec in "${cases[@]}"; do
+  read -r inst opts <<<"$spec"
   base=$(basename "$inst" .yaml)
+  if [[ -n $opts ]]; then
+    base="$base-$(sed 's/--//g; s/ /-/g' <<<"$opts")"
+  fi
   for threads in 1 2; do
     for seed in 1; do
       tag="$base-t$threads-s$seed"
       rc_old=0 rc_new=0
-      "$old" plan "$inst" --seed "$seed" --threads "$threads" --time-limit "$limit" -o "$work/$tag.old.yaml" \
+      # shellcheck disable=SC2086 # opts are words
+      "$old" plan "$inst" $opts --seed "$seed" --threads "$threads" --time-limit "$limit" -o "$work/$tag.old.yaml" \
         >"$work/$tag.old.log" 2>&1 || rc_old=$?
-      "$new" plan "$inst" --seed "$seed" --threads "$threads" --time-limit "$limit" -o "$work/$tag.new.yaml" \
+      # shellcheck disable=SC2086
+      "$new" plan "$inst" $opts --seed "$seed" --threads "$threads" --time-limit "$limit" -o "$work/$tag.new.yaml" \
         >"$work/$tag.new.log" 2>&1 || rc_new=$?
       if [[ $rc_old -ne $rc_new ]]; then
         echo "DIFFERENT $tag: exit $rc_old (old) vs $rc_new (new)"

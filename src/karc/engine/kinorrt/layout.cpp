@@ -1,0 +1,207 @@
+// The joint layout of the kinodynamic RRT and the exact validity of its steps (layout.hpp).
+#include "karc/engine/kinorrt/layout.hpp"
+
+#include "karc/check/checker.hpp"
+#include "karc/check/footprint_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace karc::kinorrt {
+
+bool hitsObstacle(const Environment &env, const RobotQuery &q, const Vec &x, const Vec &y) {
+  if (q.footprint.parts.empty() || q.footprint.isDisc())
+    return env.collidingObstacle(q.model->position(x), q.model->position(y), q.radius) >= 0;
+  return sweptObstacle(env, q.footprint, *q.model, x, y) >= 0;
+}
+
+std::uint_fast32_t mixSeed(unsigned seed, std::uint64_t salt) {
+  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32 | salt) + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return static_cast<std::uint_fast32_t>((z ^ (z >> 31)) & 0xffffffffu);
+}
+
+Layout::Layout(const KinoRrtProblem &p) : pb(&p) {
+  for (const auto &q : p.robots) {
+    xOff.push_back(xDim);
+    uOff.push_back(uDim);
+    for (int k = 0; k < q.model->stateDim(); ++k)
+      angle.push_back(0);
+    for (int k : q.model->angleIndices())
+      angle[static_cast<size_t>(xDim + k)] = 1;
+    xDim += q.model->stateDim();
+    uDim += q.model->controlDim();
+  }
+  angle.push_back(0); // time
+  brakes = p.restAtEnd;
+  for (const auto &q : p.robots)
+    brakes = brakes && q.model->brakeControl(q.model->restState(Eigen::Vector3d::Zero(), 0.0), kDt).has_value();
+}
+
+bool Layout::freeFrom(size_t i, const Eigen::Vector3d &p, double r, double t) const {
+  Motion stand;
+  stand.pos = {p};
+  stand.times = {t};
+  stand.radius = r;
+  for (const auto &k : pb->keepOuts)
+    if (firstConflict(stand, k, t, std::numeric_limits<double>::max(), -kMargin))
+      return false;
+  for (const auto &k : pb->boundedKeepOuts)
+    if (applies(k, i) && k.motion.end() >= t && firstConflict(stand, k.motion, t, k.motion.end(), -kMargin))
+      return false;
+  return true;
+}
+
+std::optional<std::vector<Trajectory>> Layout::brake(std::vector<Vec> x, double t) const {
+  std::vector<Trajectory> tails(size());
+  for (size_t i = 0; i < size(); ++i)
+    tails[i].states = {x[i]};
+  for (int n = 0;; ++n) {
+    bool rest = true;
+    for (size_t i = 0; i < size(); ++i)
+      rest = rest && model(i).holdControl(x[i]).has_value();
+    if (rest)
+      return tails;
+    if (n == kMaxBrakeSteps)
+      return std::nullopt;
+    std::vector<Vec> y(size());
+    for (size_t i = 0; i < size(); ++i) {
+      const Model &m = model(i);
+      const std::optional<Vec> hold = m.holdControl(x[i]);
+      tails[i].push(m, hold ? *hold : *m.brakeControl(x[i], kDt), kDt);
+      for (int k : m.restIndices())
+        if (std::abs(tails[i].states.back()[k]) < kRestSnap)
+          tails[i].states.back()[k] = 0.0;
+      y[i] = tails[i].states.back();
+    }
+    if (!validStep(x, y, t))
+      return std::nullopt;
+    t += kDt;
+    x.swap(y);
+  }
+}
+
+bool Layout::validStep(const std::vector<Vec> &x, const std::vector<Vec> &y, double t) const {
+  const Environment &env = *pb->env;
+  std::vector<Eigen::Vector3d> p(size()), q(size());
+  for (size_t i = 0; i < size(); ++i) {
+    const Model &m = model(i);
+    const double r = pb->robots[i].radius;
+    if (!m.withinBounds(y[i]))
+      return false;
+    p[i] = m.position(x[i]);
+    q[i] = m.position(y[i]);
+    if (!env.inside(q[i]) || hitsObstacle(env, pb->robots[i], x[i], y[i]))
+      return false;
+    if (!pb->keepOuts.empty()) {
+      Motion piece;
+      piece.pos = {p[i], q[i]};
+      piece.times = {t, t + kDt};
+      piece.radius = r;
+      for (const auto &k : pb->keepOuts)
+        if (firstConflict(piece, k, t, t + kDt, -kMargin))
+          return false;
+    }
+    for (const auto &k : pb->boundedKeepOuts) {
+      if (!applies(k, i) || k.motion.end() < t || k.motion.start() > t + kDt)
+        continue;
+      Motion piece;
+      piece.pos = {p[i], q[i]};
+      piece.times = {t, t + kDt};
+      piece.radius = r;
+      if (firstConflict(piece, k.motion, std::max(t, k.motion.start()), std::min(t + kDt, k.motion.end()), -kMargin))
+        return false;
+    }
+  }
+  for (size_t i = 0; i < size(); ++i)
+    for (size_t j = i + 1; j < size(); ++j) {
+      const double lim = pb->robots[i].radius + pb->robots[j].radius + kMargin;
+      if (closestApproach(p[j] - p[i], q[j] - q[i], lim).firstBelow >= 0)
+        return false;
+    }
+  return true;
+}
+
+bool validStart(const Layout &l) {
+  const KinoRrtProblem &p = *l.pb;
+  std::vector<Vec> x;
+  for (const auto &q : p.robots)
+    x.push_back(q.start);
+  for (size_t i = 0; i < l.size(); ++i) {
+    const Eigen::Vector3d s = p.robots[i].model->position(x[i]);
+    if (!p.env->inside(s) || hitsObstacle(*p.env, p.robots[i], x[i], x[i]))
+      return false;
+  }
+  // A zero-length step at the start: pairwise and keep-out clearance at t0.
+  for (size_t i = 0; i < l.size(); ++i)
+    for (size_t j = i + 1; j < l.size(); ++j)
+      if ((l.model(i).position(x[i]) - l.model(j).position(x[j])).norm() <
+          p.robots[i].radius + p.robots[j].radius + kMargin)
+        return false;
+  for (size_t i = 0; i < l.size(); ++i) {
+    Motion here;
+    here.pos = {l.model(i).position(x[i])};
+    here.times = {p.t0};
+    here.radius = p.robots[i].radius;
+    for (const auto &k : p.keepOuts)
+      if (firstConflict(here, k, p.t0, p.t0, -kMargin))
+        return false;
+    for (const auto &k : p.boundedKeepOuts)
+      if (l.applies(k, i) && k.motion.start() <= p.t0 && p.t0 <= k.motion.end() &&
+          firstConflict(here, k.motion, p.t0, p.t0, -kMargin))
+        return false;
+  }
+  return true;
+}
+
+/// With goalMustStayFree, a keep-out that ends (and so stays forever) closer to a robot's goal
+/// region than the two footprints allow makes the goal unreachable: no need to search.
+bool goalBlockedForever(const Layout &l) {
+  const KinoRrtProblem &p = *l.pb;
+  if (!p.goalMustStayFree)
+    return false;
+  for (const auto &q : p.robots)
+    for (const auto &k : p.keepOuts)
+      if ((k.pos.back() - q.model->position(q.goal)).norm() + q.goalTolerance < q.radius + k.radius)
+        return true;
+  return false;
+}
+
+void addBrakingTails(const Layout &l, std::vector<Trajectory> &trajs) {
+  if (!l.brakes)
+    return;
+  std::vector<Vec> ends;
+  for (const auto &t : trajs)
+    ends.push_back(t.states.back());
+  const auto tails = l.brake(ends, l.pb->t0 + trajs.front().duration());
+  if (!tails)
+    return; // cannot happen after the goal test; accepted() then refuses the ends
+  for (size_t i = 0; i < trajs.size(); ++i)
+    trajs[i].append((*tails)[i]);
+}
+
+bool accepted(const Layout &l, const std::vector<Trajectory> &trajs) {
+  const KinoRrtProblem &p = *l.pb;
+  std::vector<Motion> motions;
+  for (size_t i = 0; i < l.size(); ++i) {
+    const int ri = static_cast<int>(i);
+    if (!checkTrajectory(*p.env, p.robots[i], trajs[i], ri, p.t0).empty())
+      return false;
+    if (l.brakes && !l.model(i).holdControl(trajs[i].states.back()))
+      return false;
+    motions.push_back(motionOf(l.model(i), trajs[i], p.robots[i].radius, p.t0));
+    const double until = p.goalMustStayFree ? std::numeric_limits<double>::max() : motions.back().end();
+    for (const auto &k : p.keepOuts)
+      if (firstConflict(motions.back(), k, p.t0, until))
+        return false;
+    for (const auto &k : p.boundedKeepOuts) {
+      const double from = std::max(p.t0, k.motion.start()), to = std::min(until, k.motion.end());
+      if (l.applies(k, i) && from <= to && firstConflict(motions.back(), k.motion, from, to))
+        return false;
+    }
+  }
+  return !firstConflict(motions);
+}
+
+} // namespace karc::kinorrt

@@ -1,0 +1,79 @@
+// The kinodynamic RRT's joint state (engine/kinorrt/kinorrt.hpp): where each robot lives in
+// the joint state and control vectors, and what an edge must satisfy. Every Euler step is
+// checked exactly as the solution checker will see it: the footprint moves straight during
+// a step (obstacles via segment distance, or for a box footprint the checker's own
+// swept-footprint test; keep-outs and the other robots via the closed-form closest approach
+// of linear motions of the covering discs).
+#pragma once
+
+#include "karc/engine/kinorrt/kinorrt.hpp"
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+namespace karc::kinorrt {
+
+constexpr double kDt = kMaxStepDuration; ///< one tree edge: one Euler step of 0.1 s
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMargin = 1e-6;   ///< stricter than the checker, against rounding
+constexpr int kMaxBrakeSteps = 60; ///< braking to rest from any speed karc's models reach
+constexpr double kRestSnap = 1e-9; ///< rounding residue of a braked rest component
+
+/// Whether robot q's footprint touches an obstacle on the Euler step x -> y: the covering
+/// disc's segment test for a disc footprint, the checker's swept-footprint test otherwise.
+bool hitsObstacle(const Environment &env, const RobotQuery &q, const Vec &x, const Vec &y);
+
+/// A 32-bit seed for one of the RRT's random streams (splitmix64 of seed and salt).
+std::uint_fast32_t mixSeed(unsigned seed, std::uint64_t salt);
+
+/// Where each robot lives in the joint state and control vectors, and what an edge must satisfy.
+struct Layout {
+  const KinoRrtProblem *pb = nullptr;
+  std::vector<int> xOff, uOff;
+  int xDim = 0, uDim = 0;
+  std::vector<char> angle; ///< joint state components that are angles
+  /// Robots end at rest: restAtEnd, and every model has a braking law (Model::brakeControl).
+  bool brakes = false;
+
+  explicit Layout(const KinoRrtProblem &p);
+  size_t size() const { return pb->robots.size(); }
+  int timeIndex() const { return xDim; }
+  const Model &model(size_t i) const { return *pb->robots[i].model; }
+
+  Vec state(const double *v, size_t i) const { return Eigen::Map<const Vec>(v + xOff[i], model(i).stateDim()); }
+  Vec control(const double *u, size_t i) const { return Eigen::Map<const Vec>(u + uOff[i], model(i).controlDim()); }
+
+  /// Whether bounded keep-out k applies to robot i.
+  bool applies(const BoundedKeepOut &k, size_t i) const { return k.robot < 0 || static_cast<size_t>(k.robot) == i; }
+
+  /// Robot i's footprint standing at p from time t on stays clear of every keep-out.
+  bool freeFrom(size_t i, const Eigen::Vector3d &p, double r, double t) const;
+
+  /// Every robot brakes from x at time t (robots at rest hold) until all are at rest, each
+  /// step checked like an edge. Returns the braking steps per robot, or nullopt when a step
+  /// is invalid or braking takes longer than kMaxBrakeSteps. Rounding residue of the rest
+  /// components (exact zeros in real arithmetic) is snapped to zero, far inside the
+  /// checker's dynamics tolerance, so that the last state can be held exactly.
+  std::optional<std::vector<Trajectory>> brake(std::vector<Vec> x, double t) const;
+
+  /// The Euler step x -> y starting at time t, exactly as the checker tests it.
+  bool validStep(const std::vector<Vec> &x, const std::vector<Vec> &y, double t) const;
+};
+
+/// The starts are inside, off the obstacles, apart and clear of the keep-outs at t0.
+bool validStart(const Layout &l);
+
+/// With goalMustStayFree, a keep-out that ends (and so stays forever) closer to a robot's goal
+/// region than the two footprints allow makes the goal unreachable: no need to search.
+bool goalBlockedForever(const Layout &l);
+
+/// With restAtEnd, the braking steps the goal test accepted, appended (the same
+/// arithmetic from the same states, so the same steps).
+void addBrakingTails(const Layout &l, std::vector<Trajectory> &trajs);
+
+/// The trajectories pass the checker against the environment, each other and the keep-outs.
+bool accepted(const Layout &l, const std::vector<Trajectory> &trajs);
+
+} // namespace karc::kinorrt

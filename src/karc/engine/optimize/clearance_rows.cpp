@@ -1,0 +1,191 @@
+// The optimiser's pruned clearance constraints (clearance_rows.hpp).
+#include "karc/engine/optimize/clearance_rows.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace karc::detail {
+
+namespace {
+
+double pointSegmentDistance(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * ab - p).norm();
+}
+
+/// Smallest distance from p to where m is during [ta, tb].
+double distanceDuring(const Motion &m, const Eigen::Vector3d &p, double ta, double tb) {
+  Eigen::Vector3d prev = m.at(ta);
+  double best = (prev - p).norm();
+  for (size_t i = 0; i < m.times.size(); ++i)
+    if (m.times[i] > ta && m.times[i] < tb) {
+      best = std::min(best, pointSegmentDistance(p, prev, m.pos[i]));
+      prev = m.pos[i];
+    }
+  return std::min(best, pointSegmentDistance(p, prev, m.at(tb)));
+}
+
+enum Kind { KObstacle, KMoving, KPostEnd, KTimed };
+
+// Every clearance row asks the knots for sqrt(D^2 + (L/2)^2) where a straight relative motion
+// of length L between two knots must stay D apart: a segment whose ends are that far from a
+// point (or convex set) keeps D from it everywhere.
+
+ClearanceRow movingRow(const RowContext &c, int k, int j) {
+  // Relative motion between knots: L <= (v_i + v_j) dt (straight when the keep-out has no
+  // knot inside the step; the exact check and strengthen() cover the other case).
+  ClearanceRow r;
+  r.knot = k;
+  r.motion = j;
+  r.base = c.p.query.radius + c.motions[static_cast<size_t>(j)].radius + c.p.margin;
+  r.rate = 0.5 * (c.vmax + c.keepOutSpeed[static_cast<size_t>(j)]);
+  return r;
+}
+
+ClearanceRow postEndRow(const RowContext &c, int j, int i) {
+  // After x_T the robot stays put while keep-out j goes on along its segments.
+  const Motion &mo = c.motions[static_cast<size_t>(j)];
+  double seg = 0.0;
+  if (i > 0)
+    seg = std::max(seg, (mo.pos[static_cast<size_t>(i)] - mo.pos[static_cast<size_t>(i - 1)]).norm());
+  if (static_cast<size_t>(i) + 1 < mo.pos.size())
+    seg = std::max(seg, (mo.pos[static_cast<size_t>(i) + 1] - mo.pos[static_cast<size_t>(i)]).norm());
+  ClearanceRow r;
+  r.knot = c.T;
+  r.point = mo.pos[static_cast<size_t>(i)];
+  const double d = c.p.query.radius + mo.radius + c.p.margin;
+  r.base = std::sqrt(d * d + 0.25 * seg * seg);
+  return r;
+}
+
+ClearanceRow timedRow(const RowContext &c, int k, int j) {
+  // A fixed disc: the relative motion is the robot's own straight step, L <= v_i dt.
+  const TimedKeepOut &t = c.p.timedKeepOuts[static_cast<size_t>(j)];
+  ClearanceRow r;
+  r.knot = k;
+  r.point = t.center;
+  r.base = c.p.query.radius + t.radius + c.p.margin;
+  r.rate = 0.5 * c.vmax;
+  return r;
+}
+
+} // namespace
+
+double maxMotionSpeed(const Motion &m) {
+  double v = 0.0;
+  for (size_t i = 1; i < m.pos.size(); ++i)
+    if (m.times[i] > m.times[i - 1])
+      v = std::max(v, (m.pos[i] - m.pos[i - 1]).norm() / (m.times[i] - m.times[i - 1]));
+  return v;
+}
+
+std::vector<bool> duplicateObstacles(const std::vector<Obstacle> &obs) {
+  using Key = std::tuple<int, double, double, double, double, double, double, double>;
+  std::map<Key, size_t> first;
+  std::vector<bool> dup(obs.size(), false);
+  for (size_t o = 0; o < obs.size(); ++o) {
+    const Obstacle &b = obs[o];
+    const Key key{static_cast<int>(b.type),
+                  b.center.x(),
+                  b.center.y(),
+                  b.center.z(),
+                  b.half.x(),
+                  b.half.y(),
+                  b.half.z(),
+                  b.radius};
+    dup[o] = !first.emplace(key, o).second;
+  }
+  return dup;
+}
+
+int addRows(RowContext &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo, double dtHi, double slack,
+            int dilation) {
+  int added = 0;
+  const auto &obs = c.p.env->obstacles;
+  const double t0 = c.p.t0;
+  auto addClearance = [&](std::tuple<int, int, int, int> key, const ClearanceRow &r) {
+    if (c.present.try_emplace(key, s.clearanceRows.size()).second) {
+      s.clearanceRows.push_back(r);
+      ++added;
+    }
+  };
+  // Disc -1: the footprint centre (a disc footprint); otherwise each disc of its cover.
+  const int firstDisc = c.discs.empty() ? -1 : 0, endDisc = c.discs.empty() ? 0 : static_cast<int>(c.discs.size());
+  for (size_t o = 0; o < obs.size(); ++o) {
+    if (c.duplicate[o])
+      continue;
+    for (int disc = firstDisc; disc < endDisc; ++disc) {
+      const double need = disc < 0 ? c.obstacleClearance : c.discClearance[static_cast<size_t>(disc)];
+      std::vector<bool> near(static_cast<size_t>(c.T + 1), false);
+      for (int k = 1; k <= c.T; ++k) {
+        const Vec &x = xs[static_cast<size_t>(k)];
+        Eigen::Vector3d q = c.model.position(x);
+        if (disc >= 0) {
+          const FootprintPart &part = c.discs[static_cast<size_t>(disc)];
+          q = partPose(part, q, part.angle >= 0 ? x[part.angle] : 0.0).centre;
+        }
+        near[static_cast<size_t>(k)] = obs[o].signedDistance(q) < need + slack;
+      }
+      for (int k = 1; k <= c.T; ++k) {
+        bool use = false;
+        for (int d = -dilation; d <= dilation && !use; ++d)
+          use = k + d >= 1 && k + d <= c.T && near[static_cast<size_t>(k + d)];
+        if (use && c.present.try_emplace({KObstacle, k, static_cast<int>(o), disc}, s.obstacleRows.size()).second) {
+          s.obstacleRows.push_back({k, static_cast<int>(o), need, disc});
+          ++added;
+        }
+      }
+    }
+  }
+  for (size_t j = 0; j < c.motions.size(); ++j) {
+    const Motion &mo = c.motions[j];
+    const int ji = static_cast<int>(j);
+    for (int k = 1; k <= c.T; ++k) {
+      const ClearanceRow r = movingRow(c, k, ji);
+      const double d = distanceDuring(mo, c.model.position(xs[static_cast<size_t>(k)]), t0 + k * dtLo, t0 + k * dtHi);
+      if (d < clearanceNeed(r, dtHi) + slack)
+        addClearance({KMoving, k, ji, 0}, r);
+    }
+    const Eigen::Vector3d pT = c.model.position(xs.back());
+    for (size_t i = 0; i < mo.pos.size(); ++i) {
+      if (mo.times[i] < t0 + c.T * dtLo)
+        continue;
+      const ClearanceRow r = postEndRow(c, ji, static_cast<int>(i));
+      if ((pT - r.point).norm() < r.base + slack)
+        addClearance({KPostEnd, c.T, ji, static_cast<int>(i)}, r);
+    }
+  }
+  for (size_t j = 0; j < c.p.timedKeepOuts.size(); ++j) {
+    const TimedKeepOut &t = c.p.timedKeepOuts[j];
+    for (int k = 1; k <= c.T; ++k) {
+      // Knot k's steps [t_k - dt, t_k + dt] can overlap [t.t0, t.t1]; after the end the robot stays.
+      const double lo = t0 + k * dtLo - dtHi, hi = k == c.T ? 1e300 : t0 + k * dtHi + dtHi;
+      if (hi < t.t0 || lo > t.t1)
+        continue;
+      const ClearanceRow r = timedRow(c, k, static_cast<int>(j));
+      if ((c.model.position(xs[static_cast<size_t>(k)]) - t.center).norm() < clearanceNeed(r, dtHi) + slack)
+        addClearance({KTimed, k, static_cast<int>(j), 0}, r);
+    }
+  }
+  return added;
+}
+
+int strengthen(RowContext &c, NlpSetup &s, int keepOut, double time, double distance, double dt) {
+  const int k = std::clamp(static_cast<int>(std::floor((time - c.p.t0) / dt)), 0, c.T - 1);
+  const double deficit = c.p.query.radius + c.motions[static_cast<size_t>(keepOut)].radius - distance + c.p.margin;
+  int changed = 0;
+  for (int knot : {k, k + 1}) {
+    if (knot < 1)
+      continue;
+    auto [it, fresh] = c.present.try_emplace({KMoving, knot, keepOut, 0}, s.clearanceRows.size());
+    if (fresh)
+      s.clearanceRows.push_back(movingRow(c, knot, keepOut));
+    s.clearanceRows[it->second].base += deficit;
+    ++changed;
+  }
+  return changed;
+}
+
+} // namespace karc::detail
