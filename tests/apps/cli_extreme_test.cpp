@@ -45,14 +45,24 @@ protected:
     EXPECT_EQ(r.err.rfind("error: " + prefix, 0), 0u) << "expected 'error: " << prefix << "' in\n" << r.err;
     EXPECT_NE(r.err.find(what), std::string::npos) << "expected '" << what << "' in\n" << r.err;
   }
-  static void expectWithinLimit(const KarcRun &r) {
+  /// `karc plan` with kLimit seconds into sol.yaml, which holds kKept before the run.
+  KarcRun plan(const std::string &instance, const std::string &planner, const std::string &more = "") const {
+    write("sol.yaml", kKept);
+    return karc("plan '" + instance + "' --planner " + planner + " --time-limit " + std::to_string(kLimit) + " -o '" +
+                path("sol.yaml") + "' " + more);
+  }
+  /// Ended in time; solved means a solution the checker accepts, anything else the old file kept.
+  void expectWithinLimit(const KarcRun &r, const std::string &instance) const {
     EXPECT_TRUE(r.rc == 0 || r.rc == 1) << r.rc << " " << r.err;
     EXPECT_LT(r.seconds, kLimit + kMargin) << r.out << r.err;
+    if (r.rc == 0)
+      EXPECT_EQ(karc("check -q '" + instance + "' '" + path("sol.yaml") + "'").rc, 0);
+    else
+      EXPECT_EQ(slurp(path("sol.yaml")), kKept);
   }
-  std::string plan(const std::string &instance, const std::string &planner, const std::string &more = "") const {
-    return "plan '" + instance + "' --planner " + planner + " --time-limit " + std::to_string(kLimit) + " -o '" +
-           path("sol.yaml") + "' " + more;
-  }
+  void expectKept() const { EXPECT_EQ(slurp(path("sol.yaml")), kKept); }
+
+  static constexpr const char *kKept = "an earlier solution\n";
 
   fs::path dir_;
 };
@@ -61,14 +71,14 @@ protected:
 
 TEST_F(CliExtreme, TimeLimitHoldsForOneHugeOptimisation) {
   // One segment of 800 m: K-ARC splits it into segments its optimiser can finish.
-  expectWithinLimit(karc(plan(data("far_800m.yaml"), "karc", "--segments 1")));
-  expectWithinLimit(karc(plan(data("far_800m.yaml"), "prioritized-opt")));
+  expectWithinLimit(plan(data("far_800m.yaml"), "karc", "--segments 1"), data("far_800m.yaml"));
+  expectWithinLimit(plan(data("far_800m.yaml"), "prioritized-opt"), data("far_800m.yaml"));
 }
 
 TEST_F(CliExtreme, TimeLimitHoldsAtTheEdgeOfTheRange) {
   for (const char *planner : {"karc", "prioritized-opt", "decoupled-rrt", "composite-rrt"}) {
     SCOPED_TRACE(planner);
-    expectWithinLimit(karc(plan(data("far_range.yaml"), planner)));
+    expectWithinLimit(plan(data("far_range.yaml"), planner), data("far_range.yaml"));
   }
 }
 
@@ -81,31 +91,45 @@ TEST_F(CliExtreme, TimeLimitHoldsAmongTenThousandObstacles) {
   const std::string inst = write("boxes.yaml", text);
   for (const char *planner : {"karc", "prioritized-opt"}) {
     SCOPED_TRACE(planner);
-    expectWithinLimit(karc(plan(inst, planner)));
+    expectWithinLimit(plan(inst, planner), inst);
   }
 }
 
 TEST_F(CliExtreme, GoalsBeyondTheRangeAreRefusedAtLoad) {
+  // The 1e5 m goal ran for ever, 1e6 m took 3 GB, 3e6 m ended in bad_alloc: all are
+  // refused before any work, within the limit, the earlier solution kept.
   const std::string f = data("far_1e5.yaml");
-  expectBadInput(karc(plan(f, "karc")),
-                 f + ":4: environment.max[0]: ", "must be within [-10000, 10000] m, got '100002'");
+  KarcRun r = plan(f, "karc");
+  expectBadInput(r, f + ":4: environment.max[0]: ", "must be within [-10000, 10000] m, got '100002'");
+  EXPECT_LT(r.seconds, kLimit + kMargin);
+  expectKept();
+  for (const char *far : {"1000001", "3000001"}) {
+    SCOPED_TRACE(far);
+    const std::string g = write("far.yaml", "environment:\n  min: [0, 0]\n  max: [" + std::string(far) +
+                                                ", 10]\nrobots:\n  - type: unicycle1\n    start: [1, 5, 0]\n"
+                                                "    goal: [" +
+                                                std::string(far) + ", 5, 0]\n");
+    r = plan(g, "prioritized-opt");
+    expectBadInput(r, g + ":3: environment.max[0]: ", "got '" + std::string(far) + "'");
+    EXPECT_LT(r.seconds, kLimit + kMargin);
+    expectKept();
+  }
 }
 
 // --- 2. crashes: the numeric range -----------------------------------------------------
 
 TEST_F(CliExtreme, HugeWorkspaceIsRefusedAtLoad) {
   const std::string f = data("huge_workspace.yaml");
-  for (const char *planner : {"decoupled-rrt", "composite-rrt"})
-    expectBadInput(karc(plan(f, planner)), f + ":4: environment.max[0]: ", "1e200");
+  for (const char *planner : {"decoupled-rrt", "composite-rrt"}) {
+    expectBadInput(plan(f, planner), f + ":4: environment.max[0]: ", "1e200");
+    expectKept();
+  }
 }
 
 TEST_F(CliExtreme, RrtPlannersPlanInTheWidestWorkspace) {
   for (const char *planner : {"decoupled-rrt", "composite-rrt"}) {
     SCOPED_TRACE(planner);
-    const KarcRun r = karc(plan(data("wide_workspace.yaml"), planner));
-    expectWithinLimit(r);
-    if (r.rc == 0)
-      EXPECT_EQ(karc("check -q '" + data("wide_workspace.yaml") + "' '" + path("sol.yaml") + "'").rc, 0);
+    expectWithinLimit(plan(data("wide_workspace.yaml"), planner), data("wide_workspace.yaml"));
   }
 }
 
@@ -120,6 +144,10 @@ TEST_F(CliExtreme, SolutionStatesBeyondTheRangeAreRefusedAtLoad) {
 TEST_F(CliExtreme, RenderWorkFollowsThePictureNotTheCoordinates) {
   ASSERT_EQ(karc("render '" + data("wide_workspace.yaml") + "' -o '" + path("w.svg") + "'").rc, 0);
   EXPECT_LT(fs::file_size(path("w.svg")), 200'000u);
+  // The workspace of 1e200 whose grid loop never ended is refused at load, no picture written.
+  const std::string huge = data("huge_workspace.yaml");
+  expectBadInput(karc("render '" + huge + "' -o '" + path("h.svg") + "'"), huge + ":4: environment.max[0]: ", "1e200");
+  EXPECT_FALSE(fs::exists(path("h.svg")));
 }
 
 TEST_F(CliExtreme, OnlyRegularFilesAreRead) {
@@ -161,7 +189,8 @@ TEST_F(CliExtreme, OutputsNeverOverwriteInputsOrEachOther) {
   expectBadInput(karc("plan '" + inst + "' -o '" + both + "' --stats '" + both + "'"),
                  both + ": --stats: ", "is the solution file");
   const std::string svgNamed = write("inst.svg", original); // an instance named like a picture
-  expectBadInput(karc("render '" + svgNamed + "' -o '" + svgNamed + "'"), svgNamed + ": --output: ", "is an input file");
+  expectBadInput(karc("render '" + svgNamed + "' -o '" + svgNamed + "'"),
+                 svgNamed + ": --output: ", "is an input file");
   EXPECT_EQ(slurp(inst), original);
   EXPECT_EQ(slurp(svgNamed), original);
   EXPECT_EQ(slurp(both), "keep me\n");
@@ -220,7 +249,7 @@ TEST_F(CliExtreme, YamlThatYamlCppLetsThroughIsRefused) {
 TEST_F(CliExtreme, HugeGoalToleranceWithRobotsAtTheirGoals) {
   for (const char *planner : {"karc", "prioritized-opt"}) {
     SCOPED_TRACE(planner);
-    const KarcRun r = karc(plan(data("at_goals_huge_tolerance.yaml"), planner));
+    const KarcRun r = plan(data("at_goals_huge_tolerance.yaml"), planner);
     EXPECT_EQ(r.rc, 0) << r.out << r.err;
     EXPECT_EQ(karc("check -q '" + data("at_goals_huge_tolerance.yaml") + "' '" + path("sol.yaml") + "'").rc, 0);
   }
