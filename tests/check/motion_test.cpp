@@ -1,6 +1,11 @@
 #include "karc/check/motion.hpp"
 
+#include "karc/model/model.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
 
 #include <random>
 
@@ -119,6 +124,54 @@ TEST(Motion, FirstConflictAgreesWithDenseSampling) {
   }
   EXPECT_GT(conflicts, 20); // the sample exercises both outcomes
   EXPECT_LT(conflicts, 280);
+}
+
+Trajectory path(std::vector<Vec> states, double dt) {
+  Trajectory t;
+  t.states = std::move(states);
+  t.durations.assign(t.states.size() - 1, dt);
+  t.actions.assign(t.states.size() - 1, Vec::Zero(2));
+  return t;
+}
+
+Vec pose(double x, double y, double th) {
+  Vec v(3);
+  v << x, y, th;
+  return v;
+}
+
+/// Two 0.5 x 0.25 m boxes side by side, 0.35 m between their centre lines: the covering
+/// discs (0.28 m) overlap, the cover discs (0.15 m) do not, so no conflict; closer than
+/// 0.30 m, or head on, the cover discs meet.
+TEST(Motion, BoxesSideBySideAreNoConflictWhereTheirCoveringDiscsOverlap) {
+  const Model &m = *makeModel("unicycle_first_order_0");
+  const Footprint &f = m.footprint();
+  const Motion a = motionOf(m, f, path({pose(0, 0, 0), pose(2, 0, 0)}, 4.0), m.radius());
+  const Motion b = motionOf(m, f, path({pose(2, 0.35, 0), pose(0, 0.35, 0)}, 4.0), m.radius());
+  ASSERT_EQ(a.cover.size(), 3u);
+  EXPECT_NEAR(a.cover[0].radius, f.coverRadius(), 1e-12); // no turn: no sagitta
+  Motion aDisc = a, bDisc = b;
+  aDisc.cover.clear();
+  bDisc.cover.clear();
+  EXPECT_TRUE(firstConflict(aDisc, bDisc).has_value());
+  EXPECT_FALSE(firstConflict(a, b).has_value());
+  const Motion near = motionOf(m, f, path({pose(2, 0.28, 0), pose(0, 0.28, 0)}, 4.0), m.radius());
+  EXPECT_TRUE(firstConflict(a, near).has_value());
+  const Motion ahead = motionOf(m, f, path({pose(0.6, 0, 0), pose(0.6, 0, 0)}, 4.0), m.radius());
+  EXPECT_TRUE(firstConflict(a, ahead).has_value());
+}
+
+/// A box turning inside a step: its end discs move on arcs, the disc motions straight, so
+/// each disc is grown by the arc's sagitta |offset| (1 - cos(turn / 2)).
+TEST(Motion, TurningCoverDiscsGrowByTheirSagitta) {
+  const Model &m = *makeModel("unicycle_first_order_0");
+  const Footprint &f = m.footprint();
+  const double turn = 0.5;
+  const Motion a = motionOf(m, f, path({pose(1, 1, 0), pose(1, 1, turn)}, 0.1), m.radius());
+  ASSERT_EQ(a.cover.size(), 3u);
+  const double offset = std::abs(f.cover().parts[0].offset.x());
+  EXPECT_NEAR(a.cover[0].radius, f.coverRadius() + offset * (1 - std::cos(0.5 * turn)), 1e-12);
+  EXPECT_NEAR(a.cover[1].radius, f.coverRadius(), 1e-12); // the middle disc does not move
 }
 
 } // namespace

@@ -59,6 +59,13 @@ TEST(DynobenchModels, DbcbsHeteroSwap) {
   expectSolved(loadInstance((fs::path(KARC_DATA_DIR) / "instances" / "dbcbs" / "swap2_hetero.yaml").string()));
 }
 
+// Two cars with trailers, a double integrator and a box unicycle (db-CBS
+// gen_p10_n4_0_hetero): unsolved while robot-robot separation used each robot's covering
+// disc (0.66 m for the car and its trailer); with cover discs on both sides it is solved.
+TEST(DynobenchModels, DbcbsHeteroCarsTrailersIntegratorAndUnicycle) {
+  expectSolved(loadInstance((fs::path(KARC_DATA_DIR) / "instances" / "dbcbs" / "gen_p10_n4_0_hetero.yaml").string()));
+}
+
 // Corridors 0.5 m wide: narrower than the 0.56 m covering disc of the 0.5 x 0.25 m box, so
 // K-ARC found no guide path before its planners kept the box's cover discs clear.
 TEST(DynobenchModels, DbcbsAtGoalThroughACorridorNarrowerThanTheCoveringDisc) {

@@ -225,6 +225,11 @@ TEST(HtmlViewer, EmbedsTheBoxFootprintsParts) {
   EXPECT_EQ(car[1]["a"].get<int>(), 3);
   EXPECT_DOUBLE_EQ(car[1]["o"][0].get<double>(), -0.5);
   EXPECT_EQ(d["robots"][1]["parts"].size(), 1u);
+  // The goal state, whose angles turn the goal footprint (the car's theta0 and theta1).
+  const json &gs = d["robots"][0]["gs"];
+  ASSERT_EQ(gs.size(), 4u);
+  for (int c = 0; c < 4; ++c)
+    EXPECT_NEAR(gs[static_cast<size_t>(c)].get<double>(), l.inst.robots[0].goal[c], 1e-4);
   // A disc footprint has no parts: the viewer draws its disc.
   const Lanes discs = lanes();
   EXPECT_FALSE(

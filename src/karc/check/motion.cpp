@@ -41,6 +41,52 @@ Motion motionOf(const Model &model, const Trajectory &traj, double radius, doubl
   return m;
 }
 
+Motion motionOf(const Model &model, const Footprint &footprint, const std::vector<Vec> &states,
+                const std::vector<double> &times, double radius) {
+  if (footprint.parts.empty() || footprint.isDisc())
+    return motionOf(model, std::vector<FootprintPart>{}, states, times, radius);
+  return motionOf(model, footprint.cover().parts, states, times, radius);
+}
+
+Motion motionOf(const Model &model, const std::vector<FootprintPart> &cover, const std::vector<Vec> &states,
+                const std::vector<double> &times, double radius) {
+  Motion m;
+  m.radius = radius;
+  m.times = times;
+  for (const Vec &x : states)
+    m.pos.push_back(model.position(x));
+  for (const FootprintPart &d : cover) {
+    Motion c;
+    c.times = times;
+    double sag = 0.0;
+    for (size_t k = 0; k < states.size(); ++k) {
+      const double a = d.angle >= 0 ? states[k][d.angle] : 0.0;
+      c.pos.push_back(partPose(d, m.pos[k], a).centre);
+      if (k > 0 && d.angle >= 0) {
+        // Arc of the turning centre against its chord: |offset| (1 - cos(turn / 2)).
+        const double turn = wrapAngle(a - states[k - 1][d.angle]);
+        sag = std::max(sag, d.offset.norm() * (1.0 - std::cos(0.5 * turn)));
+      }
+    }
+    c.radius = d.radius + sag;
+    m.cover.push_back(std::move(c));
+  }
+  return m;
+}
+
+Motion motionOf(const Model &model, const Footprint &footprint, const Trajectory &traj, double radius, double t0) {
+  std::vector<double> times;
+  double t = t0;
+  for (size_t k = 0; k < traj.states.size(); ++k) {
+    times.push_back(t);
+    if (k < traj.durations.size())
+      t += traj.durations[k];
+  }
+  return motionOf(model, footprint, traj.states, times, radius);
+}
+
+std::vector<Motion> discMotions(const Motion &m) { return m.cover.empty() ? std::vector<Motion>{m} : m.cover; }
+
 namespace {
 
 /// Motion::at(t) for non-decreasing t: `k` (no greater than the upper bound of t in
@@ -115,13 +161,20 @@ Eigen::AlignedBox3d windowBounds(const Motion &m, Window w) {
   return box;
 }
 
+std::vector<const Motion *> discsOf(const Motion &m) {
+  std::vector<const Motion *> out;
+  if (m.cover.empty())
+    out.push_back(&m);
+  for (const Motion &c : m.cover)
+    out.push_back(&c);
+  return out;
+}
+
 bool boundsApart(const Motion &a, const Motion &b, Window w, double limit) {
   return windowBounds(a, w).exteriorDistance(windowBounds(b, w)) > limit;
 }
 
-} // namespace
-
-std::optional<Conflict> firstConflict(const Motion &a, const Motion &b, double from, double to, double slack) {
+std::optional<Conflict> discConflict(const Motion &a, const Motion &b, double from, double to, double slack) {
   const double limit = a.radius + b.radius - slack;
   const Window w = windowOf(a, b, from, to);
   if (boundsApart(a, b, w, limit))
@@ -139,6 +192,21 @@ std::optional<Conflict> firstConflict(const Motion &a, const Motion &b, double f
     out = c;
     return true;
   });
+  return out;
+}
+
+} // namespace
+
+std::optional<Conflict> firstConflict(const Motion &a, const Motion &b, double from, double to, double slack) {
+  std::optional<Conflict> out = discConflict(a, b, from, to, slack);
+  if (!out || (a.cover.empty() && b.cover.empty()))
+    return out;
+  // The covering discs meet: the earliest meeting of a disc of each.
+  out.reset();
+  for (const Motion *da : discsOf(a))
+    for (const Motion *db : discsOf(b))
+      if (auto c = discConflict(*da, *db, from, out ? out->time : to, slack); c && (!out || c->time < out->time))
+        out = c;
   return out;
 }
 

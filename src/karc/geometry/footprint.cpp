@@ -76,6 +76,10 @@ double Footprint::coverRadius() const {
   return r;
 }
 
+double passRadius(const Footprint &footprint, double radius) {
+  return footprint.parts.empty() || footprint.isDisc() ? radius : footprint.coverRadius();
+}
+
 PartPose partPose(const FootprintPart &part, const Eigen::Vector3d &position, double angle) {
   PartPose pose;
   pose.angle = part.angle >= 0 ? angle : 0.0;

@@ -46,6 +46,12 @@ struct Footprint {
   double coverRadius() const;
 };
 
+/// The radius the kinematic stand-ins for other robots use (group guides, sub-goal
+/// separation, goal clashes), which know positions but no headings: `radius` (the covering
+/// disc) for a disc footprint, coverRadius() otherwise, so that box robots may be placed
+/// side by side where their boxes fit; the solvers then keep the cover discs apart.
+double passRadius(const Footprint &footprint, double radius);
+
 /// Where a part is: its centre (z = 0 in the plane) and the angle its box is turned by.
 struct PartPose {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();

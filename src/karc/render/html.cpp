@@ -194,6 +194,13 @@ std::string dataJson(const Instance &inst, const Solution &sol, const CheckRepor
     point(o, m.position(spec.goal), dim);
     o += ",\"gh\":";
     number(o, m.heading(spec.goal));
+    o += ",\"gs\":[";
+    for (int c = 0; c < m.stateDim(); ++c) {
+      if (c)
+        o += ',';
+      number(o, spec.goal[c]);
+    }
+    o += ']';
     o += ",\"n\":" + std::to_string(mo.times.size());
 
     o += ",\"t\":";

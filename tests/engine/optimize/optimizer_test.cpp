@@ -355,9 +355,12 @@ void checkDerivatives(const char *modelName, int dim) {
       s.obstacleRows.push_back({k, 0, 0.3, d});
       s.obstacleRows.push_back({k, 1, 0.3, d});
     }
-    s.clearanceRows.push_back({k, 0, {}, 0.5, 0.8});
+    // Keep-out rows for the footprint centre and for each cover disc.
+    for (int d = -1; d < static_cast<int>(s.discs.size()); ++d)
+      s.clearanceRows.push_back({k, 0, {}, 0.5, 0.8, d});
   }
-  s.clearanceRows.push_back({s.steps, -1, {2.5, 1.5, dim == 3 ? 1.0 : 0.0}, 0.4, 0.25});
+  for (int d = -1; d < static_cast<int>(s.discs.size()); ++d)
+    s.clearanceRows.push_back({s.steps, -1, {2.5, 1.5, dim == 3 ? 1.0 : 0.0}, 0.4, 0.25, d});
   detail::TrajectoryNlp nlp(s, Deadline::never());
   const int n = nlp.numVariables(), ng = nlp.numConstraints();
   std::vector<double> z(static_cast<size_t>(n));
@@ -437,6 +440,43 @@ TEST(Optimizer, BoxUnicyclePassesACorridorNarrowerThanItsCoveringDisc) {
   p.query.footprint = p.query.model->footprint();
   ASSERT_GT(2.0 * p.query.radius, 0.4);
   expectValid(p, optimizeTrajectory(p));
+}
+
+/// Two 0.5 x 0.25 m boxes side by side, 0.35 m between their centre lines: their covering
+/// discs (0.28 m each) overlap, the boxes keep 0.1 m apart. The keep-out rows are between
+/// cover discs, so the robot drives straight past the parked one; the checker, testing both
+/// boxes, accepts it.
+TEST(Optimizer, BoxKeepOutWhoseCoveringDiscOverlapsButBoxDoesNotIsPassed) {
+  Environment env = world(2, 4);
+  auto p = problem(env, "unicycle_first_order_0", vec({0.4, 2.0, 0.0}), vec({3.6, 2.0, 0.0}), 100);
+  p.query.footprint = p.query.model->footprint();
+  const Model &m = *p.query.model;
+  Trajectory parked;
+  parked.states = {vec({2.0, 2.35, 0.0})};
+  p.keepOuts = {motionOf(m, m.footprint(), parked, m.radius())};
+  ASSERT_LT(0.35, 2.0 * m.radius());
+  const OptimizeResult r = optimizeTrajectory(p);
+  expectValid(p, r);
+  // Straight past: the centre line never bends away by more than a few centimetres.
+  for (const Vec &x : r.traj.states)
+    EXPECT_LT(std::abs(x[1] - 2.0), 0.05);
+  Instance inst;
+  inst.env = env;
+  for (const Vec &start : {p.query.start, parked.states.front()}) {
+    RobotSpec rs;
+    rs.model = makeModel("unicycle_first_order_0");
+    rs.footprint = m.footprint();
+    rs.radius = m.radius();
+    rs.start = start;
+    rs.goal = start;
+    inst.robots.push_back(rs);
+  }
+  inst.robots[0].goal = p.query.goal;
+  Solution sol;
+  sol.result = {r.traj, parked};
+  sol.solved = true;
+  const CheckReport rep = checkSolution(inst, sol);
+  EXPECT_TRUE(rep.valid()) << describe(rep.violations.front());
 }
 
 TEST(Optimizer, ConcurrentSolvesMatchSequentialOnes) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace karc {
 namespace {
 
@@ -228,6 +230,38 @@ TEST(Roadmap, RejectsMotionsThatMissTheirTarget) {
   EXPECT_THROW(rm.addEdge(0, 1, integrateControls(*m, rm.vertex(0), {u}, {0.1})), std::invalid_argument);
   EXPECT_EQ(
       rm.addEdge(0, 1, integrateControls(*m, rm.vertex(0), std::vector<Vec>(20, u), std::vector<double>(20, 0.1))), 0);
+}
+
+/// A box robot at (1, 1) heading +x and the cover discs of a box parked beside it, 0.35 m
+/// between the centre lines: the covering disc (0.28 m) would be blocked for the keep-outs'
+/// whole interval, the robot's own cover discs are clear; 0.25 m apart the boxes touch and
+/// the cover discs say so.
+TEST(Sipp, BoxBesideABoxIsSafeWhereItsCoveringDiscIsNot) {
+  const Model &m = *makeModel("unicycle_first_order_0");
+  const Footprint &f = m.footprint();
+  auto parked = [&](double gap) {
+    Trajectory t;
+    t.states = {state(1, 1 + gap, 0)};
+    std::vector<KeepOut> out;
+    for (const Motion &d : discMotions(motionOf(m, f, t, m.radius())))
+      out.push_back({d.pos.front(), d.radius, 0.0, 5.0});
+    return out;
+  };
+  const Vec x = state(1, 1, 0);
+  const auto beside = parked(0.35);
+  ASSERT_EQ(beside.size(), 3u);
+  EXPECT_EQ(safeIntervals(m.position(x), m.radius(), beside).front().hi, 0.0 - kSippTimeMargin);
+  const auto free = safeIntervals(m, f, m.radius(), x, beside);
+  ASSERT_EQ(free.size(), 1u);
+  EXPECT_EQ(free.front().lo, -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(free.front().hi, std::numeric_limits<double>::infinity());
+  Trajectory stay;
+  stay.states = {x, x};
+  stay.actions = {Vec::Zero(2)};
+  stay.durations = {0.1};
+  EXPECT_EQ(keepOutViolated(m, f, m.radius(), stay, 0.0, beside), -1);
+  EXPECT_GE(keepOutViolated(m, m.radius(), stay, 0.0, beside), 0);
+  EXPECT_EQ(safeIntervals(m, f, m.radius(), x, parked(0.25)).size(), 2u);
 }
 
 } // namespace

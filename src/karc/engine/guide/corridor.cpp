@@ -57,8 +57,8 @@ struct StateKeyHash {
 class Search {
 public:
   explicit Search(const CorridorProblem &p)
-      : p_(p), model_(*p.query.model), dim_(p.env->dim), r_(p.query.radius), start_(model_.position(p.query.start)),
-        goal_(model_.position(p.query.goal)) {
+      : p_(p), model_(*p.query.model), dim_(p.env->dim), r_(passRadius(p.query.footprint, p.query.radius)),
+        start_(model_.position(p.query.start)), goal_(model_.position(p.query.goal)) {
     // Top speed, but no more than twice the cruise speed (the quadrotor's bound is far
     // above what its optimiser can follow), and no more than the robot reaches from rest
     // within kReachTime: grid moves change speed at once, and after every wait a slowly

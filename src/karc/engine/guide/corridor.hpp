@@ -33,7 +33,7 @@ inline constexpr double kCorridorMargin = 0.05;
 
 struct CorridorProblem {
   const Environment *env = nullptr;
-  RobotQuery query;                  ///< model, radius, start and goal are used
+  RobotQuery query;                  ///< model, radius (passRadius of the footprint), start and goal are used
   std::vector<Eigen::Vector3d> path; ///< reference path of the footprint centre, start to goal
   double t0 = 0.0;                   ///< absolute time of the start
   double dt = kMaxStepDuration;      ///< time step of the result

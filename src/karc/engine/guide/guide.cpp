@@ -46,7 +46,7 @@ using Config = std::vector<Eigen::Vector3d>; ///< one footprint centre per robot
 struct Group {
   const Environment *env = nullptr;
   int dim = 2;
-  std::vector<double> radius;   ///< footprint radii
+  std::vector<double> radius;   ///< against each other (passRadius)
   std::vector<double> obstacle; ///< required obstacle clearance per robot (radius + margin)
   double pairMargin = 0.0;      ///< extra robot-robot clearance
 
@@ -340,7 +340,7 @@ std::optional<std::vector<GuidePath>> plan(const Environment &env, const std::ve
     goal.push_back(q.model->position(q.goal));
     // The margin shrinks where a start or goal is closer than that to an obstacle.
     const double tight = std::min(env.obstacleDistance(start.back()), env.obstacleDistance(goal.back()));
-    g.radius.push_back(q.radius);
+    g.radius.push_back(passRadius(q.footprint, q.radius));
     // A box footprint's centre path keeps its cover discs' radius from the obstacles (the
     // optimiser then keeps each cover disc clear), or less where a start or goal has less.
     const bool disc = q.footprint.parts.empty() || q.footprint.isDisc();

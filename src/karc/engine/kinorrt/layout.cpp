@@ -32,6 +32,9 @@ Layout::Layout(const KinoRrtProblem &p) : pb(&p) {
       angle[static_cast<size_t>(xDim + k)] = 1;
     xDim += q.model->stateDim();
     uDim += q.model->controlDim();
+    const bool disc = q.footprint.parts.empty() || q.footprint.isDisc();
+    cover.push_back(disc ? std::vector<FootprintPart>{} : q.footprint.cover().parts);
+    shape.push_back(q.footprint.parts.empty() ? Footprint::disc(q.radius) : q.footprint);
   }
   angle.push_back(0); // time
   brakes = p.restAtEnd;
@@ -39,11 +42,25 @@ Layout::Layout(const KinoRrtProblem &p) : pb(&p) {
     brakes = brakes && q.model->brakeControl(q.model->restState(Eigen::Vector3d::Zero(), 0.0), kDt).has_value();
 }
 
-bool Layout::freeFrom(size_t i, const Eigen::Vector3d &p, double r, double t) const {
-  Motion stand;
-  stand.pos = {p};
-  stand.times = {t};
-  stand.radius = r;
+Motion Layout::motion(size_t i, const std::vector<Vec> &xs, const std::vector<double> &ts) const {
+  const RobotQuery &q = pb->robots[i];
+  return motionOf(*q.model, cover[i], xs, ts, q.radius);
+}
+
+bool Layout::pairTouches(size_t i, size_t j, const Vec &xi, const Vec &yi, const Vec &xj, const Vec &yj, double t0,
+                         double t1) const {
+  const Model &mi = model(i), &mj = model(j);
+  const double lim = pb->robots[i].radius + pb->robots[j].radius + kMargin;
+  const bool near =
+      closestApproach(mj.position(xj) - mi.position(xi), mj.position(yj) - mi.position(yi), lim).firstBelow >= 0;
+  if (!near || discPair(i, j))
+    return near;
+  const BodyMotion a{&mi, &shape[i], {xi, yi}, {t0, t1}}, b{&mj, &shape[j], {xj, yj}, {t0, t1}};
+  return firstContact(a, b, t0, t1).has_value();
+}
+
+bool Layout::freeFrom(size_t i, const Vec &x, double t) const {
+  const Motion stand = motion(i, {x}, {t});
   for (const auto &k : pb->keepOuts)
     if (firstConflict(stand, k, t, std::numeric_limits<double>::max(), -kMargin))
       return false;
@@ -84,42 +101,29 @@ std::optional<std::vector<Trajectory>> Layout::brake(std::vector<Vec> x, double 
 
 bool Layout::validStep(const std::vector<Vec> &x, const std::vector<Vec> &y, double t) const {
   const Environment &env = *pb->env;
-  std::vector<Eigen::Vector3d> p(size()), q(size());
   for (size_t i = 0; i < size(); ++i) {
     const Model &m = model(i);
-    const double r = pb->robots[i].radius;
     if (!m.withinBounds(y[i]))
       return false;
-    p[i] = m.position(x[i]);
-    q[i] = m.position(y[i]);
-    if (!env.inside(q[i]) || hitsObstacle(env, pb->robots[i], x[i], y[i]))
+    if (!env.inside(m.position(y[i])) || hitsObstacle(env, pb->robots[i], x[i], y[i]))
       return false;
-    if (!pb->keepOuts.empty()) {
-      Motion piece;
-      piece.pos = {p[i], q[i]};
-      piece.times = {t, t + kDt};
-      piece.radius = r;
+    if (!pb->keepOuts.empty() || !pb->boundedKeepOuts.empty()) {
+      const Motion piece = motion(i, {x[i], y[i]}, {t, t + kDt});
       for (const auto &k : pb->keepOuts)
         if (firstConflict(piece, k, t, t + kDt, -kMargin))
           return false;
-    }
-    for (const auto &k : pb->boundedKeepOuts) {
-      if (!applies(k, i) || k.motion.end() < t || k.motion.start() > t + kDt)
-        continue;
-      Motion piece;
-      piece.pos = {p[i], q[i]};
-      piece.times = {t, t + kDt};
-      piece.radius = r;
-      if (firstConflict(piece, k.motion, std::max(t, k.motion.start()), std::min(t + kDt, k.motion.end()), -kMargin))
-        return false;
+      for (const auto &k : pb->boundedKeepOuts) {
+        if (!applies(k, i) || k.motion.end() < t || k.motion.start() > t + kDt)
+          continue;
+        if (firstConflict(piece, k.motion, std::max(t, k.motion.start()), std::min(t + kDt, k.motion.end()), -kMargin))
+          return false;
+      }
     }
   }
   for (size_t i = 0; i < size(); ++i)
-    for (size_t j = i + 1; j < size(); ++j) {
-      const double lim = pb->robots[i].radius + pb->robots[j].radius + kMargin;
-      if (closestApproach(p[j] - p[i], q[j] - q[i], lim).firstBelow >= 0)
+    for (size_t j = i + 1; j < size(); ++j)
+      if (pairTouches(i, j, x[i], y[i], x[j], y[j], t, t + kDt))
         return false;
-    }
   return true;
 }
 
@@ -136,14 +140,12 @@ bool validStart(const Layout &l) {
   // A zero-length step at the start: pairwise and keep-out clearance at t0.
   for (size_t i = 0; i < l.size(); ++i)
     for (size_t j = i + 1; j < l.size(); ++j)
-      if ((l.model(i).position(x[i]) - l.model(j).position(x[j])).norm() <
-          p.robots[i].radius + p.robots[j].radius + kMargin)
+      if (l.discPair(i, j) ? (l.model(i).position(x[i]) - l.model(j).position(x[j])).norm() <
+                                 p.robots[i].radius + p.robots[j].radius + kMargin
+                           : l.pairTouches(i, j, x[i], x[i], x[j], x[j], p.t0, p.t0))
         return false;
   for (size_t i = 0; i < l.size(); ++i) {
-    Motion here;
-    here.pos = {l.model(i).position(x[i])};
-    here.times = {p.t0};
-    here.radius = p.robots[i].radius;
+    const Motion here = l.motion(i, {x[i]}, {p.t0});
     for (const auto &k : p.keepOuts)
       if (firstConflict(here, k, p.t0, p.t0, -kMargin))
         return false;
@@ -190,7 +192,7 @@ bool accepted(const Layout &l, const std::vector<Trajectory> &trajs) {
       return false;
     if (l.brakes && !l.model(i).holdControl(trajs[i].states.back()))
       return false;
-    motions.push_back(motionOf(l.model(i), trajs[i], p.robots[i].radius, p.t0));
+    motions.push_back(motionOf(l.model(i), p.robots[i].footprint, trajs[i], p.robots[i].radius, p.t0));
     const double until = p.goalMustStayFree ? std::numeric_limits<double>::max() : motions.back().end();
     for (const auto &k : p.keepOuts)
       if (firstConflict(motions.back(), k, p.t0, until))
@@ -201,7 +203,19 @@ bool accepted(const Layout &l, const std::vector<Trajectory> &trajs) {
         return false;
     }
   }
-  return !firstConflict(motions);
+  for (size_t i = 0; i < l.size(); ++i)
+    for (size_t j = i + 1; j < l.size(); ++j) {
+      if (l.discPair(i, j)) {
+        if (firstConflict(motions[i], motions[j]))
+          return false;
+        continue;
+      }
+      const BodyMotion a = bodyMotionOf(l.model(i), l.shape[i], trajs[i], p.t0);
+      const BodyMotion b = bodyMotionOf(l.model(j), l.shape[j], trajs[j], p.t0);
+      if (firstContact(a, b, -1e300, 1e300))
+        return false;
+    }
+  return true;
 }
 
 } // namespace karc::kinorrt

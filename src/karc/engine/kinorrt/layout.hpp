@@ -2,8 +2,9 @@
 // the joint state and control vectors, and what an edge must satisfy. Every Euler step is
 // checked exactly as the solution checker will see it: the footprint moves straight during
 // a step (obstacles via segment distance, or for a box footprint the checker's own
-// swept-footprint test; keep-outs and the other robots via the closed-form closest approach
-// of linear motions of the covering discs).
+// swept-footprint test; keep-outs via the closed-form closest approach of linear motions
+// of the covering discs and, for a box, of its cover discs; two robots of the tree via the
+// covering discs, and for a box the checker's exact footprint test).
 #pragma once
 
 #include "karc/engine/kinorrt/kinorrt.hpp"
@@ -34,6 +35,10 @@ struct Layout {
   std::vector<int> xOff, uOff;
   int xDim = 0, uDim = 0;
   std::vector<char> angle; ///< joint state components that are angles
+  /// Per robot: the cover discs of a footprint that is not one disc (none for a disc), and
+  /// what the checker tests (its footprint, or the disc of its radius).
+  std::vector<std::vector<FootprintPart>> cover;
+  std::vector<Footprint> shape;
   /// Robots end at rest: restAtEnd, and every model has a braking law (Model::brakeControl).
   bool brakes = false;
 
@@ -48,8 +53,18 @@ struct Layout {
   /// Whether bounded keep-out k applies to robot i.
   bool applies(const BoundedKeepOut &k, size_t i) const { return k.robot < 0 || static_cast<size_t>(k.robot) == i; }
 
-  /// Robot i's footprint standing at p from time t on stays clear of every keep-out.
-  bool freeFrom(size_t i, const Eigen::Vector3d &p, double r, double t) const;
+  /// Robot i's motion through states xs at times ts: its covering disc and, for a footprint
+  /// that is not one disc, its cover discs (what the keep-outs are tested against).
+  Motion motion(size_t i, const std::vector<Vec> &xs, const std::vector<double> &ts) const;
+  /// Whether robots i and j both have disc footprints (the closed form between centres).
+  bool discPair(size_t i, size_t j) const { return cover[i].empty() && cover[j].empty(); }
+  /// Whether robots i and j may touch during [t0, t1] moving x -> y: the covering discs'
+  /// closed form (with kMargin), then for a box the checker's exact footprint test.
+  bool pairTouches(size_t i, size_t j, const Vec &xi, const Vec &yi, const Vec &xj, const Vec &yj, double t0,
+                   double t1) const;
+
+  /// Robot i's footprint standing at state x from time t on stays clear of every keep-out.
+  bool freeFrom(size_t i, const Vec &x, double t) const;
 
   /// Every robot brakes from x at time t (robots at rest hold) until all are at rest, each
   /// step checked like an edge. Returns the braking steps per robot, or nullopt when a step

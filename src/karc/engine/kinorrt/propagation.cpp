@@ -63,11 +63,9 @@ bool JointGoal::isSatisfied(const ob::State *s, double *dist) const {
   }
   if (!l_.pb->goalMustStayFree || (l_.pb->keepOuts.empty() && l_.pb->boundedKeepOuts.empty()))
     return true;
-  for (size_t i = 0; i < l_.size(); ++i) {
-    const RobotQuery &q = l_.pb->robots[i];
-    if (!l_.freeFrom(i, q.model->position(x[i]), q.radius, t))
+  for (size_t i = 0; i < l_.size(); ++i)
+    if (!l_.freeFrom(i, x[i], t))
       return false;
-  }
   return true;
 }
 

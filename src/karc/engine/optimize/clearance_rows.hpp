@@ -23,10 +23,14 @@ struct RowContext {
   /// Discs covering a footprint that is not one disc, and the sd(q_k) each needs at knots.
   std::vector<FootprintPart> discs;
   std::vector<double> discClearance;
+  /// Per cover disc: its radius grown by the sagitta of its arc in a step of dtMax, and a
+  /// bound on the speed of its centre.
+  std::vector<double> discRadius, discSpeed;
   std::vector<double> keepOutSpeed; ///< max speed of each keep-out motion
-  std::vector<Motion> motions;      ///< keep-outs as the NLP sees them
-  /// Rows already present, (kind, knot, source, sub) -> index in obstacleRows/clearanceRows.
-  std::map<std::tuple<int, int, int, int>, size_t> present;
+  /// Keep-outs as the NLP sees them: one disc motion per cover disc of each keep-out (discMotions).
+  std::vector<Motion> motions;
+  /// Rows already present, (kind, knot, source, sub, disc) -> index in obstacleRows/clearanceRows.
+  std::map<std::tuple<int, int, int, int, int>, size_t> present;
   /// Obstacles equal to an earlier one: their rows would repeat its rows.
   std::vector<bool> duplicate;
 };
@@ -42,8 +46,12 @@ double maxMotionSpeed(const Motion &m);
 int addRows(RowContext &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo, double dtHi, double slack,
             int dilation);
 
-/// A conflict with a moving keep-out between knots k and k+1 that the knot rows did not
-/// prevent (the keep-out turned inside the step): ask both knots for the missing distance more.
-int strengthen(RowContext &c, NlpSetup &s, int keepOut, double time, double distance, double dt);
+/// The robot's own discs the keep-out rows are for: the footprint centre (-1) or each cover disc.
+std::vector<int> ownDiscs(const RowContext &c);
+
+/// A conflict of own disc `disc` with keep-out disc motion `keepOut` between knots k and
+/// k+1 that the knot rows did not prevent (the keep-out turned inside the step): ask both
+/// knots for the missing distance more.
+int strengthen(RowContext &c, NlpSetup &s, int keepOut, int disc, double time, double distance, double dt);
 
 } // namespace karc::detail

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -94,12 +95,12 @@ Vec fitControl(const Model &model, const Vec &x, const Vec &xn, double dt) {
 }
 
 /// checkTrajectory plus continuous-time clearance from the keep-outs from t0 on (the robot's
-/// motion before t0 is not this trajectory's).
+/// motion before t0 is not this trajectory's), cover discs against cover discs.
 std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj) {
   std::vector<Violation> out = checkTrajectory(*p.env, p.query, traj, 0, p.t0);
   if (!out.empty())
     return out;
-  const Motion me = motionOf(*p.query.model, traj, p.query.radius, p.t0);
+  const Motion me = motionOf(*p.query.model, p.query.footprint, traj, p.query.radius, p.t0);
   for (size_t j = 0; j < p.keepOuts.size(); ++j)
     if (auto c = firstConflict(me, p.keepOuts[j], p.t0)) {
       Violation v;
@@ -235,7 +236,9 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
     s.zeroAtEnd = model.restIndices();
   s.obstacles = &p.env->obstacles;
   c.duplicate = detail::duplicateObstacles(p.env->obstacles);
-  c.motions = p.keepOuts;
+  for (const Motion &k : p.keepOuts)
+    for (Motion &d : discMotions(k))
+      c.motions.push_back(std::move(d));
   s.motions = &c.motions;
   for (const Motion &mo : c.motions)
     c.keepOutSpeed.push_back(detail::maxMotionSpeed(mo));
@@ -252,6 +255,9 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
       const double rate = d.angle >= 0 ? model.maxAngleRate(d.angle) : 0.0;
       const double h = 0.5 * (c.vmax + rate * d.offset.norm()) * p.dtMax, w = d.radius + p.margin;
       c.discClearance.push_back(std::sqrt(w * w + h * h));
+      const double turn = std::min(rate * p.dtMax, std::numbers::pi);
+      c.discRadius.push_back(d.radius + d.offset.norm() * (1.0 - std::cos(0.5 * turn)));
+      c.discSpeed.push_back(c.vmax + rate * d.offset.norm());
     }
   }
 
@@ -316,10 +322,13 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
       return finish(last);
     // Safety pass: constrain what the solution came close to and solve again from it.
     int changed = detail::addRows(c, s, unwrap(model, traj.states, p.query.start), dt, dt, kSafetySlack, 1);
-    const Motion me = motionOf(model, traj, p.query.radius, p.t0);
-    for (size_t j = 0; j < p.keepOuts.size(); ++j)
-      if (auto cf = firstConflict(me, p.keepOuts[j], p.t0); cf && cf->time < p.t0 + c.T * dt)
-        changed += detail::strengthen(c, s, static_cast<int>(j), cf->time, cf->distance, dt);
+    const Motion me = motionOf(model, p.query.footprint, traj, p.query.radius, p.t0);
+    const std::vector<Motion> mine = discMotions(me);
+    const std::vector<int> own = detail::ownDiscs(c);
+    for (size_t d = 0; d < own.size(); ++d)
+      for (size_t j = 0; j < c.motions.size(); ++j)
+        if (auto cf = firstConflict(mine[d], c.motions[j], p.t0); cf && cf->time < p.t0 + c.T * dt)
+          changed += detail::strengthen(c, s, static_cast<int>(j), own[d], cf->time, cf->distance, dt);
     if (changed == 0)
       return finish(last);
     s.initial = out.z;

@@ -28,7 +28,10 @@ std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const Rob
     cp.path.push_back(q.model->position(x));
   cp.t0 = t0;
   cp.dt = kCorridorStep * kMaxStepDuration;
-  cp.keepOuts = keepOuts;
+  // A box keep-out by its cover discs, as the optimiser sees it.
+  for (const Motion &k : keepOuts)
+    for (Motion &d : discMotions(k))
+      cp.keepOuts.push_back(std::move(d));
   cp.width = 4.0 * q.radius;
   cp.maxSteps = kMaxPrioritizedSteps / kCorridorStep;
   cp.deadline = deadline;
@@ -162,7 +165,7 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p, OrderMemo *me
       return res;
     }
     const RobotQuery &q = p.robots[static_cast<size_t>(i)];
-    keepOuts.push_back(motionOf(*q.model, *e.traj, q.radius, p.t0));
+    keepOuts.push_back(motionOf(*q.model, q.footprint, *e.traj, q.radius, p.t0));
     res.trajs[static_cast<size_t>(i)] = *e.traj;
     if (p.deadline.expired()) {
       res.failure = PrioritizedFailure::TimeLimit;

@@ -77,15 +77,20 @@ void TrajectoryNlp::buildStructure() {
       jacRow_.push_back(obstacleRow0_ + static_cast<int>(r));
       jacCol_.push_back(stateIndex(row.knot) + a);
     }
-    if (const int ang = rowAngle(row); ang >= 0) {
+    if (const int ang = discAngle(row.disc); ang >= 0) {
       jacRow_.push_back(obstacleRow0_ + static_cast<int>(r));
       jacCol_.push_back(stateIndex(row.knot) + ang);
     }
   }
   for (size_t r = 0; r < setup_.clearanceRows.size(); ++r) {
+    const auto &row = setup_.clearanceRows[r];
     for (int a = 0; a < wd_; ++a) {
       jacRow_.push_back(clearanceRow0_ + static_cast<int>(r));
-      jacCol_.push_back(stateIndex(setup_.clearanceRows[r].knot) + a);
+      jacCol_.push_back(stateIndex(row.knot) + a);
+    }
+    if (const int ang = discAngle(row.disc); ang >= 0) {
+      jacRow_.push_back(clearanceRow0_ + static_cast<int>(r));
+      jacCol_.push_back(stateIndex(row.knot) + ang);
     }
     jacRow_.push_back(clearanceRow0_ + static_cast<int>(r));
     jacCol_.push_back(dtIndex());
@@ -157,17 +162,26 @@ void TrajectoryNlp::buildStructure() {
   for (size_t r = 0; r < setup_.obstacleRows.size(); ++r) {
     const auto &row = setup_.obstacleRows[r];
     positionBlock(row.knot);
-    if (const int ang = rowAngle(row); ang >= 0) {
+    if (const int ang = discAngle(row.disc); ang >= 0) {
       auto &h = angleHess_[r];
       for (int a = 0; a < wd_; ++a)
         h[static_cast<size_t>(a)] = index(stateIndex(row.knot) + ang, stateIndex(row.knot) + a);
       h[3] = index(stateIndex(row.knot) + ang, stateIndex(row.knot) + ang);
     }
   }
-  for (const auto &r : setup_.clearanceRows) {
-    positionBlock(r.knot);
+  clearanceAngleHess_.assign(setup_.clearanceRows.size(), {-1, -1, -1, -1, -1});
+  for (size_t r = 0; r < setup_.clearanceRows.size(); ++r) {
+    const auto &row = setup_.clearanceRows[r];
+    positionBlock(row.knot);
     for (int a = 0; a < wd_; ++a)
-      dtPosHess_[static_cast<size_t>(r.knot)][static_cast<size_t>(a)] = index(dtIndex(), stateIndex(r.knot) + a);
+      dtPosHess_[static_cast<size_t>(row.knot)][static_cast<size_t>(a)] = index(dtIndex(), stateIndex(row.knot) + a);
+    if (const int ang = discAngle(row.disc); ang >= 0) {
+      auto &h = clearanceAngleHess_[r];
+      for (int a = 0; a < wd_; ++a)
+        h[static_cast<size_t>(a)] = index(stateIndex(row.knot) + ang, stateIndex(row.knot) + a);
+      h[3] = index(stateIndex(row.knot) + ang, stateIndex(row.knot) + ang);
+      h[4] = index(dtIndex(), stateIndex(row.knot) + ang);
+    }
   }
   dtdtHess_ = index(dtIndex(), dtIndex());
 }

@@ -5,7 +5,7 @@
 //   dynamics   x_{k+1} - x_k - f(x_k, S v_k) dt = 0                    (T n rows)
 //   goal       |x_T - goal|^2 <= goalRadius^2                          (1 row)
 //   obstacles  sd_o(q_k) >= minDistance                                 (ObstacleRow)
-//   clearance  |p_k - c_k(dt)| - sqrt(base^2 + (rate dt)^2) >= 0        (ClearanceRow)
+//   clearance  |q_k - c_k(dt)| - sqrt(base^2 + (rate dt)^2) >= 0        (ClearanceRow)
 //   angles     |x_k[a] - x_k[b] - turns| <= limit, k = 1..T             (Model::angleLimits)
 // where c_k(dt) is a keep-out Motion at t0 + k dt or a fixed point, and q_k the centre of
 // one of the discs covering the footprint: p_k + R(x_k[angle]) offset (Footprint::cover).
@@ -29,13 +29,15 @@ struct ObstacleRow {
   int disc = -1;
 };
 
-/// |p_k - c| >= sqrt(base^2 + (rate dt)^2), c = motions[motion].at(t0 + k dt), or `point` when motion < 0.
+/// |q_k - c| >= sqrt(base^2 + (rate dt)^2), c = motions[motion].at(t0 + k dt), or `point` when
+/// motion < 0; q_k the centre of cover disc `disc` at knot k (-1: the footprint centre p_k).
 struct ClearanceRow {
   int knot = 0;
   int motion = -1;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   double base = 0.0;
   double rate = 0.0;
+  int disc = -1;
 };
 
 /// The distance a clearance row asks for at step dt: sqrt(base^2 + (rate dt)^2).
@@ -127,8 +129,9 @@ private:
     Eigen::Vector3d q, t, r;
     int angle = -1;
   };
-  DiscPoint discPoint(const double *z, const ObstacleRow &row) const;
-  int rowAngle(const ObstacleRow &row) const;
+  DiscPoint discPoint(const double *z, int knot, int disc) const;
+  /// The state component that turns cover disc `disc` away from the centre, or -1.
+  int discAngle(int disc) const;
   /// Keep-out centre and its velocity at t0 + k dt (velocity 0 outside the motion).
   void clearanceCentre(const ClearanceRow &r, double dt, Eigen::Vector3d &c, Eigen::Vector3d &w) const;
   /// A clearance row's value with its first and second derivatives in (p_k, dt).
@@ -137,7 +140,7 @@ private:
     Eigen::Vector3d dp, hpdt;
     Eigen::Matrix3d hpp;
   };
-  Clearance clearance(const ClearanceRow &r, const Eigen::Vector3d &p, double dt) const;
+  Clearance clearance(const ClearanceRow &r, const Eigen::Vector3d &q, double dt) const;
   void buildStructure();
 
   NlpSetup setup_;
@@ -160,6 +163,8 @@ private:
   std::vector<std::array<int, 3>> dtPosHess_;
   /// Per obstacle row with a turning disc: Hessian entries (angle, p_a) a < wd, then (angle, angle).
   std::vector<std::array<int, 4>> angleHess_;
+  /// The same per clearance row, then (angle, dt).
+  std::vector<std::array<int, 5>> clearanceAngleHess_;
   int dtdtHess_ = -1;
 
   std::vector<double> solution_;

@@ -73,26 +73,26 @@ Eigen::Vector3d TrajectoryNlp::position(const double *z, int k) const {
   return p;
 }
 
-int TrajectoryNlp::rowAngle(const ObstacleRow &row) const {
-  if (row.disc < 0)
+int TrajectoryNlp::discAngle(int disc) const {
+  if (disc < 0)
     return -1;
-  const FootprintPart &d = setup_.discs[static_cast<size_t>(row.disc)];
+  const FootprintPart &d = setup_.discs[static_cast<size_t>(disc)];
   return d.angle >= 0 && !d.offset.isZero(0.0) ? d.angle : -1;
 }
 
-TrajectoryNlp::DiscPoint TrajectoryNlp::discPoint(const double *z, const ObstacleRow &row) const {
+TrajectoryNlp::DiscPoint TrajectoryNlp::discPoint(const double *z, int knot, int disc) const {
   DiscPoint out;
-  out.q = position(z, row.knot);
+  out.q = position(z, knot);
   out.t.setZero();
   out.r.setZero();
-  if (row.disc < 0)
+  if (disc < 0)
     return out;
-  const FootprintPart &d = setup_.discs[static_cast<size_t>(row.disc)];
-  const double a = d.angle >= 0 ? z[stateIndex(row.knot) + d.angle] : 0.0;
+  const FootprintPart &d = setup_.discs[static_cast<size_t>(disc)];
+  const double a = d.angle >= 0 ? z[stateIndex(knot) + d.angle] : 0.0;
   const double c = std::cos(a), s = std::sin(a);
   out.r.head<2>() = Eigen::Vector2d(c * d.offset.x() - s * d.offset.y(), s * d.offset.x() + c * d.offset.y());
   out.q += out.r;
-  out.angle = rowAngle(row);
+  out.angle = discAngle(disc);
   if (out.angle >= 0)
     out.t.head<2>() = Eigen::Vector2d(-out.r.y(), out.r.x());
   return out;
@@ -121,12 +121,12 @@ double clearanceNeed(const ClearanceRow &r, double dt) {
   return std::sqrt(r.base * r.base + r.rate * r.rate * dt * dt);
 }
 
-TrajectoryNlp::Clearance TrajectoryNlp::clearance(const ClearanceRow &r, const Eigen::Vector3d &p, double dt) const {
-  // g = |p - c(dt)| - need(dt), need = sqrt(base^2 + rate^2 dt^2), dc/ddt = k w. The distance
+TrajectoryNlp::Clearance TrajectoryNlp::clearance(const ClearanceRow &r, const Eigen::Vector3d &q, double dt) const {
+  // g = |q - c(dt)| - need(dt), need = sqrt(base^2 + rate^2 dt^2), dc/ddt = k w. The distance
   // (not its square) keeps a unit gradient however deep a warm start sits inside the disc.
   Eigen::Vector3d c, w;
   clearanceCentre(r, dt, c, w);
-  const Eigen::Vector3d d = p - c, kw = r.knot * w;
+  const Eigen::Vector3d d = q - c, kw = r.knot * w;
   const double len = d.norm();
   const double need = clearanceNeed(r, dt);
   const double needD = r.rate * r.rate * dt / need, needDD = r.rate * r.rate * r.base * r.base / (need * need * need);
@@ -186,12 +186,12 @@ bool TrajectoryNlp::eval_g(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::In
   Eigen::Matrix3d hess;
   for (size_t r = 0; r < setup_.obstacleRows.size(); ++r) {
     const auto &row = setup_.obstacleRows[r];
-    g[obstacleRow0_ + static_cast<int>(r)] =
-        obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)], discPoint(x, row).q, wd_, grad, hess);
+    g[obstacleRow0_ + static_cast<int>(r)] = obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)],
+                                                              discPoint(x, row.knot, row.disc).q, wd_, grad, hess);
   }
   for (size_t r = 0; r < setup_.clearanceRows.size(); ++r) {
     const auto &row = setup_.clearanceRows[r];
-    g[clearanceRow0_ + static_cast<int>(r)] = clearance(row, position(x, row.knot), dt).value;
+    g[clearanceRow0_ + static_cast<int>(r)] = clearance(row, discPoint(x, row.knot, row.disc).q, dt).value;
   }
   int row = angleRow0_;
   for (int k = 1; k <= T; ++k)
@@ -240,7 +240,7 @@ bool TrajectoryNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt
   Eigen::Vector3d grad;
   Eigen::Matrix3d hess;
   for (const auto &row : setup_.obstacleRows) {
-    const DiscPoint dp = discPoint(x, row);
+    const DiscPoint dp = discPoint(x, row.knot, row.disc);
     obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)], dp.q, wd_, grad, hess);
     for (int a = 0; a < wd_; ++a)
       values[e++] = grad[a];
@@ -248,9 +248,12 @@ bool TrajectoryNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt
       values[e++] = grad.dot(dp.t);
   }
   for (const auto &row : setup_.clearanceRows) {
-    const Clearance cl = clearance(row, position(x, row.knot), dt);
+    const DiscPoint dp = discPoint(x, row.knot, row.disc);
+    const Clearance cl = clearance(row, dp.q, dt);
     for (int a = 0; a < wd_; ++a)
       values[e++] = cl.dp[a];
+    if (dp.angle >= 0)
+      values[e++] = cl.dp.dot(dp.t);
     values[e++] = cl.ddt;
   }
   for (int k = 1; k <= T; ++k)
@@ -332,7 +335,7 @@ bool TrajectoryNlp::eval_h(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::Nu
   Eigen::Matrix3d hess;
   for (size_t r = 0; r < setup_.obstacleRows.size(); ++r) {
     const auto &row = setup_.obstacleRows[r];
-    const DiscPoint dp = discPoint(x, row);
+    const DiscPoint dp = discPoint(x, row.knot, row.disc);
     obstacleDistance((*setup_.obstacles)[static_cast<size_t>(row.obstacle)], dp.q, wd_, grad, hess);
     const double l = lambda[obstacleRow0_ + static_cast<int>(r)];
     addPosition(row.knot, l * hess);
@@ -348,12 +351,22 @@ bool TrajectoryNlp::eval_h(Ipopt::Index, const Ipopt::Number *x, bool, Ipopt::Nu
   for (size_t r = 0; r < setup_.clearanceRows.size(); ++r) {
     const auto &row = setup_.clearanceRows[r];
     const double l = lambda[clearanceRow0_ + static_cast<int>(r)];
-    const Clearance cl = clearance(row, position(x, row.knot), dt);
+    const DiscPoint q = discPoint(x, row.knot, row.disc);
+    const Clearance cl = clearance(row, q.q, dt);
     addPosition(row.knot, l * cl.hpp);
     const auto &dp = dtPosHess_[static_cast<size_t>(row.knot)];
     for (int a = 0; a < wd_; ++a)
       values[dp[static_cast<size_t>(a)]] += l * cl.hpdt[a];
     values[dtdtHess_] += l * cl.hdtdt;
+    if (q.angle >= 0) {
+      // q = p + R(a) o as for the obstacle rows, and d2/da ddt = t . d(dg/dq)/ddt.
+      const auto &h = clearanceAngleHess_[r];
+      const Eigen::Vector3d ht = cl.hpp * q.t;
+      for (int a = 0; a < wd_; ++a)
+        values[h[static_cast<size_t>(a)]] += l * ht[a];
+      values[h[3]] += l * (q.t.dot(ht) - cl.dp.dot(q.r));
+      values[h[4]] += l * q.t.dot(cl.hpdt);
+    }
   }
   return true;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <queue>
 
@@ -11,24 +12,63 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// A keep-out as the planner sees it: grown by the margins, radius including the robot's.
+/// The discs of the robot a keep-out is tested against: the covering disc around the
+/// position for a disc footprint, otherwise each disc of Footprint::cover, its radius grown
+/// by the sagitta of its arc in one roadmap step (the discs turn with the robot, their
+/// centres here move straight between states).
+struct OwnDiscs {
+  const Model *model = nullptr;
+  std::vector<FootprintPart> discs; ///< offset and turning angle; radius grown
+  /// Centre of each disc at state x.
+  std::vector<Eigen::Vector3d> at(const Vec &x) const {
+    const Eigen::Vector3d p = model->position(x);
+    std::vector<Eigen::Vector3d> out;
+    for (const FootprintPart &d : discs)
+      out.push_back(partPose(d, p, d.angle >= 0 ? x[d.angle] : 0.0).centre);
+    return out;
+  }
+};
+
+OwnDiscs ownDiscs(const Model &model, const Footprint &footprint, double radius) {
+  OwnDiscs o{&model, {}};
+  if (footprint.parts.empty() || footprint.isDisc()) {
+    o.discs.push_back(FootprintPart::disc(radius));
+    return o;
+  }
+  for (FootprintPart d : footprint.cover().parts) {
+    if (d.angle >= 0) {
+      const double turn = std::min(model.maxAngleRate(d.angle) * kMaxStepDuration, std::numbers::pi);
+      d.radius += d.offset.norm() * (1.0 - std::cos(0.5 * turn));
+    }
+    o.discs.push_back(d);
+  }
+  return o;
+}
+
+/// A keep-out as the planner sees it against own disc `disc`: grown by the margins, radius
+/// including the disc's; `reach` is how far that disc's centre is from the robot's position.
 struct Grown {
   Eigen::Vector3d c;
   double r, t0, t1;
+  size_t disc;
+  double reach;
 };
 
-std::vector<Grown> grow(const std::vector<KeepOut> &keepOuts, double radius) {
+std::vector<Grown> grow(const std::vector<KeepOut> &keepOuts, const OwnDiscs &own) {
   std::vector<Grown> g;
-  g.reserve(keepOuts.size());
-  for (const auto &k : keepOuts)
-    g.push_back({k.center, k.radius + radius + kSippSpaceMargin, k.t0 - kSippTimeMargin, k.t1 + kSippTimeMargin});
+  g.reserve(keepOuts.size() * own.discs.size());
+  for (size_t d = 0; d < own.discs.size(); ++d)
+    for (const auto &k : keepOuts)
+      g.push_back({k.center, k.radius + own.discs[d].radius + kSippSpaceMargin, k.t0 - kSippTimeMargin,
+                   k.t1 + kSippTimeMargin, d, own.discs[d].offset.norm()});
   return g;
 }
 
-std::vector<TimeInterval> safeAt(const Eigen::Vector3d &p, const std::vector<Grown> &keepOuts) {
+/// Safe intervals of a state whose own discs are centred at `centres`.
+std::vector<TimeInterval> safeAt(const std::vector<Eigen::Vector3d> &centres, const std::vector<Grown> &keepOuts) {
   std::vector<TimeInterval> unsafe;
   for (const auto &k : keepOuts)
-    if ((p - k.c).squaredNorm() < k.r * k.r && k.t0 <= k.t1)
+    if ((centres[k.disc] - k.c).squaredNorm() < k.r * k.r && k.t0 <= k.t1)
       unsafe.push_back({k.t0, k.t1});
   std::sort(unsafe.begin(), unsafe.end(), [](const TimeInterval &a, const TimeInterval &b) { return a.lo < b.lo; });
   std::vector<TimeInterval> safe;
@@ -44,20 +84,24 @@ std::vector<TimeInterval> safeAt(const Eigen::Vector3d &p, const std::vector<Gro
 }
 
 /// Departure times (open intervals, sorted by start) at which the edge's motion overlaps a
-/// keep-out. Inside Euler step j the centre moves linearly, so the relative times at which
-/// it is within r of the centre form one interval (s0, s1) from a quadratic; a departure at
-/// t overlaps iff t + s lies in [t0, t1] for some such s, i.e. t in (t0 - s1, t1 - s0).
-std::vector<TimeInterval> blockedDepartures(const Model &model, const RoadmapEdge &e,
+/// keep-out. Inside Euler step j each own disc's centre moves linearly, so the relative
+/// times at which it is within r of the centre form one interval (s0, s1) from a quadratic;
+/// a departure at t overlaps iff t + s lies in [t0, t1] for some such s, i.e. t in (t0 - s1, t1 - s0).
+std::vector<TimeInterval> blockedDepartures(const OwnDiscs &own, const RoadmapEdge &e,
                                             const std::vector<Grown> &keepOuts) {
   std::vector<TimeInterval> out;
+  std::vector<std::vector<Eigen::Vector3d>> centres;
   for (const auto &k : keepOuts) {
-    if (!(k.t0 <= k.t1) || e.bounds.exteriorDistance(k.c) >= k.r)
+    if (!(k.t0 <= k.t1) || e.bounds.exteriorDistance(k.c) >= k.r + k.reach)
       continue;
+    if (centres.empty())
+      for (const Vec &x : e.motion.states)
+        centres.push_back(own.at(x));
     double tau = 0.0;
     for (size_t j = 0; j < e.motion.actions.size(); ++j) {
       const double dt = e.motion.durations[j];
-      const Eigen::Vector3d p = model.position(e.motion.states[j]) - k.c;
-      const Eigen::Vector3d v = model.position(e.motion.states[j + 1]) - k.c - p;
+      const Eigen::Vector3d p = centres[j][k.disc] - k.c;
+      const Eigen::Vector3d v = centres[j + 1][k.disc] - k.c - p;
       const double a = v.squaredNorm(), b = p.dot(v), c = p.squaredNorm() - k.r * k.r;
       double s0 = 1.0, s1 = 0.0;
       if (a < 1e-30) {
@@ -113,12 +157,23 @@ struct Open {
 } // namespace
 
 std::vector<TimeInterval> safeIntervals(const Eigen::Vector3d &p, double radius, const std::vector<KeepOut> &keepOuts) {
-  return safeAt(p, grow(keepOuts, radius));
+  return safeAt({p}, grow(keepOuts, OwnDiscs{nullptr, {FootprintPart::disc(radius)}}));
+}
+
+std::vector<TimeInterval> safeIntervals(const Model &model, const Footprint &footprint, double radius, const Vec &x,
+                                        const std::vector<KeepOut> &keepOuts) {
+  const OwnDiscs own = ownDiscs(model, footprint, radius);
+  return safeAt(own.at(x), grow(keepOuts, own));
 }
 
 int keepOutViolated(const Model &model, double radius, const Trajectory &motion, double t0,
                     const std::vector<KeepOut> &keepOuts) {
-  const Motion m = motionOf(model, motion, radius, t0);
+  return keepOutViolated(model, Footprint{}, radius, motion, t0, keepOuts);
+}
+
+int keepOutViolated(const Model &model, const Footprint &footprint, double radius, const Trajectory &motion, double t0,
+                    const std::vector<KeepOut> &keepOuts) {
+  const Motion m = motionOf(model, footprint, motion, radius, t0);
   for (size_t i = 0; i < keepOuts.size(); ++i) {
     const KeepOut &k = keepOuts[i];
     // Before its start the trajectory does not exist; after its end and t0 nothing moves.
@@ -142,7 +197,8 @@ SippResult planSipp(const SippProblem &problem) {
   const Roadmap &rm = *problem.roadmap;
   const Model &model = rm.model();
   const RobotQuery &q = problem.query;
-  const std::vector<Grown> keepOuts = grow(problem.keepOuts, q.radius);
+  const OwnDiscs own = ownDiscs(model, q.footprint, q.radius);
+  const std::vector<Grown> keepOuts = grow(problem.keepOuts, own);
   const int nv = static_cast<int>(rm.numVertices());
   auto finish = [&](std::string status) {
     res.status = std::move(status);
@@ -163,7 +219,7 @@ SippResult planSipp(const SippProblem &problem) {
   auto intervalsOf = [&](int v) -> const std::vector<TimeInterval> & {
     auto &iv = intervals[static_cast<size_t>(v)];
     if (!iv) {
-      iv = safeAt(model.position(rm.vertex(v)), keepOuts);
+      iv = safeAt(own.at(rm.vertex(v)), keepOuts);
       best[static_cast<size_t>(v)].assign(iv->size(), kInf);
     }
     return *iv;
@@ -172,7 +228,7 @@ SippResult planSipp(const SippProblem &problem) {
   auto blockedOf = [&](int e) -> const std::vector<TimeInterval> & {
     auto &b = blocked[static_cast<size_t>(e)];
     if (!b)
-      b = blockedDepartures(model, rm.edge(e), keepOuts);
+      b = blockedDepartures(own, rm.edge(e), keepOuts);
     return *b;
   };
 
@@ -330,7 +386,7 @@ SippResult planSipp(const SippProblem &problem) {
 
   if (const auto v = checkTrajectory(*problem.env, q, traj, 0, problem.t0); !v.empty())
     return finish("verification failed: " + describe(v.front()));
-  if (const int k = keepOutViolated(model, q.radius, traj, problem.t0, problem.keepOuts); k >= 0)
+  if (const int k = keepOutViolated(model, q.footprint, q.radius, traj, problem.t0, problem.keepOuts); k >= 0)
     return finish("verification failed: keep-out " + std::to_string(k));
   res.success = true;
   return finish("solved");

@@ -2,10 +2,12 @@
 // for Dynamic Environments", ICRA 2011) on a kinodynamic roadmap (engine/sipp/roadmap.hpp):
 // A* over (vertex, safe interval) states with the arrival time as cost, waiting by holding
 // still where the model can, against keep-outs that are discs/spheres over time intervals
-// (the constraints a K-CBS high level imposes). Departure times are exact: the set of
-// departure times at which an edge's piecewise-linear motion overlaps a keep-out is a
-// union of intervals computed in closed form per Euler step, so the earliest collision-free
-// departure needs no discretisation of time.
+// (the constraints a K-CBS high level imposes), a box footprint by the discs of its cover
+// (two boxes side by side are no conflict where their covering discs would be one).
+// Departure times are exact: the set of departure times at which an edge's
+// piecewise-linear motion overlaps a keep-out is a union of intervals computed in closed
+// form per Euler step, so the earliest collision-free departure needs no discretisation
+// of time.
 #pragma once
 
 #include "karc/check/checker.hpp"
@@ -41,12 +43,19 @@ inline constexpr double kSippTimeMargin = 1e-6;
 /// Maximal intervals (sorted, disjoint) in which a footprint of `radius` at p stays clear
 /// of every keep-out, keep-outs grown by the margins above.
 std::vector<TimeInterval> safeIntervals(const Eigen::Vector3d &p, double radius, const std::vector<KeepOut> &keepOuts);
+/// The same for a robot at state x: a footprint that is not one disc is tested by the
+/// discs of its cover (turned by x's angles), each against every keep-out.
+std::vector<TimeInterval> safeIntervals(const Model &model, const Footprint &footprint, double radius, const Vec &x,
+                                        const std::vector<KeepOut> &keepOuts);
 
 /// Whether `motion`, starting at absolute time t0 (and standing at its last state forever
 /// after), keeps clear of every keep-out in continuous time: the checker's exact
 /// firstConflict against each keep-out over its interval. Returns the index of the first
 /// keep-out it overlaps, or -1.
 int keepOutViolated(const Model &model, double radius, const Trajectory &motion, double t0,
+                    const std::vector<KeepOut> &keepOuts);
+/// The same with the cover discs of `footprint` when it is not one disc (motionOf).
+int keepOutViolated(const Model &model, const Footprint &footprint, double radius, const Trajectory &motion, double t0,
                     const std::vector<KeepOut> &keepOuts);
 
 struct SippProblem {

@@ -1,5 +1,7 @@
 #include "karc/planner/cbs/constraint_tree.hpp"
 
+#include "karc/check/footprint_check.hpp"
+
 #include "karc/util/log.hpp"
 #include "karc/util/parallel.hpp"
 
@@ -35,14 +37,29 @@ Motion slice(const Motion &m, double a, double b) {
     }
   s.pos.push_back(m.at(b));
   s.times.push_back(b);
+  for (const Motion &c : m.cover)
+    s.cover.push_back(slice(c, a, b));
   return s;
+}
+
+/// Whether the discs of a and b (their covers where they have one) overlap at time t.
+bool overlapAt(const Motion &a, const Motion &b, double t) {
+  if ((a.at(t) - b.at(t)).norm() >= a.radius + b.radius)
+    return false;
+  if (a.cover.empty() && b.cover.empty())
+    return true;
+  for (const Motion &da : discMotions(a))
+    for (const Motion &db : discMotions(b))
+      if ((da.at(t) - db.at(t)).norm() < da.radius + db.radius)
+        return true;
+  return false;
 }
 
 /// First scanned instant after `from` at which the footprints no longer overlap.
 double separation(const Motion &a, const Motion &b, double from) {
-  const double limit = a.radius + b.radius, last = std::max(a.end(), b.end());
+  const double last = std::max(a.end(), b.end());
   for (double t = from + kScan;; t += kScan) {
-    if ((a.at(t) - b.at(t)).norm() >= limit)
+    if (!overlapAt(a, b, t))
       return t;
     if (t > last)
       return from + kForever; // both stand still, overlapping
@@ -51,8 +68,19 @@ double separation(const Motion &a, const Motion &b, double from) {
 
 struct Planned {
   Trajectory traj;
-  Motion motion;
+  Motion motion; ///< with the cover discs of a footprint that is not one disc
+  const Model *model = nullptr;
+  Footprint footprint; ///< what the checker tests
 };
+
+/// The first conflict of a pair as the checker sees it: two discs in closed form, otherwise
+/// the exact footprint test (boxes whose covering discs overlap while they stay apart are none).
+std::optional<Conflict> pairConflict(const Planned &a, const Planned &b) {
+  if (a.footprint.isDisc() && b.footprint.isDisc())
+    return firstConflict(a.motion, b.motion);
+  return firstContact(bodyMotionOf(*a.model, a.footprint, a.traj), bodyMotionOf(*b.model, b.footprint, b.traj), -1e300,
+                      1e300);
+}
 using PlannedPtr = std::shared_ptr<const Planned>;
 
 struct Node {
@@ -77,7 +105,7 @@ std::vector<Conflict> pairConflicts(const std::vector<PlannedPtr> &paths, const 
   for (size_t i = 0; i < paths.size(); ++i)
     for (size_t j = i + 1; j < paths.size(); ++j)
       if (changed[i] || changed[j])
-        if (auto c = firstConflict(paths[i]->motion, paths[j]->motion)) {
+        if (auto c = pairConflict(*paths[i], *paths[j])) {
           c->a = static_cast<int>(i);
           c->b = static_cast<int>(j);
           out.push_back(*c);
@@ -116,16 +144,16 @@ Constraint constraintFor(int robot, const Motion &robotMotion, int other, const 
 }
 
 std::vector<KeepOut> constraintDiscs(const Constraint &c) {
-  const Motion &m = c.keepOut;
   std::vector<KeepOut> out;
-  for (size_t k = 0; k + 1 < m.pos.size(); ++k) {
-    KeepOut d;
-    d.center = 0.5 * (m.pos[k] + m.pos[k + 1]);
-    d.radius = m.radius + 0.5 * (m.pos[k + 1] - m.pos[k]).norm();
-    d.t0 = m.times[k];
-    d.t1 = m.times[k + 1];
-    out.push_back(d);
-  }
+  for (const Motion &m : discMotions(c.keepOut))
+    for (size_t k = 0; k + 1 < m.pos.size(); ++k) {
+      KeepOut d;
+      d.center = 0.5 * (m.pos[k] + m.pos[k + 1]);
+      d.radius = m.radius + 0.5 * (m.pos[k + 1] - m.pos[k]).norm();
+      d.t0 = m.times[k];
+      d.t1 = m.times[k + 1];
+      out.push_back(d);
+    }
   return out;
 }
 
@@ -157,7 +185,9 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
   auto planned = [&](int robot, Trajectory t) {
     auto p = std::make_shared<Planned>();
     const RobotSpec &spec = inst.robots[static_cast<size_t>(robot)];
-    p->motion = motionOf(*spec.model, t, spec.radius);
+    p->footprint = spec.shape();
+    p->model = spec.model.get();
+    p->motion = motionOf(*spec.model, spec.footprint, t, spec.radius);
     p->traj = std::move(t);
     return PlannedPtr(std::move(p));
   };

@@ -60,7 +60,7 @@ std::optional<Trajectory> reoptimize(const Instance &inst, const Solution &sol, 
   std::vector<Motion> others;
   for (size_t j = 0; j < inst.robots.size(); ++j)
     if (static_cast<int>(j) != i)
-      others.push_back(motionOf(*inst.robots[j].model, sol.result[j], inst.robots[j].radius));
+      others.push_back(motionOf(*inst.robots[j].model, inst.robots[j].footprint, sol.result[j], inst.robots[j].radius));
   std::optional<Trajectory> best;
   for (int pass = 0; pass < kPasses; ++pass) {
     const Trajectory &cur = best ? *best : sol.result[static_cast<size_t>(i)];

@@ -139,7 +139,8 @@ public:
           ok = false;
           break;
         }
-        ko.push_back(motionOf(*sp.robots[a].model, r.trajs.front(), sp.robots[a].radius, sp.t0));
+        ko.push_back(
+            motionOf(*sp.robots[a].model, sp.robots[a].footprint, r.trajs.front(), sp.robots[a].radius, sp.t0));
         out[a] = std::move(r.trajs.front());
       }
       if (ok)

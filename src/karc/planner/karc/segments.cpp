@@ -104,7 +104,7 @@ Segments::Segments(const Instance &inst, std::vector<GuidePath> guides, int m, c
   std::vector<double> radii;
   for (size_t i = 0; i < guides_.size(); ++i) {
     pos.push_back(guides_[i].positions());
-    radii.push_back(inst.robots[i].radius);
+    radii.push_back(passRadius(inst.robots[i].footprint, inst.robots[i].radius));
     cuts_.push_back(equalArcCuts(pos.back(), m_));
   }
   moved_ = separateSubgoals(radii, pos, tolerance_, params, cuts_);

@@ -83,7 +83,8 @@ std::set<int> goalBlockers(const KarcRun &run, const Window &w, const std::set<i
         continue;
       const RobotSpec &rc = run.inst.robots[static_cast<size_t>(c)];
       const Eigen::Vector3d pc = rc.model->position(w.traj[static_cast<size_t>(c)].states.back());
-      if ((g - pc).norm() < q.radius + rc.radius + extra - 0.5 * q.goalTolerance)
+      if ((g - pc).norm() <
+          passRadius(q.footprint, q.radius) + passRadius(rc.footprint, rc.radius) + extra - 0.5 * q.goalTolerance)
         out.insert(c);
     }
   }
@@ -96,7 +97,7 @@ bool goalsClash(const KarcRun &run, const Window &w, const std::set<int> &group)
   for (int i : group) {
     const RobotQuery q = run.segments->query(i, w.start[static_cast<size_t>(i)], w.e);
     goal.push_back(q.model->position(q.goal));
-    reach.push_back(q.radius - 0.5 * q.goalTolerance);
+    reach.push_back(passRadius(q.footprint, q.radius) - 0.5 * q.goalTolerance);
   }
   for (size_t a = 0; a < goal.size(); ++a)
     for (size_t b = a + 1; b < goal.size(); ++b)

@@ -57,7 +57,8 @@ public:
           break;
         }
         trajs[static_cast<size_t>(i)] = r.trajs.front();
-        keepOuts.push_back(motionOf(*inst.robots[static_cast<size_t>(i)].model, trajs[static_cast<size_t>(i)],
+        keepOuts.push_back(motionOf(*inst.robots[static_cast<size_t>(i)].model,
+                                    inst.robots[static_cast<size_t>(i)].footprint, trajs[static_cast<size_t>(i)],
                                     inst.robots[static_cast<size_t>(i)].radius));
       }
       ++attempts;

@@ -22,7 +22,7 @@ const wrap = (a) => a - 2 * Math.PI * Math.round(a / (2 * Math.PI));
 const R = D.robots.map((r, i) => ({
   i, type: r.type, r: r.r, color: r.color, heading: r.heading, ang: r.ang, sd: r.sd, cd: r.cd,
   parts: r.parts || null,
-  goal: r.goal, gh: r.gh, n: r.n,
+  goal: r.goal, gh: r.gh, gs: r.gs, n: r.n,
   t: decode(r.t, 1), p: decode(r.p, DIM), h: r.heading ? decode(r.h, 1) : null,
   x: decode(r.x, r.sd), u: r.cd > 0 ? decode(r.u, r.cd) : new Float64Array(0),
   k: 0, s: 0, pos: [0, 0, 0], yaw: 0, bad: 0,
@@ -63,11 +63,11 @@ function angleAt(r, a) {
 }
 
 // The path of a footprint's parts (boxes turned by their angle, a trailer behind its car)
-// at the robot's current place, as the SVG draws them.
-function footprintPath(g, v, r) {
+// at position pos with angle component a at angle(a), as the SVG draws them.
+function footprintPath(g, v, r, pos, angle) {
   for (const p of r.parts) {
-    const th = p.a >= 0 ? angleAt(r, p.a) : 0, c = Math.cos(th), s = Math.sin(th);
-    const cx = r.pos[0] + c * p.o[0] - s * p.o[1], cy = r.pos[1] + s * p.o[0] + c * p.o[1];
+    const th = p.a >= 0 ? angle(p.a) : 0, c = Math.cos(th), s = Math.sin(th);
+    const cx = pos[0] + c * p.o[0] - s * p.o[1], cy = pos[1] + s * p.o[0] + c * p.o[1];
     if (!p.b) {
       g.moveTo(X(v, [cx + p.r, cy, 0]), Y(v, [cx, cy, 0]));
       g.arc(X(v, [cx, cy, 0]), Y(v, [cx, cy, 0]), p.r * v.k, 0, 2 * Math.PI);
@@ -184,7 +184,9 @@ function drawStill(v) {
     g.setLineDash([4 * dpr, 3 * dpr]);
     g.lineWidth = 1.5 * dpr;
     g.beginPath();
-    g.arc(gx, gy, gr, 0, 2 * Math.PI);
+    // The goal footprint: a box robot's boxes at the goal state's angles, a disc's ring.
+    if (r.parts && v.top) footprintPath(g, v, r, r.goal, (a) => r.gs[a]);
+    else g.arc(gx, gy, gr, 0, 2 * Math.PI);
     g.stroke();
     g.setLineDash([]);
     g.beginPath();
@@ -290,7 +292,7 @@ function drawFrame() {
     for (const r of order) {
       const x = X(v, r.pos), y = Y(v, r.pos), rr = Math.max(r.r * v.k, 2 * dpr);
       g.beginPath();
-      if (r.parts && v.top) footprintPath(g, v, r);
+      if (r.parts && v.top) footprintPath(g, v, r, r.pos, (a) => angleAt(r, a));
       else g.arc(x, y, rr, 0, 2 * Math.PI);
       g.fillStyle = r.color;
       g.fill();
