@@ -1,5 +1,6 @@
 #include "karc/check/motion.hpp"
 #include "karc/engine/guide/guide.hpp"
+#include "karc/scenario/scenarios.hpp"
 
 #include <gtest/gtest.h>
 
@@ -198,6 +199,33 @@ TEST(GroupGuide, SwapIsConflictFreeInContinuousTime) {
   const auto again = planGroupGuide(env, qs, opt);
   ASSERT_TRUE(again);
   EXPECT_EQ((*again)[0].states, (*gs)[0].states);
+}
+
+TEST(GroupGuide, FindsTheWayThroughACorridorOneRobotWide) {
+  // The quadrotor inlet: the corridor leaves each centre 0.1 m of play in y and z, so joint
+  // samples must put every robot in free space for RRT-Connect to get through quickly.
+  const Instance inst = makeScenario("quadrotor-inlet", 2);
+  const std::vector<RobotQuery> qs = {queryOf(inst, 0), queryOf(inst, 1)};
+  GuideOptions go;
+  go.seed = 1;
+  go.deadline = Deadline(60.0);
+  const auto gg = planGroupGuide(inst.env, qs, go);
+  ASSERT_TRUE(gg.has_value());
+  std::vector<Motion> ms;
+  for (size_t a = 0; a < 2; ++a) {
+    Motion m;
+    m.pos = (*gg)[a].positions();
+    m.times = (*gg)[a].times;
+    m.radius = qs[a].radius;
+    ms.push_back(std::move(m));
+  }
+  EXPECT_FALSE(firstConflict(ms).has_value());
+  // One of them leaves the corridor (y <= 1.35) for the pocket.
+  double deepest = 0.0;
+  for (const auto &m : ms)
+    for (const auto &p : m.pos)
+      deepest = std::max(deepest, p.y());
+  EXPECT_GT(deepest, 1.35);
 }
 
 } // namespace

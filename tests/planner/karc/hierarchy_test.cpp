@@ -3,8 +3,11 @@
 // solvers here; the real ones are exercised by the planner tests (tests/planner/karc).
 #include "karc/planner/karc/hierarchy.hpp"
 
+#include "karc/check/checker.hpp"
+
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 namespace karc {
@@ -93,6 +96,55 @@ TEST(KarcHierarchy, DefaultLevels) {
   EXPECT_EQ(h[2]->name(), "composite-rrt");
   // The composite level is for groups: a single robot is left to the others.
   EXPECT_EQ(h[2]->solve(Subproblem{}).outcome, Outcome::Failed);
+}
+
+/// Two unicycles crossing an empty 6 x 6 field, each with a straight guide at cruise speed.
+Subproblem crossing(const Environment &env) {
+  Subproblem sp;
+  sp.env = &env;
+  const double ends[2][4] = {{0.5, 3, 5.5, 3}, {3, 0.5, 3, 5.5}};
+  for (const auto &e : ends) {
+    RobotQuery q;
+    q.model = makeModel("unicycle1").get();
+    q.radius = q.model->radius();
+    const double yaw = std::atan2(e[3] - e[1], e[2] - e[0]);
+    q.start = q.model->restState({e[0], e[1], 0}, yaw);
+    q.goal = q.model->restState({e[2], e[3], 0}, yaw);
+    const int n = static_cast<int>(std::ceil(5.0 / (kMaxStepDuration * q.model->cruiseSpeed())));
+    std::vector<Vec> guide;
+    for (int k = 0; k <= n; ++k)
+      guide.push_back(q.start + (q.goal - q.start) * (static_cast<double>(k) / n));
+    sp.robots.push_back(q);
+    sp.guides.push_back(std::move(guide));
+  }
+  sp.seed = 3;
+  return sp;
+}
+
+TEST(KarcHierarchy, ShortenMembersKeepsAnRrtAnswerValidAndShortensIt) {
+  Environment env;
+  env.min = {0, 0, 0};
+  env.max = {6, 6, 0};
+  const Subproblem sp = crossing(env);
+  const Hierarchy h = defaultHierarchy(KarcParams{});
+  LevelResult rrt = h[1]->solve(sp); // decoupled RRT
+  ASSERT_EQ(rrt.outcome, Outcome::Solved);
+  std::vector<Trajectory> trajs = rrt.trajs;
+  double saved = 0.0;
+  const int n = shortenMembers(sp, trajs, 5.0, saved);
+  EXPECT_GE(n, 1);
+  EXPECT_GT(saved, 0.0);
+  double before = 0.0, after = 0.0;
+  std::vector<Motion> ms;
+  for (size_t a = 0; a < 2; ++a) {
+    EXPECT_LE(trajs[a].duration(), rrt.trajs[a].duration() + 1e-9);
+    before += rrt.trajs[a].duration();
+    after += trajs[a].duration();
+    EXPECT_TRUE(checkTrajectory(env, sp.robots[a], trajs[a]).empty());
+    ms.push_back(motionOf(*sp.robots[a].model, trajs[a], sp.robots[a].radius));
+  }
+  EXPECT_NEAR(before - after, saved, 1e-9);
+  EXPECT_FALSE(firstConflict(ms).has_value());
 }
 
 bool isPermutation(const std::vector<int> &o, size_t k) {

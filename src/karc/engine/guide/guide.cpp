@@ -117,12 +117,35 @@ std::uint_fast32_t mixSeed(unsigned seed, std::uint64_t salt) {
   return static_cast<std::uint_fast32_t>((z ^ (z >> 31)) & 0xffffffffu);
 }
 
-/// Uniform sampler with its own seed: OMPL's global seed cannot make concurrent planners deterministic.
+/// Uniform sampler with its own seed (OMPL's global seed cannot make concurrent planners
+/// deterministic) that draws each robot's position again, up to kFreeTries times, until it
+/// is clear of the obstacles: in a corridor barely wider than a robot, uniform joint
+/// samples almost never have every robot in free space, and RRT-Connect stalls.
 class SeededSampler : public ob::RealVectorStateSampler {
 public:
-  SeededSampler(const ob::StateSpace *space, std::uint_fast32_t seed) : ob::RealVectorStateSampler(space) {
+  SeededSampler(const ob::StateSpace *space, std::uint_fast32_t seed, const Group &g)
+      : ob::RealVectorStateSampler(space), g_(g) {
     rng_.setLocalSeed(seed);
   }
+  void sampleUniform(ob::State *state) override {
+    static constexpr int kFreeTries = 200;
+    const ob::RealVectorBounds &b = space_->as<ob::RealVectorStateSpace>()->getBounds();
+    double *v = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    for (size_t i = 0; i < g_.size(); ++i) {
+      Eigen::Vector3d p = Eigen::Vector3d::Zero();
+      for (int t = 0; t < kFreeTries; ++t) {
+        for (int k = 0; k < g_.dim; ++k) {
+          const auto d = static_cast<unsigned>(static_cast<int>(i) * g_.dim + k);
+          p[k] = v[d] = rng_.uniformReal(b.low[d], b.high[d]);
+        }
+        if (g_.env->collidingObstacle(p, g_.obstacle[i]) < 0)
+          break;
+      }
+    }
+  }
+
+private:
+  const Group &g_;
 };
 
 class SeededRrtConnect : public og::RRTConnect {
@@ -173,8 +196,8 @@ std::vector<Config> rrtConnect(const Group &g, const Config &start, const Config
   space->setBounds(bounds);
   // Every sampler OMPL allocates gets a seed derived from ours, in allocation order.
   auto count = std::make_shared<std::uint64_t>(0);
-  space->setStateSamplerAllocator([seed, count](const ob::StateSpace *s) -> ob::StateSamplerPtr {
-    return std::make_shared<SeededSampler>(s, mixSeed(seed, 1 + (*count)++));
+  space->setStateSamplerAllocator([seed, count, &g](const ob::StateSpace *s) -> ob::StateSamplerPtr {
+    return std::make_shared<SeededSampler>(s, mixSeed(seed, 1 + (*count)++), g);
   });
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker([&g](const ob::State *s) { return g.valid(toConfig(s, g)); });

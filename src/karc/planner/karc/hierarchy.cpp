@@ -70,6 +70,8 @@ public:
     std::optional<std::vector<GuidePath>> gg;
     if (k > 1)
       gg = planGroupGuide(*sp.env, sp.robots, go);
+    if (k > 1 && !gg && sp.log)
+      sp.log("    no group guide: the robots' own guides as warm starts");
     for (size_t a = 0; a < k; ++a) {
       pp.warm.push_back(gg ? (*gg)[a].states : sp.guides[a]);
       pp.warm.back().front() = sp.robots[a].start;
@@ -204,6 +206,36 @@ HierarchyResult solveWithHierarchy(const Hierarchy &levels, const Subproblem &sp
     }
   }
   return out;
+}
+
+int shortenMembers(const Subproblem &sp, std::vector<Trajectory> &trajs, double budget, double &saved) {
+  int shortened = 0;
+  for (size_t a = 0; a < sp.robots.size() && !sp.deadline.expired(); ++a) {
+    PrioritizedProblem p;
+    p.env = sp.env;
+    p.robots = {sp.robots[a]};
+    p.warm = {sp.guides[a]};
+    p.warm.front().front() = sp.robots[a].start;
+    p.steps = {stepsForWarmStart(*sp.robots[a].model, p.warm.front().size())};
+    p.t0 = sp.t0;
+    p.keepOuts = sp.keepOuts;
+    for (size_t b = 0; b < sp.robots.size(); ++b)
+      if (b != a)
+        p.keepOuts.push_back(
+            motionOf(*sp.robots[b].model, sp.robots[b].footprint, trajs[b], sp.robots[b].radius, sp.t0));
+    p.order = {0};
+    p.beta = sp.effortWeight;
+    p.restAtEnd = sp.restAtEnd;
+    p.deadline = sp.deadline.sub(budget);
+    PrioritizedResult r = prioritizedOptimize(p);
+    const double gain = r.success ? trajs[a].duration() - r.trajs.front().duration() : 0.0;
+    if (gain > 1e-9) {
+      trajs[a] = std::move(r.trajs.front());
+      saved += gain;
+      ++shortened;
+    }
+  }
+  return shortened;
 }
 
 std::vector<std::vector<int>> priorityOrders(size_t k, const KarcParams &params) {

@@ -67,6 +67,14 @@ struct HierarchyResult {
 /// Levels in order until one solves the subproblem or finds it hopeless.
 HierarchyResult solveWithHierarchy(const Hierarchy &levels, const Subproblem &sp);
 
+/// An RRT level's answer wanders (loops around the workspace for a short trip): each member
+/// in turn is optimised again among everything else (the keep-outs and the other members'
+/// current trajectories), warm-started from its guide by a timed corridor search, and the
+/// result replaces its trajectory where it is shorter. Each optimisation gets `budget`
+/// seconds within sp.deadline. Returns the number of members shortened; `saved` adds the
+/// seconds of trajectory duration saved.
+int shortenMembers(const Subproblem &sp, std::vector<Trajectory> &trajs, double budget, double &saved);
+
 /// Priority orders of the prioritised level for k robots: all permutations up to
 /// maxPermutedGroup robots, else rotations of the index order and of its reverse
 /// (maxOrders in all); listed so that the orders of a batch start with different robots

@@ -20,6 +20,8 @@ struct KarcStats {
   int threads = 1;
   std::atomic<int> conflicts{0}, subproblems{0}, adaptations{0}, optimizations{0}, timedWarmStarts{0}, holds{0},
       resolves{0};
+  /// Members of RRT-level answers re-optimised shorter before splicing (shortenMembers).
+  std::atomic<int> shortened{0};
   /// Subproblems solved per hierarchy level (names: levelNames).
   std::vector<std::string> levelNames;
   std::vector<int> solvedBy;

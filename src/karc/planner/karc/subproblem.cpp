@@ -132,6 +132,13 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
       HierarchyResult r = solveWithHierarchy(run.levels, sp);
       run.stats.optimizations += r.optimizations;
       run.stats.timedWarmStarts += r.timedWarmStarts;
+      if (r.level > 0) {
+        double saved = 0.0;
+        const int n = shortenMembers(sp, r.trajs, run.params.optimizeBudget, saved);
+        run.stats.shortened += n;
+        if (n > 0)
+          run.log("    " + std::to_string(n) + " of the RRT's trajectories shortened by " + fmt(saved) + " s");
+      }
       if (r.level >= 0) {
         for (size_t a = 0; a < members.size(); ++a)
           w.traj[static_cast<size_t>(members[a])] = std::move(r.trajs[a]);
