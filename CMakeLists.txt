@@ -105,6 +105,7 @@ if(KARC_BUILD_TESTS)
   endif()
   add_executable(karc_tests ${KARC_TESTS})
   target_link_libraries(karc_tests PRIVATE karclib GTest::gtest GTest::gtest_main)
+  target_include_directories(karc_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests) # shared test helpers, e.g. planner/plan_helpers.hpp
   target_compile_definitions(karc_tests PRIVATE KARC_BINARY="$<TARGET_FILE:karc>"
                              KARC_DATA_DIR="${CMAKE_SOURCE_DIR}/data" KARC_TESTS_DIR="${CMAKE_SOURCE_DIR}/tests")
   add_dependencies(karc_tests karc)

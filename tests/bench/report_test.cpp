@@ -94,13 +94,10 @@ TEST(Report, TablesHoldTheMediansRatiosAndReferences) {
   const Results r = readResults(syntheticDatabase(dir).string());
   const std::string page = renderReport({r});
   EXPECT_EQ(page, renderReport({r}));
-  EXPECT_EQ(page.find("http"), std::string::npos);
-  EXPECT_EQ(page.find("<script"), std::string::npos);
-  EXPECT_EQ(page.find("<link"), std::string::npos);
+  // One group, four charts; two series each; 2 robot counts x 2 planners points per chart.
+  test::expectStandalonePage(page, 4);
   EXPECT_NE(page.find("Test CPU"), std::string::npos);
   EXPECT_NE(page.find("abc123"), std::string::npos);
-  // One group, four charts; two series each; 2 robot counts x 2 planners points per chart.
-  EXPECT_EQ(count(page, "<svg class=\"chart\""), 4u);
   EXPECT_EQ(count(page, "<g class=\"series\""), 8u);
   EXPECT_EQ(count(page, "<circle"), 16u);
   // Table I row of rrt on 4 robots: 2/3 solved, runtime avg of 2, 4, 10, one timeout.

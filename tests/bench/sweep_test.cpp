@@ -150,10 +150,8 @@ TEST(TinySweep, EndToEnd) {
   EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 30);
 
   const std::string page = renderReport({r});
-  EXPECT_EQ(page.find("http"), std::string::npos);
-  EXPECT_EQ(page.find("<script"), std::string::npos);
+  test::expectStandalonePage(page, 4);
   EXPECT_NE(page.find("<h3>open-cross / unicycle1</h3>"), std::string::npos);
-  EXPECT_EQ(count(page, "<svg class=\"chart\""), 4u);
   EXPECT_EQ(count(page, "data-planner=\"karc\""), 4u);
   // Per case and planner a Table I row: 2 cases x 2 planners.
   EXPECT_EQ(count(page, "<tr><td title="), 4u);

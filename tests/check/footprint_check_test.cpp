@@ -63,22 +63,27 @@ TEST(FootprintCheck, SeparationOfBoxes) {
   EXPECT_NEAR(separation(disc, PartPose{{0.45, 0, 0}, 0}, a, at0), 0.1, 1e-12);
 }
 
-TEST(FootprintCheck, BoxUnicyclesCloserThanTheirDiscsLoadAndPass) {
-  // 0.3 m apart side by side: two 0.28 m discs would overlap, the 0.25 m wide boxes do not.
-  const Instance inst = parse("  - {type: unicycle_first_order_0, start: [0, 0, 0], goal: [1, 0, 0]}\n"
-                              "  - {type: unicycle_first_order_0, start: [0, 0.3, 0], goal: [1, 0.3, 0]}\n");
-  const Model &m = *inst.robots[0].model;
+/// Every robot (unicycles) driving straight ahead at 0.5 m/s for `steps` steps.
+Solution drive(const Instance &inst, int steps) {
   Solution s;
   for (const auto &r : inst.robots) {
     Trajectory t;
     t.states = {r.start};
     Vec u(2);
     u << 0.5, 0.0;
-    for (int k = 0; k < 20; ++k)
-      t.push(m, u, kMaxStepDuration);
+    for (int k = 0; k < steps; ++k)
+      t.push(*r.model, u, kMaxStepDuration);
     s.result.push_back(t);
   }
   s.updateCost();
+  return s;
+}
+
+TEST(FootprintCheck, BoxUnicyclesCloserThanTheirDiscsLoadAndPass) {
+  // 0.3 m apart side by side: two 0.28 m discs would overlap, the 0.25 m wide boxes do not.
+  const Instance inst = parse("  - {type: unicycle_first_order_0, start: [0, 0, 0], goal: [1, 0, 0]}\n"
+                              "  - {type: unicycle_first_order_0, start: [0, 0.3, 0], goal: [1, 0.3, 0]}\n");
+  const Solution s = drive(inst, 20);
   const CheckReport rep = checkSolution(inst, s);
   EXPECT_TRUE(rep.valid()) << (rep.valid() ? "" : describe(rep.violations[0]));
 }
@@ -191,18 +196,7 @@ TEST(FootprintCheck, CrossingBoxesCollideAndTheRadiusOverrideIsADisc) {
   const Instance inst = parse("  - {type: unicycle_first_order_0, start: [0, 0, 0], goal: [2, 0, 0]}\n"
                               "  - {type: unicycle_first_order_0, start: [1, -1, 1.5707963267948966], goal: [1, 1, "
                               "1.5707963267948966]}\n");
-  const Model &m = *inst.robots[0].model;
-  Solution s;
-  for (const auto &r : inst.robots) {
-    Trajectory t;
-    t.states = {r.start};
-    Vec u(2);
-    u << 0.5, 0.0;
-    for (int k = 0; k < 40; ++k)
-      t.push(m, u, kMaxStepDuration);
-    s.result.push_back(t);
-  }
-  s.updateCost();
+  const Solution s = drive(inst, 40);
   EXPECT_EQ(kinds(checkSolution(inst, s)), std::vector<std::string>{"collision"});
   const Instance discs = parse("  - {type: unicycle_first_order_0, start: [0, 0, 0], goal: [1, 0, 0], radius: 0.1}\n");
   EXPECT_TRUE(discs.robots[0].footprint.isDisc());

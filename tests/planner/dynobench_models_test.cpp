@@ -5,6 +5,8 @@
 #include "karc/io/instance.hpp"
 #include "karc/planner/planner.hpp"
 
+#include "planner/plan_helpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -15,16 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 void expectSolved(const Instance &inst) {
-  auto planner = makePlanner("karc");
-  ASSERT_NE(planner, nullptr);
-  PlanOptions o;
-  o.timeLimit = 120;
-  o.seed = 1;
-  o.threads = 2;
-  const PlanResult r = planner->solve(inst, o);
-  ASSERT_TRUE(r.solution.solved) << r.stats.dump();
-  const CheckReport rep = checkSolution(inst, r.solution);
-  EXPECT_TRUE(rep.valid()) << (rep.valid() ? "" : describe(rep.violations.front()));
+  test::expectAccepted(inst, test::planWith("karc", inst, test::planOptions()));
 }
 
 Instance single(const std::string &robot, const std::string &env = "min: [0, 0]\n  max: [5, 5]") {

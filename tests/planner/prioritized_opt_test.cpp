@@ -4,21 +4,17 @@
 #include "karc/planner/planner.hpp"
 #include "karc/scenario/scenarios.hpp"
 
+#include "planner/plan_helpers.hpp"
+
 #include <gtest/gtest.h>
 
 namespace karc {
 namespace {
 
 void expectSolved(const Instance &inst) {
-  auto planner = makePlanner("prioritized-opt");
-  ASSERT_NE(planner, nullptr);
-  PlanOptions o;
-  o.timeLimit = 120;
-  o.seed = 1;
-  const PlanResult r = planner->solve(inst, o);
-  ASSERT_TRUE(r.solution.solved) << r.stats.dump();
-  EXPECT_TRUE(checkSolution(inst, r.solution).valid());
-  EXPECT_GE(r.stats["orders_tried"].get<int>(), 1);
+  const PlanResult r = test::planWith("prioritized-opt", inst, test::planOptions(120, 1, 0));
+  test::expectAccepted(inst, r, {"orders_tried"});
+  EXPECT_GE(r.stats.value("orders_tried", 0), 1);
 }
 
 TEST(PrioritizedOpt, SolvesDbcbsSwap2) {

@@ -2,6 +2,7 @@
 
 #include "karc/io/error.hpp"
 
+#include <concepts>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sqlite3.h>
@@ -75,7 +76,26 @@ public:
   double real(int i) const { return sqlite3_column_type(s_, i) == SQLITE_NULL ? kNone : sqlite3_column_double(s_, i); }
   long long integer(int i) const { return sqlite3_column_int64(s_, i); }
 
+  /// Binds the values to parameters 1, 2, ... in order (integers as 64-bit integers).
+  template <class... T> Stmt &bindAll(const T &...values) {
+    int i = 0;
+    (bindValue(++i, values), ...);
+    return *this;
+  }
+  /// Reads the current row's columns 0, 1, ... into the fields in order.
+  template <class... T> void read(T &...fields) const {
+    int i = 0;
+    (readValue(i++, fields), ...);
+  }
+
 private:
+  void bindValue(int i, const std::string &v) { bind(i, v); }
+  void bindValue(int i, double v) { bind(i, v); }
+  template <std::integral I> void bindValue(int i, I v) { bind(i, static_cast<long long>(v)); }
+  void readValue(int i, std::string &v) const { v = text(i); }
+  void readValue(int i, double &v) const { v = real(i); }
+  template <std::integral I> void readValue(int i, I &v) const { v = static_cast<I>(integer(i)); }
+
   sqlite3 *db_;
   const std::string &path_;
   sqlite3_stmt *s_ = nullptr;
@@ -164,10 +184,9 @@ void Database::initialize(const Experiment &ex, const std::string &experimentTex
              "INSERT INTO cases(name, grp, scenario, model, origin, robots, straight_cost, straight_makespan, error) "
              "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
              path_);
-      s.bind(1, c.name).bind(2, c.group).bind(3, c.scenario).bind(4, c.model).bind(5, c.origin);
-      s.bind(6, static_cast<long long>(c.robots));
-      s.bind(7, c.error.empty() ? c.straightCost : kNone).bind(8, c.error.empty() ? c.straightMakespan : kNone);
-      s.bind(9, c.error).step();
+      s.bindAll(c.name, c.group, c.scenario, c.model, c.origin, c.robots, c.error.empty() ? c.straightCost : kNone,
+                c.error.empty() ? c.straightMakespan : kNone, c.error)
+          .step();
     }
     for (const PlannerConfig &p : ex.planners) {
       Stmt s(db_, "INSERT INTO planners(label, planner, options) VALUES (?, ?, ?)", path_);
@@ -185,9 +204,9 @@ int Database::beginRun(const RunRow &r) {
          "INSERT INTO runs(started, host, cpu, cores, memory_mib, os, karc_version, shard, jobs, threads, load_start) "
          "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
          path_);
-  s.bind(1, r.started).bind(2, r.host).bind(3, r.cpu).bind(4, static_cast<long long>(r.cores));
-  s.bind(5, r.memoryMiB).bind(6, r.os).bind(7, r.karcVersion).bind(8, r.shard);
-  s.bind(9, static_cast<long long>(r.jobs)).bind(10, static_cast<long long>(r.threads)).bind(11, r.loadStart).step();
+  s.bindAll(r.started, r.host, r.cpu, r.cores, r.memoryMiB, r.os, r.karcVersion, r.shard, r.jobs, r.threads,
+            r.loadStart)
+      .step();
   return static_cast<int>(sqlite3_last_insert_rowid(db_));
 }
 
@@ -201,12 +220,10 @@ void Database::record(const TrialRow &t) {
          std::string("INSERT OR REPLACE INTO trials(") + kTrialColumns +
              ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
          path_);
-  s.bind(1, static_cast<long long>(t.index)).bind(2, t.key).bind(3, t.kind).bind(4, t.caseName).bind(5, t.planner);
-  s.bind(6, static_cast<long long>(t.seed)).bind(7, static_cast<long long>(t.robot)).bind(8, t.status);
-  s.bind(9, t.runtime).bind(10, t.wallTime).bind(11, t.cpuTime).bind(12, t.firstSolution).bind(13, t.cost);
-  s.bind(14, t.makespan).bind(15, t.conflicts).bind(16, t.peakMemory).bind(17, static_cast<long long>(t.exitCode));
-  s.bind(18, static_cast<long long>(t.signal)).bind(19, t.message).bind(20, t.stats);
-  s.bind(21, static_cast<long long>(t.runId)).step();
+  s.bindAll(t.index, t.key, t.kind, t.caseName, t.planner, t.seed, t.robot, t.status, t.runtime, t.wallTime, t.cpuTime,
+            t.firstSolution, t.cost, t.makespan, t.conflicts, t.peakMemory, t.exitCode, t.signal, t.message, t.stats,
+            t.runId)
+      .step();
 }
 
 std::set<std::string> Database::doneKeys() const {
@@ -225,20 +242,8 @@ std::vector<RunRow> Database::runs() const {
          path_);
   while (s.step()) {
     RunRow r;
-    r.id = static_cast<int>(s.integer(0));
-    r.started = s.text(1);
-    r.finished = s.text(2);
-    r.host = s.text(3);
-    r.cpu = s.text(4);
-    r.cores = static_cast<int>(s.integer(5));
-    r.memoryMiB = s.real(6);
-    r.os = s.text(7);
-    r.karcVersion = s.text(8);
-    r.shard = s.text(9);
-    r.jobs = static_cast<int>(s.integer(10));
-    r.threads = static_cast<int>(s.integer(11));
-    r.loadStart = s.real(12);
-    r.loadEnd = s.real(13);
+    s.read(r.id, r.started, r.finished, r.host, r.cpu, r.cores, r.memoryMiB, r.os, r.karcVersion, r.shard, r.jobs,
+           r.threads, r.loadStart, r.loadEnd);
     out.push_back(r);
   }
   return out;
@@ -252,15 +257,7 @@ std::vector<CaseRow> Database::cases() const {
          path_);
   while (s.step()) {
     CaseRow c;
-    c.name = s.text(0);
-    c.group = s.text(1);
-    c.scenario = s.text(2);
-    c.model = s.text(3);
-    c.origin = s.text(4);
-    c.robots = static_cast<int>(s.integer(5));
-    c.straightCost = s.real(6);
-    c.straightMakespan = s.real(7);
-    c.error = s.text(8);
+    s.read(c.name, c.group, c.scenario, c.model, c.origin, c.robots, c.straightCost, c.straightMakespan, c.error);
     out.push_back(c);
   }
   return out;
@@ -279,27 +276,9 @@ std::vector<TrialRow> Database::trials() const {
   Stmt s(db_, std::string("SELECT ") + kTrialColumns + " FROM trials ORDER BY idx", path_);
   while (s.step()) {
     TrialRow t;
-    t.index = static_cast<int>(s.integer(0));
-    t.key = s.text(1);
-    t.kind = s.text(2);
-    t.caseName = s.text(3);
-    t.planner = s.text(4);
-    t.seed = static_cast<unsigned>(s.integer(5));
-    t.robot = static_cast<int>(s.integer(6));
-    t.status = s.text(7);
-    t.runtime = s.real(8);
-    t.wallTime = s.real(9);
-    t.cpuTime = s.real(10);
-    t.firstSolution = s.real(11);
-    t.cost = s.real(12);
-    t.makespan = s.real(13);
-    t.conflicts = s.real(14);
-    t.peakMemory = s.real(15);
-    t.exitCode = static_cast<int>(s.integer(16));
-    t.signal = static_cast<int>(s.integer(17));
-    t.message = s.text(18);
-    t.stats = s.text(19);
-    t.runId = static_cast<int>(s.integer(20));
+    s.read(t.index, t.key, t.kind, t.caseName, t.planner, t.seed, t.robot, t.status, t.runtime, t.wallTime, t.cpuTime,
+           t.firstSolution, t.cost, t.makespan, t.conflicts, t.peakMemory, t.exitCode, t.signal, t.message, t.stats,
+           t.runId);
     out.push_back(t);
   }
   return out;

@@ -19,6 +19,15 @@ std::string joined(const std::vector<std::string> &v) {
   return s;
 }
 
+/// The instance name's model part: none for unicycle1 (the scenarios' default), else "_" and
+/// the name. Appended rather than `"_" + name`, which GCC 12's -Wrestrict misreads (its bug 105329).
+std::string modelSuffix(const Model &m) {
+  if (m.name() == "unicycle1")
+    return {};
+  std::string s(1, '_');
+  return s.append(m.name());
+}
+
 /// The canonical model for `requested` ("" = the first allowed one), if the scenario supports it.
 ModelPtr resolveModel(const std::string &scenario, const std::string &requested,
                       const std::vector<std::string> &allowed) {
@@ -92,8 +101,7 @@ Instance crossScenario(const std::string &scenario, int n, const std::string &mo
   const CrossLayout c = crossLayout(n);
   Instance inst;
   inst.source = "scenario " + scenario;
-  inst.name = std::string(cluttered ? "cluttered" : "open") + "_cross_" + std::to_string(n) +
-              (m->name() == "unicycle1" ? "" : "_" + m->name());
+  inst.name = std::string(cluttered ? "cluttered" : "open") + "_cross_" + std::to_string(n) + modelSuffix(*m);
   inst.env.dim = 2;
   inst.env.max = {c.side, c.side, 0.0};
   addCrossRobots(inst, m, c, 0.0);
@@ -166,7 +174,7 @@ Instance pocketScenario(int n, const std::string &model) {
   const double length = 2 * k + pockets;
   Instance inst;
   inst.source = "scenario " + scenario;
-  inst.name = "pocket_" + std::to_string(n) + (m->name() == "unicycle1" ? "" : "_" + m->name());
+  inst.name = "pocket_" + std::to_string(n) + modelSuffix(*m);
   inst.env.dim = 2;
   inst.env.max = {length, 3.0, 0.0};
   // Walls above (y in [2, 3]) and below (y in [0, 1]) the corridor, except at the pockets:

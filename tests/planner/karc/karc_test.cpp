@@ -5,29 +5,20 @@
 #include "karc/planner/planner.hpp"
 #include "karc/scenario/scenarios.hpp"
 
+#include "planner/plan_helpers.hpp"
+
 #include <gtest/gtest.h>
 
 namespace karc {
 namespace {
 
 PlanResult plan(const Instance &inst, unsigned seed = 1, int threads = 2, int segments = 0) {
-  auto planner = makePlanner("karc");
-  EXPECT_NE(planner, nullptr);
-  PlanOptions o;
-  o.timeLimit = 300;
-  o.seed = seed;
-  o.threads = threads;
+  PlanOptions o = test::planOptions(300, seed, threads);
   o.segments = segments;
-  return planner->solve(inst, o);
+  return test::planWith("karc", inst, o);
 }
 
-void expectSolved(const Instance &inst, const PlanResult &r) {
-  ASSERT_TRUE(r.solution.solved) << r.stats.dump();
-  const CheckReport rep = checkSolution(inst, r.solution);
-  EXPECT_TRUE(rep.valid()) << (rep.valid() ? "" : describe(rep.violations.front()));
-  EXPECT_EQ(r.solution.result.size(), inst.robots.size());
-  EXPECT_NEAR(r.solution.cost, rep.cost, 1e-9);
-}
+void expectSolved(const Instance &inst, const PlanResult &r) { test::expectAccepted(inst, r); }
 
 TEST(Karc, OpenCross2) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");

@@ -6,6 +6,8 @@
 #include "karc/io/instance.hpp"
 #include "karc/scenario/scenarios.hpp"
 
+#include "planner/plan_helpers.hpp"
+
 #include <gtest/gtest.h>
 
 namespace karc {
@@ -13,26 +15,17 @@ namespace {
 
 PlanResult plan(const Instance &inst, const std::string &lowLevel = "sipp", int threads = 2, unsigned seed = 1,
                 int mergeBound = 0, double focal = 1.0) {
-  auto planner = makePlanner("kcbs");
-  EXPECT_NE(planner, nullptr);
-  PlanOptions o;
-  o.timeLimit = 120;
-  o.seed = seed;
-  o.threads = threads;
+  PlanOptions o = test::planOptions(120, seed, threads);
   o.kcbsLowLevel = lowLevel;
   o.mergeBound = mergeBound;
   o.focal = focal;
-  return planner->solve(inst, o);
+  return test::planWith("kcbs", inst, o);
 }
 
 void expectSolved(const Instance &inst, const PlanResult &r) {
-  ASSERT_TRUE(r.solution.solved) << r.stats.dump();
-  const CheckReport rep = checkSolution(inst, r.solution);
-  EXPECT_TRUE(rep.valid()) << (rep.valid() ? "" : describe(rep.violations.front()));
-  EXPECT_NEAR(r.solution.cost, rep.cost, 1e-9);
-  for (const char *k : {"runtime", "cost", "makespan", "conflicts_found", "conflicts_resolved", "ct_nodes_expanded",
-                        "low_level_calls", "phases"})
-    EXPECT_TRUE(r.stats.contains(k)) << k;
+  test::expectAccepted(inst, r,
+                       {"runtime", "cost", "makespan", "conflicts_found", "conflicts_resolved", "ct_nodes_expanded",
+                        "low_level_calls", "phases"});
 }
 
 TEST(Kcbs, OpenCross2) {

@@ -162,9 +162,12 @@ bool construct(KarcRun &run) {
     for (const auto &t : w.traj)
       nextStart.push_back(t.states.back());
     const bool last = run.segments->isLast(w.e);
-    const std::string line = "segment " + std::to_string(w.s) + (w.e > w.s ? "-" + std::to_string(w.e) : "") + ": t0 " +
-                             fmt(w.t0) + " s, duration " + fmt(w.duration()) + " s, " +
-                             std::to_string(w.groups.size()) + " subproblems";
+    // Appended piece by piece: GCC 12's -Wrestrict misreads `"-" + std::to_string(...)` (its bug 105329).
+    std::string line = "segment " + std::to_string(w.s);
+    if (w.e > w.s)
+      line += "-" + std::to_string(w.e);
+    line += ": t0 " + fmt(w.t0) + " s, duration " + fmt(w.duration()) + " s, " + std::to_string(w.groups.size()) +
+            " subproblems";
     run.log(line);
     reportProgress(run.opts, run.clock.seconds(), "segment", double(w.e + 1) / run.segments->count(), line);
     run.done.push_back(std::move(w));

@@ -1,0 +1,44 @@
+// The planner tests' shared set-up: plan an instance with a named planner, and judge the
+// answer with the exact checker.
+#pragma once
+
+#include "karc/check/checker.hpp"
+#include "karc/planner/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <initializer_list>
+#include <string>
+
+namespace karc::test {
+
+/// The planner tests' options: `timeLimit` s (far above the solve times), seed, threads.
+inline PlanOptions planOptions(double timeLimit = 120, unsigned seed = 1, int threads = 2) {
+  PlanOptions o;
+  o.timeLimit = timeLimit;
+  o.seed = seed;
+  o.threads = threads;
+  return o;
+}
+
+/// `planner` (a makePlanner name) on inst with options o.
+inline PlanResult planWith(const std::string &planner, const Instance &inst, const PlanOptions &o) {
+  auto p = makePlanner(planner);
+  EXPECT_NE(p, nullptr) << planner;
+  return p ? p->solve(inst, o) : PlanResult{};
+}
+
+/// r is solved, one trajectory a robot, the checker accepts it at the cost it claims, and
+/// its stats hold every one of `statsKeys`.
+inline void expectAccepted(const Instance &inst, const PlanResult &r,
+                           std::initializer_list<const char *> statsKeys = {}) {
+  ASSERT_TRUE(r.solution.solved) << r.stats.dump();
+  const CheckReport rep = checkSolution(inst, r.solution);
+  EXPECT_TRUE(rep.valid()) << (rep.valid() ? "" : describe(rep.violations.front()));
+  EXPECT_EQ(r.solution.result.size(), inst.robots.size());
+  EXPECT_NEAR(r.solution.cost, rep.cost, 1e-9);
+  for (const char *k : statsKeys)
+    EXPECT_TRUE(r.stats.contains(k)) << k;
+}
+
+} // namespace karc::test
