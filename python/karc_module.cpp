@@ -143,7 +143,7 @@ template <class T> void requireIn(const char *name, T v, T lo, T hi) {
 
 PySolution plan(const Instance &inst, const std::string &plannerName, double timeLimit, unsigned seed, int threads,
                 int segments, const std::string &kcbsLowLevel, int mergeBound, double focal, double effortWeight,
-                int improve, py::object progress) {
+                int improve, bool shortenRrt, py::object progress) {
   auto planner = makePlanner(plannerName);
   if (!planner) {
     std::string known;
@@ -176,6 +176,7 @@ PySolution plan(const Instance &inst, const std::string &plannerName, double tim
   opts.focal = focal;
   opts.effortWeight = effortWeight;
   opts.improveRounds = improve;
+  opts.shortenRrt = shortenRrt;
   opts.cancel = &cancel;
   if (!progress.is_none())
     opts.progress = [&](const PlanProgress &p) {
@@ -446,9 +447,9 @@ PYBIND11_MODULE(karc, m) {
           .c_str());
   m.def("plan", &plan, "instance"_a, "planner"_a = "karc", "time_limit"_a = 60.0, "seed"_a = 1, "threads"_a = 0,
         "segments"_a = 0, "kcbs_low_level"_a = "sipp", "merge_bound"_a = 0, "focal"_a = 1.0,
-        "effort_weight"_a = kDefaultEffortWeight, "improve"_a = 0, "progress"_a = py::none(),
+        "effort_weight"_a = kDefaultEffortWeight, "improve"_a = 0, "shorten_rrt"_a = false, "progress"_a = py::none(),
         ("plan(instance, planner='karc', time_limit=60, seed=1, threads=0, segments=0, kcbs_low_level='sipp', "
-         "merge_bound=0, focal=1.0, effort_weight=1.0, improve=0, progress=None) -> Solution\n\n"
+         "merge_bound=0, focal=1.0, effort_weight=1.0, improve=0, shorten_rrt=False, progress=None) -> Solution\n\n"
          "Plans every robot of the instance, as `karc plan` does (docs/karc.md, docs/planners.md):\n"
          "  planner         " +
          joined(plannerNames()) +
@@ -460,6 +461,7 @@ PYBIND11_MODULE(karc, m) {
          "  kcbs_low_level  K-CBS: 'sipp' or 'rrt'; merge_bound, focal: K-CBS and CB-MPC\n"
          "  effort_weight   optimiser effort weight beta (0 to 100): 0 plans for time alone\n"
          "  improve         rounds of anytime improvement after the first solution (0 to 100)\n"
+         "  shorten_rrt     K-ARC: re-optimise RRT-level subproblem answers before splicing\n"
          "  progress        None, or a function called with a karc.Progress at the planner's\n"
          "                  milestones, on this thread; an exception it raises stops the run\n"
          "The GIL is released while planning; Ctrl-C stops the planner and raises\n"

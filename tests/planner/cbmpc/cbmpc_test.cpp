@@ -13,8 +13,10 @@
 namespace karc {
 namespace {
 
+// 300 s, far above the solve times: the 4-robot open cross takes 34 s alone on the 2-core
+// machine (both threads) and ran out of 120 s beside the rest of the suite.
 PlanResult plan(const Instance &inst, int threads = 2, unsigned seed = 1) {
-  return test::planWith("cbmpc", inst, test::planOptions(120, seed, threads));
+  return test::planWith("cbmpc", inst, test::planOptions(300, seed, threads));
 }
 
 void expectSolved(const Instance &inst, const PlanResult &r) {

@@ -51,6 +51,22 @@ TEST(Karc, ClutteredCross4) {
   expectSolved(inst, plan(inst));
 }
 
+// --shorten-rrt: the cluttered cross's subproblems reach the decoupled RRT (seed 1: two
+// of four), whose members are re-optimised before splicing; the plan stays valid. (Each
+// member only gets shorter, but the plan's later conflicts change, so its cost can rise:
+// docs/results.md.)
+TEST(Karc, ShortenRrtKeepsThePlanValid) {
+  const Instance inst = makeScenario("cluttered-cross", 8, "unicycle1");
+  const PlanResult plain = plan(inst);
+  PlanOptions o = test::planOptions(300, 1, 2);
+  o.shortenRrt = true;
+  const PlanResult shortened = test::planWith("karc", inst, o);
+  expectSolved(inst, plain);
+  expectSolved(inst, shortened);
+  EXPECT_EQ(plain.stats["rrt_trajectories_shortened"].get<int>(), 0);
+  EXPECT_GE(shortened.stats["rrt_trajectories_shortened"].get<int>(), 1);
+}
+
 TEST(Karc, QuadrotorSwap2) {
   const Instance inst = makeScenario("quadrotor-cross", 2, "quadrotor");
   expectSolved(inst, plan(inst));

@@ -132,7 +132,7 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
       HierarchyResult r = solveWithHierarchy(run.levels, sp);
       run.stats.optimizations += r.optimizations;
       run.stats.timedWarmStarts += r.timedWarmStarts;
-      if (r.level > 0) {
+      if (r.level > 0 && run.opts.shortenRrt) {
         double saved = 0.0;
         const int n = shortenMembers(sp, r.trajs, run.params.optimizeBudget, saved);
         run.stats.shortened += n;
