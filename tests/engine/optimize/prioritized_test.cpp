@@ -1,8 +1,9 @@
 #include "karc/engine/optimize/prioritized.hpp"
 
+#include "engine/optimize/straight_robot.hpp"
+
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <thread>
 
 namespace karc {
@@ -12,23 +13,11 @@ namespace {
 PrioritizedProblem crossing(const Environment &env) {
   PrioritizedProblem p;
   p.env = &env;
-  const double ends[3][4] = {{0.5, 3, 5.5, 3}, {3, 0.5, 3, 5.5}, {0.8, 0.8, 5.2, 5.2}};
-  for (const auto &e : ends) {
-    RobotQuery q;
-    q.model = makeModel("unicycle1").get();
-    q.radius = q.model->radius();
-    const double yaw = std::atan2(e[3] - e[1], e[2] - e[0]);
-    q.start = q.model->restState({e[0], e[1], 0}, yaw);
-    q.goal = q.model->restState({e[2], e[3], 0}, yaw);
-    // At the guide's pace, as planGuides times its paths.
-    const double len = std::hypot(e[2] - e[0], e[3] - e[1]);
-    const int n = static_cast<int>(std::ceil(len / (kMaxStepDuration * q.model->cruiseSpeed())));
-    std::vector<Vec> warm;
-    for (int k = 0; k <= n; ++k)
-      warm.push_back(q.start + (q.goal - q.start) * (static_cast<double>(k) / n));
-    p.robots.push_back(q);
-    p.steps.push_back(stepsForWarmStart(*q.model, warm.size()));
-    p.warm.push_back(std::move(warm));
+  for (const auto &r : {test::straightUnicycle(0.5, 3, 5.5, 3), test::straightUnicycle(3, 0.5, 3, 5.5),
+                        test::straightUnicycle(0.8, 0.8, 5.2, 5.2)}) {
+    p.robots.push_back(r.query);
+    p.steps.push_back(stepsForWarmStart(*r.query.model, r.warm.size()));
+    p.warm.push_back(r.warm);
   }
   return p;
 }

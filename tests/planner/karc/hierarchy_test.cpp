@@ -5,9 +5,10 @@
 
 #include "karc/check/checker.hpp"
 
+#include "engine/optimize/straight_robot.hpp"
+
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <set>
 
 namespace karc {
@@ -102,20 +103,9 @@ TEST(KarcHierarchy, DefaultLevels) {
 Subproblem crossing(const Environment &env) {
   Subproblem sp;
   sp.env = &env;
-  const double ends[2][4] = {{0.5, 3, 5.5, 3}, {3, 0.5, 3, 5.5}};
-  for (const auto &e : ends) {
-    RobotQuery q;
-    q.model = makeModel("unicycle1").get();
-    q.radius = q.model->radius();
-    const double yaw = std::atan2(e[3] - e[1], e[2] - e[0]);
-    q.start = q.model->restState({e[0], e[1], 0}, yaw);
-    q.goal = q.model->restState({e[2], e[3], 0}, yaw);
-    const int n = static_cast<int>(std::ceil(5.0 / (kMaxStepDuration * q.model->cruiseSpeed())));
-    std::vector<Vec> guide;
-    for (int k = 0; k <= n; ++k)
-      guide.push_back(q.start + (q.goal - q.start) * (static_cast<double>(k) / n));
-    sp.robots.push_back(q);
-    sp.guides.push_back(std::move(guide));
+  for (const auto &r : {test::straightUnicycle(0.5, 3, 5.5, 3), test::straightUnicycle(3, 0.5, 3, 5.5)}) {
+    sp.robots.push_back(r.query);
+    sp.guides.push_back(r.warm);
   }
   sp.seed = 3;
   return sp;
