@@ -10,6 +10,7 @@
 #include "karc/engine/guide/guide.hpp"
 
 #include "karc/util/parallel.hpp"
+#include "karc/util/seed.hpp"
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -107,14 +108,6 @@ void fromConfig(const Config &c, const Group &g, ob::State *s) {
   for (size_t i = 0; i < g.size(); ++i)
     for (int k = 0; k < g.dim; ++k)
       v[static_cast<int>(i) * g.dim + k] = c[i][k];
-}
-
-/// A 32-bit seed from (seed, salt) (splitmix64 finaliser), so that related seeds give unrelated streams.
-std::uint_fast32_t mixSeed(unsigned seed, std::uint64_t salt) {
-  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32 | salt) + 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return static_cast<std::uint_fast32_t>((z ^ (z >> 31)) & 0xffffffffu);
 }
 
 /// Uniform sampler with its own seed (OMPL's global seed cannot make concurrent planners

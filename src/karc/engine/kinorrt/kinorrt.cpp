@@ -16,6 +16,7 @@
 #include "karc/engine/kinorrt/layout.hpp"
 #include "karc/engine/kinorrt/propagation.hpp"
 #include "karc/engine/kinorrt/samplers.hpp"
+#include "karc/util/seed.hpp"
 
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/control/PathControl.h>
@@ -46,7 +47,6 @@ using kinorrt::JointGoal;
 using kinorrt::KdNearest;
 using kinorrt::kDt;
 using kinorrt::Layout;
-using kinorrt::mixSeed;
 using kinorrt::PerRobotDirectedSampler;
 using kinorrt::validStart;
 

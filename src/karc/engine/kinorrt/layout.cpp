@@ -15,13 +15,6 @@ bool hitsObstacle(const Environment &env, const RobotQuery &q, const Vec &x, con
   return sweptObstacle(env, q.footprint, *q.model, x, y) >= 0;
 }
 
-std::uint_fast32_t mixSeed(unsigned seed, std::uint64_t salt) {
-  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32 | salt) + 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return static_cast<std::uint_fast32_t>((z ^ (z >> 31)) & 0xffffffffu);
-}
-
 Layout::Layout(const KinoRrtProblem &p) : pb(&p) {
   for (const auto &q : p.robots) {
     xOff.push_back(xDim);

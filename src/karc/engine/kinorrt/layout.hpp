@@ -26,9 +26,6 @@ constexpr double kRestSnap = 1e-9; ///< rounding residue of a braked rest compon
 /// disc's segment test for a disc footprint, the checker's swept-footprint test otherwise.
 bool hitsObstacle(const Environment &env, const RobotQuery &q, const Vec &x, const Vec &y);
 
-/// A 32-bit seed for one of the RRT's random streams (splitmix64 of seed and salt).
-std::uint_fast32_t mixSeed(unsigned seed, std::uint64_t salt);
-
 /// Where each robot lives in the joint state and control vectors, and what an edge must satisfy.
 struct Layout {
   const KinoRrtProblem *pb = nullptr;
