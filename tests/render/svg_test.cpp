@@ -2,12 +2,16 @@
 // decimation and violation marks.
 #include "karc/render/svg.hpp"
 
+#include "karc/io/instance.hpp"
 #include "karc/scenario/scenarios.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <regex>
+#include <sstream>
 
 namespace karc {
 namespace {
@@ -76,6 +80,62 @@ TEST(Svg, InstanceHasOneGroupPerRobotAndItsObstacles) {
   EXPECT_NE(svg.find("cluttered_cross_8"), std::string::npos);
   EXPECT_EQ(svg.find("<polyline"), std::string::npos);
   EXPECT_EQ(svg.find("class=\"violations\""), std::string::npos);
+}
+
+/// The points of every polygon of class `cls` in the SVG, in order.
+std::vector<std::vector<double>> polygons(const std::string &svg, const std::string &cls) {
+  std::vector<std::vector<double>> out;
+  const std::regex re("<polygon class=\"" + cls + "\" points=\"([^\"]*)\"");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), re); it != std::sregex_iterator(); ++it) {
+    std::vector<double> pts;
+    std::string text = (*it)[1].str();
+    std::replace(text.begin(), text.end(), ',', ' ');
+    std::istringstream in(text);
+    for (double d; in >> d;)
+      pts.push_back(d);
+    out.push_back(pts);
+  }
+  return out;
+}
+
+TEST(Svg, BoxRobotsGoalIsItsFootprintAtTheGoalAngles) {
+  // A car whose trailer is folded at the goal (theta0 = pi/2, theta1 = pi/4) and a box unicycle
+  // facing -y: their goals are drawn as their boxes at the goal angles, dashed, not as rings.
+  const Instance inst = parseInstance(
+      "environment:\n  min: [0, 0]\n  max: [4, 4]\n  obstacles: []\nrobots:\n"
+      "  - {type: car_first_order_with_1_trailers_0, start: [1, 1, 0, 0], goal: [3, 3, 1.5707963267948966, "
+      "0.7853981633974483]}\n"
+      "  - {type: unicycle_first_order_0, start: [1, 3, 0], goal: [3, 1, -1.5707963267948966]}\n",
+      "boxes.yaml");
+  const std::string svg = renderSvg(inst, nullptr, nullptr);
+  EXPECT_TRUE(wellFormed(svg));
+  EXPECT_EQ(count(svg, "<circle class=\"goal\""), 0u);
+  EXPECT_EQ(count(svg, "class=\"goal-mark\""), 2u);
+  EXPECT_NE(svg.find("dashed footprint: goal"), std::string::npos);
+  EXPECT_EQ(svg.find("dashed ring"), std::string::npos);
+  const auto goals = polygons(svg, "goal");
+  ASSERT_EQ(goals.size(), 3u); // the car, its trailer, the unicycle
+  // Side lengths in pixels against the boxes' metres (the picture's scale from the car's box).
+  auto side = [](const std::vector<double> &p, size_t a, size_t b) {
+    return std::hypot(p[2 * b] - p[2 * a], p[2 * b + 1] - p[2 * a + 1]);
+  };
+  for (const auto &g : goals)
+    ASSERT_EQ(g.size(), 8u);
+  const double scale = side(goals[0], 0, 1) / 0.5;
+  EXPECT_NEAR(side(goals[0], 1, 2), 0.25 * scale, 1e-6 * scale + 0.2);
+  EXPECT_NEAR(side(goals[1], 0, 1), 0.3 * scale, 0.2);
+  EXPECT_NEAR(side(goals[2], 0, 1), 0.5 * scale, 0.2);
+  // The car's long side is vertical (theta0 = pi/2), the trailer's at 45 degrees, the
+  // unicycle's vertical; the trailer's centre 0.5 m behind the hitch along theta1.
+  auto direction = [](const std::vector<double> &p) { return std::atan2(-(p[3] - p[1]), p[2] - p[0]); };
+  auto near = [](double a, double b) { return std::abs(std::remainder(a - b, std::numbers::pi)) < 0.01; };
+  EXPECT_TRUE(near(direction(goals[0]), std::numbers::pi / 2));
+  EXPECT_TRUE(near(direction(goals[1]), std::numbers::pi / 4));
+  EXPECT_TRUE(near(direction(goals[2]), std::numbers::pi / 2));
+  auto centre = [](const std::vector<double> &p, int c) { return (p[c] + p[c + 2] + p[c + 4] + p[c + 6]) / 4; };
+  const double back = 0.5 * scale / std::sqrt(2.0);
+  EXPECT_NEAR(centre(goals[1], 0) - centre(goals[0], 0), -back, 0.3);
+  EXPECT_NEAR(centre(goals[1], 1) - centre(goals[0], 1), back, 0.3); // SVG y points down
 }
 
 TEST(Svg, ThreeDimensionalInstanceGetsTopAndSideView) {

@@ -188,6 +188,16 @@ void drawGoalHeading(std::ostream &o, const View &v, const Eigen::Vector3d &p, d
     << "\" stroke-width=\"2\"/>\n";
 }
 
+/// Goal of a box robot, as the HTML viewer marks it inside the dashed goal footprint: a small
+/// cross at the centre and a line from it along the goal heading out to the covering radius.
+void drawGoalMark(std::ostream &o, const View &v, const Eigen::Vector3d &p, double yaw, double radiusPx,
+                  const std::string &color) {
+  const double cx = v.px(p), cy = v.py(p), dx = std::cos(yaw), dy = -std::sin(yaw);
+  o << "<path class=\"goal-mark\" d=\"M" << num(cx - 3) << "," << num(cy) << "H" << num(cx + 3) << "M" << num(cx) << ","
+    << num(cy - 3) << "V" << num(cy + 3) << "M" << num(cx) << "," << num(cy) << "L" << num(cx + dx * radiusPx) << ","
+    << num(cy + dy * radiusPx) << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\"/>\n";
+}
+
 /// Indices of at most kSvgMaxPolylinePoints states, evenly spread, first and last kept.
 std::vector<size_t> decimate(size_t n) {
   std::vector<size_t> idx;
@@ -308,6 +318,8 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
   for (const auto &t : types)
     models += (models.empty() ? "" : ", ") + t;
   const bool mixed = types.size() > 1;
+  const bool boxes =
+      std::any_of(inst.robots.begin(), inst.robots.end(), [](const RobotSpec &r) { return !r.shape().isDisc(); });
   const double entryW = mixed ? 150 : 44, entryH = 18;
   const int cols = std::max(1, static_cast<int>((width - 2 * margin) / entryW));
   const int rows = (n + cols - 1) / cols;
@@ -370,6 +382,7 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
       o << "<g clip-path=\"url(#" << v.clip << ")\">\n";
       const Eigen::Vector3d s = r.model->position(r.start), g = r.model->position(r.goal);
       const double rp = r.radius * v.scale, ring = rp + 2.5; // the goal ring just outside a footprint there
+      const bool box = !r.shape().isDisc() && v.ay == 1;
       if (m > 0) {
         o << "<polyline fill=\"none\" stroke=\"" << color
           << "\" stroke-width=\"1.8\" stroke-opacity=\"0.85\" stroke-linejoin=\"round\" points=\"";
@@ -380,7 +393,7 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
         o << "<line x1=\"" << num(v.px(s)) << "\" y1=\"" << num(v.py(s)) << "\" x2=\"" << num(v.px(g)) << "\" y2=\""
           << num(v.py(g)) << "\" stroke=\"" << color << "\" stroke-width=\"1\" stroke-dasharray=\"1 3\"/>\n";
       }
-      if (!r.shape().isDisc() && v.ay == 1) {
+      if (box) {
         // Boxes (and a trailer) drawn as they are, at the goal dashed, at the start filled.
         drawParts(o, v, r, r.goal, "goal",
                   "fill=\"none\" stroke=\"" + color + "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"");
@@ -394,10 +407,12 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
       }
       // Headings and labels in the top view only: in a side view robots of one height overlap.
       if (v.ay == 1) {
-        if (heading) {
+        if (heading && box)
+          drawGoalMark(o, v, g, r.model->heading(r.goal), rp, color);
+        else if (heading)
           drawGoalHeading(o, v, g, r.model->heading(r.goal), ring, color);
+        if (heading)
           drawHeading(o, v, s, r.model->heading(r.start), r.radius, color);
-        }
         const double fs = std::clamp(rp, 6.0, 12.0);
         o << "<text x=\"" << num(v.px(s)) << "\" y=\"" << num(v.py(s) + 0.35 * fs) << "\" text-anchor=\"middle\" "
           << "font-size=\"" << num(fs) << "\" fill=\"#222\">" << i << "</text>\n";
@@ -423,8 +438,8 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
 
   o << "<g class=\"legend\" font-size=\"12\" fill=\"#333\">\n";
   o << "<text x=\"" << num(margin) << "\" y=\"" << num(legendTop) << "\">" << (mixed ? "" : escape(models) + " · ")
-    << "disc and arrow: start · dashed ring: goal" << (sol ? " · line: trajectory" : " · dotted: start to goal")
-    << (sol && report ? " · red cross: violation" : "")
+    << (boxes ? "footprint and arrow: start · dashed footprint: goal" : "disc and arrow: start · dashed ring: goal")
+    << (sol ? " · line: trajectory" : " · dotted: start to goal") << (sol && report ? " · red cross: violation" : "")
     << (dim == 3 ? " · dark grey: obstacle in the section, light: beyond it" : " · grey: obstacle") << "</text>\n";
   for (int i = 0; i < n; ++i) {
     const double ex = margin + (i % cols) * entryW, ey = legendTop + 22 + (i / cols) * entryH;
