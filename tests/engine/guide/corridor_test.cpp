@@ -125,6 +125,26 @@ TEST(Corridor, WaitsForACrossingRobot) {
   expectSound(p, r);
 }
 
+// A robot parked across the corridor for 40 s, then driving off: the search waits in front
+// of it. Safe intervals make waiting one search state per cell instead of one per step: the
+// old per-step A* needed far more than its 150,000 expansions for a wait this long.
+TEST(Corridor, WaitsLongInFewExpansions) {
+  Fixture f;
+  f.env = openEnv(12);
+  CorridorProblem p = f.problem({1, 3, 0}, {9, 3, 0}, 0.0);
+  p.width = 0.3; // too narrow to dodge
+  Motion parked = straight({5, 3, 0}, {5, 11, 0}, 0.5);
+  for (double &t : parked.times)
+    t += 40.0;
+  parked.pos.insert(parked.pos.begin(), parked.pos.front());
+  parked.times.insert(parked.times.begin(), 0.0);
+  p.keepOuts = {parked};
+  const CorridorResult r = planCorridor(p);
+  expectSound(p, r);
+  EXPECT_GE(static_cast<double>(r.states.size() - 1) * p.dt, 40.0);
+  EXPECT_LT(r.expansions, 20'000);
+}
+
 TEST(Corridor, GoalTakenForGood) {
   Fixture f;
   CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);

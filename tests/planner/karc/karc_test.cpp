@@ -57,8 +57,9 @@ TEST(Karc, ClutteredCross4) {
 // docs/results.md.)
 TEST(Karc, ShortenRrtKeepsThePlanValid) {
   const Instance inst = makeScenario("cluttered-cross", 8, "unicycle1");
-  const PlanResult plain = plan(inst);
-  PlanOptions o = test::planOptions(300, 1, 2);
+  // Seed 2: with seed 1 the prioritised level solves every subproblem of this case.
+  const PlanResult plain = plan(inst, 2);
+  PlanOptions o = test::planOptions(300, 2, 2);
   o.shortenRrt = true;
   const PlanResult shortened = test::planWith("karc", inst, o);
   expectSolved(inst, plain);

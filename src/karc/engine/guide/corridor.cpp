@@ -6,7 +6,6 @@
 #include <limits>
 #include <queue>
 #include <unordered_map>
-#include <unordered_set>
 
 namespace karc {
 namespace {
@@ -19,11 +18,22 @@ constexpr int kMaxExpansions = 150'000;
 /// Speeds the search uses are reached from rest within this time (s).
 constexpr double kReachTime = 1.6;
 
+/// Steps a cell is clear in a row: [lo, hi], inclusive.
+struct Interval {
+  int lo, hi;
+};
+
+/// A robot that arrived in a cell at step k, within the cell's safe interval iv.
 struct Node {
   std::int64_t cell; ///< packed grid coordinates
-  int k;             ///< step
+  int k;             ///< arrival step
+  int iv;            ///< index of the cell's safe interval
   int parent;
+  bool done; ///< waited in its goal cell until the cell stays clear for good
 };
+
+/// Keep-out positions are boxed over this many half-steps at a time for quick rejection.
+constexpr int kChunk = 32;
 
 std::int64_t pack(const Eigen::Vector3i &c) {
   return (static_cast<std::int64_t>(c.x() + kBias) << 42) | (static_cast<std::int64_t>(c.y() + kBias) << 21) |
@@ -44,7 +54,7 @@ double segmentPointDistance(const Eigen::Vector3d &p, const Eigen::Vector3d &a, 
 
 struct StateKey {
   std::int64_t cell;
-  int k;
+  int k; ///< the safe interval's index
   bool operator==(const StateKey &o) const { return cell == o.cell && k == o.k; }
 };
 struct StateKeyHash {
@@ -113,15 +123,6 @@ public:
       res.status = CorridorStatus::BeyondHorizon;
       return res;
     }
-    using Entry = std::pair<std::pair<int, int>, int>; // ((f, -g), node)
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-    std::unordered_set<StateKey, StateKeyHash> seen;
-    const auto push = [&](std::int64_t cell, int k, int parent) {
-      if (!seen.insert({cell, k}).second)
-        return;
-      nodes_.push_back({cell, k, parent});
-      open.push({{std::max(k + dist_.at(cell), waitUntil_), -k}, static_cast<int>(nodes_.size()) - 1});
-    };
     staticDistances();
     if (!dist_.count(pack({0, 0, 0}))) {
       res.status = CorridorStatus::NoPath;
@@ -137,34 +138,82 @@ public:
       return res;
     }
     waitUntil_ = std::max(0, static_cast<int>(std::ceil((firstFree - p_.t0) / p_.dt - 1e-9)));
-    push(pack({0, 0, 0}), 0, -1);
+    boxKeepOuts();
+    using Entry = std::pair<std::pair<int, int>, int>; // ((f, -g), node)
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+    // Earliest arrival pushed per (cell, safe interval): a later one in the same interval
+    // can do nothing the earlier cannot (it may wait).
+    std::unordered_map<StateKey, int, StateKeyHash> best;
+    const auto push = [&](std::int64_t cell, int k, int iv, int parent, bool done) {
+      if (!done) {
+        auto [it, fresh] = best.emplace(StateKey{cell, iv}, k);
+        if (!fresh && it->second <= k)
+          return;
+        it->second = k;
+      }
+      nodes_.push_back({cell, k, iv, parent, done});
+      open.push({{std::max(k + dist_.at(cell), waitUntil_), -k}, static_cast<int>(nodes_.size()) - 1});
+    };
+    {
+      // The start need not be clear (a keep-out may start touching it): then it leaves at once.
+      const std::int64_t s0 = pack({0, 0, 0});
+      const auto &ivs = intervals(s0, start_);
+      push(s0, 0, !ivs.empty() && ivs.front().lo == 0 ? 0 : -1, -1, false);
+    }
     while (!open.empty()) {
       const int ni = open.top().second;
       open.pop();
       const Node n = nodes_[static_cast<size_t>(ni)];
-      const Eigen::Vector3i c = unpack(n.cell);
-      const Eigen::Vector3d pos = at(c);
-      if ((pos - goal_).norm() <= reach_ + 1e-12 && p_.t0 + n.k * p_.dt >= freeAfter(n.cell, pos)) {
+      if (n.done) {
         res.success = true;
         res.status = CorridorStatus::Solved;
         res.states = states(ni);
         return res;
       }
+      if (n.iv >= 0 && best.at(StateKey{n.cell, n.iv}) < n.k)
+        continue; // superseded by an earlier arrival
+      const Eigen::Vector3i c = unpack(n.cell);
+      const Eigen::Vector3d pos = at(c);
+      const int hi = n.iv >= 0 ? intervals(n.cell, pos)[static_cast<size_t>(n.iv)].hi : 0;
+      if ((pos - goal_).norm() <= reach_ + 1e-12) {
+        // Done once the cell stays clear for good; wait for that here if the cell allows.
+        const double free = freeAfter(n.cell, pos);
+        const int kf = std::max(n.k, static_cast<int>(std::ceil((free - p_.t0) / p_.dt - 1e-9)));
+        if (p_.t0 + n.k * p_.dt >= free) {
+          push(n.cell, n.k, n.iv, ni, true);
+          continue;
+        }
+        if (n.iv >= 0 && kf <= hi)
+          push(n.cell, kf, n.iv, ni, true);
+      }
       if (++res.expansions > kMaxExpansions || ((res.expansions & 1023) == 0 && p_.deadline.expired())) {
         res.status = CorridorStatus::Deadline;
         return res;
       }
-      if (n.k + 1 > p_.maxSteps)
-        continue;
       for (const Eigen::Vector3i &mv : moves_) {
+        if (mv.isZero())
+          continue; // waiting is within the safe interval
         const Eigen::Vector3i d = c + mv;
         const std::int64_t key = pack(d);
         if (!dist_.count(key))
           continue;
         const Eigen::Vector3d q = at(d);
-        // At the step's end and half way (keep-outs move between the steps too).
-        if (clear(q, 2 * (n.k + 1)) && clear(0.5 * (pos + q), 2 * n.k + 1))
-          push(key, n.k + 1, ni);
+        const Eigen::Vector3d mid = 0.5 * (pos + q);
+        const auto &ivs = intervals(key, q);
+        for (size_t j = 0; j < ivs.size(); ++j) {
+          const Interval &J = ivs[j];
+          if (J.hi < n.k + 1)
+            continue;
+          if (J.lo > hi + 1)
+            break;
+          // Leave at the first step after which the robot is in J and clear half way.
+          const int last = std::min({hi, J.hi - 1, p_.maxSteps - 1});
+          for (int dep = std::max(n.k, J.lo - 1); dep <= last; ++dep)
+            if (clearAt(mid, 2 * dep + 1)) {
+              push(key, dep + 1, static_cast<int>(j), ni, false);
+              break;
+            }
+        }
       }
     }
     res.status = CorridorStatus::NoPath;
@@ -230,36 +279,82 @@ private:
     return ok;
   }
 
-  bool clear(const Eigen::Vector3d &q, int h) {
-    const auto &ps = keepOutsAt(h);
+  /// Keep-out positions at every half step h (time t0 + h dt / 2) of the horizon, and their
+  /// bounding boxes over chunks of kChunk half steps.
+  void boxKeepOuts() {
+    const int halves = 2 * p_.maxSteps + 1;
+    kpos_.assign(near_.size(), std::vector<Eigen::Vector3d>(static_cast<size_t>(halves)));
+    const int chunks = (halves + kChunk - 1) / kChunk;
+    kbox_.assign(near_.size(), std::vector<Eigen::AlignedBox3d>(static_cast<size_t>(chunks)));
+    for (size_t a = 0; a < near_.size(); ++a)
+      for (int h = 0; h < halves; ++h) {
+        const Eigen::Vector3d x = p_.keepOuts[near_[a]].at(p_.t0 + 0.5 * h * p_.dt);
+        kpos_[a][static_cast<size_t>(h)] = x;
+        kbox_[a][static_cast<size_t>(h / kChunk)].extend(x);
+      }
+  }
+
+  double need(size_t a) const { return r_ + p_.keepOuts[near_[a]].radius + p_.margin; }
+
+  /// q clear of every keep-out at half step h.
+  bool clearAt(const Eigen::Vector3d &q, int h) const {
     for (size_t a = 0; a < near_.size(); ++a) {
-      const double need = r_ + p_.keepOuts[near_[a]].radius + p_.margin;
-      if ((ps[a] - q).squaredNorm() < need * need)
+      const double r = need(a);
+      if (kbox_[a][static_cast<size_t>(h / kChunk)].squaredExteriorDistance(q) >= r * r)
+        continue;
+      if ((kpos_[a][static_cast<size_t>(h)] - q).squaredNorm() < r * r)
         return false;
     }
     return true;
   }
 
-  /// Keep-out positions at half step h (time t0 + h dt / 2).
-  const std::vector<Eigen::Vector3d> &keepOutsAt(int h) {
-    if (static_cast<size_t>(h) >= kpos_.size())
-      kpos_.resize(static_cast<size_t>(h) + 1);
-    auto &v = kpos_[static_cast<size_t>(h)];
-    if (v.empty() && !near_.empty()) {
-      const double t = p_.t0 + 0.5 * h * p_.dt;
-      for (size_t m : near_)
-        v.push_back(p_.keepOuts[m].at(t));
+  /// The steps k at which a robot may stand in the cell: clear at k and half a step
+  /// before (waiting covers the half steps too), as maximal runs within the horizon.
+  const std::vector<Interval> &intervals(std::int64_t key, const Eigen::Vector3d &q) {
+    if (auto it = intervals_.find(key); it != intervals_.end())
+      return it->second;
+    const int halves = 2 * p_.maxSteps + 1;
+    std::vector<char> blocked(static_cast<size_t>(halves), 0);
+    for (size_t a = 0; a < near_.size(); ++a) {
+      const double r2 = need(a) * need(a);
+      for (size_t j = 0; j < kbox_[a].size(); ++j) {
+        if (kbox_[a][j].squaredExteriorDistance(q) >= r2)
+          continue;
+        const int h1 = std::min(halves, static_cast<int>(j + 1) * kChunk);
+        for (int h = static_cast<int>(j) * kChunk; h < h1; ++h)
+          if ((kpos_[a][static_cast<size_t>(h)] - q).squaredNorm() < r2)
+            blocked[static_cast<size_t>(h)] = 1;
+      }
     }
-    return v;
+    std::vector<Interval> out;
+    for (int k = 0; k <= p_.maxSteps; ++k) {
+      const bool ok = !blocked[static_cast<size_t>(2 * k)] && (k == 0 || !blocked[static_cast<size_t>(2 * k - 1)]);
+      if (!ok)
+        continue;
+      if (!out.empty() && out.back().hi == k - 1)
+        out.back().hi = k;
+      else
+        out.push_back({k, k});
+    }
+    return intervals_.emplace(key, std::move(out)).first->second;
   }
 
   /// The node chain as model states: positions smoothed by a moving average (the grid
   /// zig-zags), heading along the motion, velocities by central differences.
   std::vector<Vec> states(int last) const {
-    std::vector<Eigen::Vector3d> raw;
+    std::vector<int> chain;
     for (int i = last; i >= 0; i = nodes_[static_cast<size_t>(i)].parent)
-      raw.push_back(at(unpack(nodes_[static_cast<size_t>(i)].cell)));
-    std::reverse(raw.begin(), raw.end());
+      chain.push_back(i);
+    std::reverse(chain.begin(), chain.end());
+    // One position a step: a node's cell from its arrival until its successor leaves.
+    std::vector<Eigen::Vector3d> raw{at(unpack(nodes_[static_cast<size_t>(chain.front())].cell))};
+    for (size_t c = 1; c < chain.size(); ++c) {
+      const Node &prev = nodes_[static_cast<size_t>(chain[c - 1])], &n = nodes_[static_cast<size_t>(chain[c])];
+      for (int k = prev.k + 1; k < n.k; ++k)
+        raw.push_back(at(unpack(prev.cell)));
+      if (n.k > prev.k)
+        raw.push_back(at(unpack(n.cell)));
+    }
     const size_t n = raw.size();
     std::vector<Eigen::Vector3d> pos = raw;
     for (size_t k = 1; k + 1 < n; ++k) {
@@ -305,7 +400,9 @@ private:
   std::vector<size_t> near_;
   std::vector<Node> nodes_;
   std::unordered_map<std::int64_t, bool> valid_;
-  std::vector<std::vector<Eigen::Vector3d>> kpos_;
+  std::unordered_map<std::int64_t, std::vector<Interval>> intervals_;
+  std::vector<std::vector<Eigen::Vector3d>> kpos_;     ///< [near keep-out][half step]
+  std::vector<std::vector<Eigen::AlignedBox3d>> kbox_; ///< [near keep-out][chunk]
 };
 
 } // namespace
