@@ -57,7 +57,9 @@ TEST(Karc, ClutteredCross4) {
 // docs/results.md.)
 TEST(Karc, ShortenRrtKeepsThePlanValid) {
   const Instance inst = makeScenario("cluttered-cross", 8, "unicycle1");
-  // Seed 2: with seed 1 the prioritised level solves every subproblem of this case.
+  // Seed 2: RRT levels solve some of its subproblems (seed 1: the prioritised level solves
+  // all). Which ones depends on wall-clock budgets on a loaded machine, so that shortening
+  // itself is asserted by KarcHierarchy.ShortenMembersKeepsAnRrtAnswerValidAndShortensIt.
   const PlanResult plain = plan(inst, 2);
   PlanOptions o = test::planOptions(300, 2, 2);
   o.shortenRrt = true;
@@ -65,7 +67,9 @@ TEST(Karc, ShortenRrtKeepsThePlanValid) {
   expectSolved(inst, plain);
   expectSolved(inst, shortened);
   EXPECT_EQ(plain.stats["rrt_trajectories_shortened"].get<int>(), 0);
-  EXPECT_GE(shortened.stats["rrt_trajectories_shortened"].get<int>(), 1);
+  const auto &by = shortened.stats["solved_by"];
+  EXPECT_LE(shortened.stats["rrt_trajectories_shortened"].get<int>(),
+            8 * (by["decoupled-rrt"].get<int>() + by["composite-rrt"].get<int>()));
 }
 
 TEST(Karc, QuadrotorSwap2) {
