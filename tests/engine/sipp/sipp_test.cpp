@@ -201,6 +201,33 @@ TEST(Sipp, LatticePathAvoidsObstacleAndKeepOuts) {
   EXPECT_LE(f.model->distance(r.traj.states.back(), f.q.goal), f.q.goalTolerance);
 }
 
+TEST(Sipp, TimeToGoalIsTheDriveAlongTheRoadmap) {
+  LineFixture f;
+  const std::vector<double> t = timeToGoal(f.rm, f.q);
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_NEAR(t[0], 6.0, 1e-9); // three edges of 2 s to the goal vertex (3, 0)
+  EXPECT_NEAR(t[1], 4.0, 1e-9);
+  EXPECT_EQ(t[3], 0.0);
+  // A vertex with no edge to the goal is out of reach.
+  Roadmap rm = f.rm;
+  const int island = rm.addVertex(state(4.5, 0.0, 0.0));
+  EXPECT_EQ(timeToGoal(rm, f.q)[static_cast<size_t>(island)], std::numeric_limits<double>::infinity());
+}
+
+TEST(Sipp, TimeToGoalHeuristicKeepsTheEarliestArrival) {
+  LatticeFixture f;
+  SippProblem p = f.problem();
+  p.keepOuts.push_back({{2.0, 0.55, 0.0}, 0.3, 0.0, 12.0});
+  p.keepOuts.push_back({{2.0, 2.45, 0.0}, 0.3, 4.0, 9.0});
+  const SippResult plain = planSipp(p);
+  const std::vector<double> toGoal = timeToGoal(f.rm, f.q);
+  p.timeToGoal = &toGoal;
+  const SippResult guided = planSipp(p);
+  expectValid(f.env, f.q, p, guided);
+  EXPECT_NEAR(guided.arrival, plain.arrival, 1e-9); // an admissible, consistent heuristic
+  EXPECT_LT(guided.expansions, plain.expansions);
+}
+
 TEST(Sipp, NoPathWhenTheGoalIsBlockedForever) {
   LatticeFixture f;
   SippProblem p = f.problem();

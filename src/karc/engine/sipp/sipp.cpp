@@ -5,6 +5,7 @@
 #include <numbers>
 #include <optional>
 #include <queue>
+#include <stdexcept>
 
 namespace karc {
 
@@ -191,6 +192,36 @@ int keepOutViolated(const Model &model, const Footprint &footprint, double radiu
   return -1;
 }
 
+std::vector<double> timeToGoal(const Roadmap &rm, const RobotQuery &q) {
+  const int nv = static_cast<int>(rm.numVertices());
+  std::vector<std::vector<int>> in(static_cast<size_t>(nv));
+  for (int v = 0; v < nv; ++v)
+    for (int e : rm.outEdges(v))
+      in[static_cast<size_t>(rm.edge(e).to)].push_back(e);
+  std::vector<double> t(static_cast<size_t>(nv), kInf);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  for (int v = 0; v < nv; ++v)
+    if (rm.model().distance(rm.vertex(v), q.goal) <= q.goalTolerance) {
+      t[static_cast<size_t>(v)] = 0.0;
+      open.push({0.0, v});
+    }
+  while (!open.empty()) {
+    const auto [d, v] = open.top();
+    open.pop();
+    if (d > t[static_cast<size_t>(v)])
+      continue;
+    for (int e : in[static_cast<size_t>(v)]) {
+      const RoadmapEdge &edge = rm.edge(e);
+      if (const double c = d + edge.duration; c < t[static_cast<size_t>(edge.from)]) {
+        t[static_cast<size_t>(edge.from)] = c;
+        open.push({c, edge.from});
+      }
+    }
+  }
+  return t;
+}
+
 SippResult planSipp(const SippProblem &problem) {
   const Stopwatch clock;
   SippResult res;
@@ -234,20 +265,33 @@ SippResult planSipp(const SippProblem &problem) {
 
   const Eigen::Vector3d goalPos = model.position(q.goal);
   const double vmax = model.maxSpeed();
+  const std::vector<double> *toGoal = problem.timeToGoal;
+  if (toGoal && toGoal->size() != rm.numVertices())
+    throw std::invalid_argument("planSipp: timeToGoal needs one entry per roadmap vertex");
   auto heuristic = [&](int v) {
-    return std::max(0.0, (model.position(rm.vertex(v)) - goalPos).norm() - q.goalTolerance) / vmax;
+    const double line = std::max(0.0, (model.position(rm.vertex(v)) - goalPos).norm() - q.goalTolerance) / vmax;
+    return toGoal ? std::max(line, (*toGoal)[static_cast<size_t>(v)]) : line;
   };
-  std::vector<char> isGoal(static_cast<size_t>(nv));
-  for (int v = 0; v < nv; ++v)
-    isGoal[static_cast<size_t>(v)] = model.distance(rm.vertex(v), q.goal) <= q.goalTolerance;
-
+  auto leadsToGoal = [&](int v) { return !toGoal || (*toGoal)[static_cast<size_t>(v)] < kInf; };
+  // Per vertex, computed on first use (a query of a large tree visits few of its vertices):
+  // whether it is a goal vertex, and whether the robot can hold still there.
+  std::vector<char> goalFlag(static_cast<size_t>(nv)), waitFlag(static_cast<size_t>(nv));
+  auto isGoal = [&](int v) {
+    char &f = goalFlag[static_cast<size_t>(v)];
+    if (!f)
+      f = model.distance(rm.vertex(v), q.goal) <= q.goalTolerance ? 2 : 1;
+    return f == 2;
+  };
   // Vertices where the robot can hold still are SIPP's decision points. Through the others
   // it drives on without waiting, so an expansion follows chains of edges through them (up
   // to problem.maxChain edges, none of them twice) as if each chain were one edge: its blocked
   // departures are the union of its edges' shifted by their offsets in the chain.
-  std::vector<char> canWait(static_cast<size_t>(nv));
-  for (int v = 0; v < nv; ++v)
-    canWait[static_cast<size_t>(v)] = model.holdControl(rm.vertex(v)).has_value();
+  auto canWait = [&](int v) {
+    char &f = waitFlag[static_cast<size_t>(v)];
+    if (!f)
+      f = model.holdControl(rm.vertex(v)).has_value() ? 2 : 1;
+    return f == 2;
+  };
 
   std::vector<Node> nodes;
   std::vector<int> chains; // node i's edges: chains[nodes[i].chain, + nodes[i].length)
@@ -258,6 +302,8 @@ SippResult planSipp(const SippProblem &problem) {
                                  [&](const TimeInterval &s) { return s.lo <= problem.t0 && problem.t0 <= s.hi; });
     if (it == iv.end())
       return finish("start blocked");
+    if (!leadsToGoal(start))
+      return finish("no path");
     const int si = static_cast<int>(it - iv.begin());
     best[static_cast<size_t>(start)][static_cast<size_t>(si)] = problem.t0;
     nodes.push_back({start, si, problem.t0, problem.t0, -1, 0, 0});
@@ -306,16 +352,16 @@ SippResult planSipp(const SippProblem &problem) {
     for (int e : rm.outEdges(x)) {
       const RoadmapEdge &edge = rm.edge(e);
       const int y = edge.to;
-      if (!canWait[static_cast<size_t>(y)] && onPath[static_cast<size_t>(y)])
+      if ((!canWait(y) && onPath[static_cast<size_t>(y)]) || !leadsToGoal(y))
         continue;
       const size_t mark = pathBlocked.size();
       for (const auto &b : blockedOf(e))
         pathBlocked.push_back({b.lo - offset, b.hi - offset});
       path.push_back(e);
       const double reach = offset + edge.duration;
-      if (canWait[static_cast<size_t>(y)] || isGoal[static_cast<size_t>(y)])
+      if (canWait(y) || isGoal(y))
         emit(from, windowHi, y, reach);
-      if (!canWait[static_cast<size_t>(y)] && path.size() < problem.maxChain) {
+      if (!canWait(y) && path.size() < problem.maxChain) {
         onPath[static_cast<size_t>(y)] = 1;
         self(self, from, windowHi, y, reach);
         onPath[static_cast<size_t>(y)] = 0;
@@ -338,11 +384,11 @@ SippResult planSipp(const SippProblem &problem) {
     bestHere = std::numeric_limits<double>::quiet_NaN();
     ++res.expansions;
     const TimeInterval here = (*intervals[static_cast<size_t>(n.v)])[static_cast<size_t>(n.interval)];
-    if (isGoal[static_cast<size_t>(n.v)] && here.hi == kInf) {
+    if (isGoal(n.v) && here.hi == kInf) {
       goalNode = top.node;
       break;
     }
-    const bool wait = canWait[static_cast<size_t>(n.v)];
+    const bool wait = canWait(n.v);
     onPath[static_cast<size_t>(n.v)] = !wait;
     extend(extend, top.node, wait ? here.hi : n.g, n.v, 0.0);
     onPath[static_cast<size_t>(n.v)] = 0;

@@ -70,8 +70,21 @@ struct SippProblem {
   /// edge. A tree has no cycles, so a kinodynamic RRT tree of a second-order robot (at rest
   /// only at its root) is searched with no practical limit.
   size_t maxChain = 32;
+  /// When given, per roadmap vertex a lower bound on the time from it to a goal vertex
+  /// (timeToGoal: the drive along roadmap edges ignoring the keep-outs), +infinity where
+  /// no goal vertex can be reached, so the search never enters those vertices; the A*
+  /// heuristic is then the larger of it and the straight-line bound. Without it, the
+  /// straight-line bound alone: the search enters every branch of a tree that points
+  /// towards the goal, whether or not it leads there.
+  const std::vector<double> *timeToGoal = nullptr;
   Deadline deadline = Deadline(10.0);
 };
+
+/// Shortest driving time along the roadmap's edges from every vertex to a goal vertex of `q`
+/// (Model::distance to q.goal within q.goalTolerance), ignoring keep-outs and waits, by a
+/// backward Dijkstra search: admissible and consistent for planSipp (SippProblem::timeToGoal);
+/// +infinity where no goal vertex is reachable.
+std::vector<double> timeToGoal(const Roadmap &roadmap, const RobotQuery &q);
 
 struct SippResult {
   bool success = false;

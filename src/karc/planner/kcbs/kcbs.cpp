@@ -105,6 +105,7 @@ public:
         q.keepOuts.push_back(k);
     q.maxChain = std::numeric_limits<size_t>::max(); // trees and their branches have no cycles
     q.deadline = deadline;
+    q.timeToGoal = &rb.toGoal;
     auto query = [&]() -> std::optional<std::vector<Trajectory>> {
       ++counters_.sippQueries;
       SippResult r = planSipp(q);
@@ -149,6 +150,10 @@ private:
     std::unique_ptr<KinoRrtTree> tree;
     std::unique_ptr<Roadmap> roadmap;
     std::vector<int> vertexOf{0}; ///< roadmap vertex of each tree node
+    /// timeToGoal of the roadmap as it is: SIPP's heuristic, which keeps it off the branches
+    /// that do not reach the goal region (most of a tree)
+    std::vector<double> toGoal;
+    RobotQuery query;
   };
 
   /// Robot i's tree and roadmap, created on its first query (only its own calls touch it).
@@ -163,6 +168,8 @@ private:
       rb.tree = std::make_unique<KinoRrtTree>(p);
       rb.roadmap = std::make_unique<Roadmap>(*inst_.robots[static_cast<size_t>(i)].model);
       rb.roadmap->addVertex(p.robots.front().start);
+      rb.query = p.robots.front();
+      rb.toGoal = timeToGoal(*rb.roadmap, rb.query);
     }
     return rb;
   }
@@ -176,6 +183,7 @@ private:
       rb.vertexOf.push_back(rb.roadmap->addVertex(e.motion.states.back()));
       rb.roadmap->addEdge(rb.vertexOf[static_cast<size_t>(e.parent)], rb.vertexOf.back(), std::move(e.motion));
     }
+    rb.toGoal = timeToGoal(*rb.roadmap, rb.query);
   }
 
   /// A trajectory from the start as a chain of roadmap edges of up to kBranchSteps steps.
@@ -191,6 +199,7 @@ private:
       rb.roadmap->addEdge(from, to, std::move(piece));
       from = to;
     }
+    rb.toGoal = timeToGoal(*rb.roadmap, rb.query);
   }
 
   const Instance &inst_;
