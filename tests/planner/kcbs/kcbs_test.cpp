@@ -47,6 +47,15 @@ TEST(Kcbs, OpenCross8WithFocal) {
   expectSolved(inst, plan(inst, "sipp", 2, 1, 0, 1.5));
 }
 
+// Plain best-first CBS with bypasses: on seed 2 children that cost no more and conflict less
+// replace their parents' trajectories, and the 8-robot open cross is solved.
+TEST(Kcbs, OpenCross8BestFirstWithBypass) {
+  const Instance inst = makeScenario("open-cross", 8, "unicycle1");
+  const PlanResult r = plan(inst, "sipp", 2, 2);
+  expectSolved(inst, r);
+  EXPECT_GT(r.stats["bypasses"].get<int>(), 0);
+}
+
 TEST(Kcbs, Swap2UnicycleSphere) {
   const Instance inst = loadInstance(std::string(KARC_DATA_DIR) + "/instances/dbcbs/swap2_unicycle_sphere.yaml");
   expectSolved(inst, plan(inst));

@@ -165,6 +165,7 @@ nlohmann::json CbsStats::toJson() const {
           {"low_level_calls", lowLevelCalls},
           {"low_level_failures", lowLevelFailures},
           {"merges", merges},
+          {"bypasses", bypasses},
           {"max_constraints_per_robot", maxConstraints}};
 }
 
@@ -343,6 +344,21 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
                                                              other, node.paths[static_cast<size_t>(other)]->motion, c));
         children[static_cast<size_t>(s)] = makeChild(id, members(node, robot), std::move(k), node.group);
       });
+    }
+    if (opt.bypass && children.size() == 2) {
+      const auto by = std::find_if(children.begin(), children.end(), [&](const std::optional<Node> &k) {
+        return k && k->cost <= node.cost * (1.0 + kCostTie) && k->conflicts.size() < node.conflicts.size();
+      });
+      if (by != children.end()) {
+        Node &self = nodes[static_cast<size_t>(id)];
+        self.paths = std::move((*by)->paths);
+        self.conflicts = std::move((*by)->conflicts);
+        self.conflict = (*by)->conflict;
+        self.cost = (*by)->cost;
+        open.insert({self.cost, id});
+        ++res.stats.bypasses;
+        continue;
+      }
     }
     for (auto &child : children) {
       if (!child)

@@ -76,6 +76,11 @@ struct CbsOptions {
   /// times the least, the one with the fewest pairs of robots in conflict (the focal list of
   /// ECBS, Barer, Sharon, Stern, Felner 2014); 1: plain best-first CBS.
   double focal = 1.0;
+  /// Bypass (Boyarski, Felner, Sharon, Stern, "Don't split, try to work around it",
+  /// IJCAI 2015): when a child costs no more than its parent and has fewer pairs of robots
+  /// in conflict, the parent takes the child's trajectories (they keep all of the parent's
+  /// constraints) and goes back into the open list, instead of splitting.
+  bool bypass = false;
   std::string name = "cbs"; ///< prefix of the progress lines (logged at Info)
   /// When set, called with a progress line after each node with a conflict is expanded,
   /// on the thread that called searchConstraintTree.
@@ -90,6 +95,7 @@ struct CbsStats {
   int lowLevelCalls = 0;      ///< low-level plans (one per robot at the root, one per child)
   int lowLevelFailures = 0;   ///< of which found nothing
   int merges = 0;             ///< merged children created
+  int bypasses = 0;           ///< expansions that took a child's trajectories instead of splitting
   double lowLevelSeconds = 0; ///< in the low level, summed over threads
   double conflictSeconds = 0; ///< in the first-conflict search
   int maxConstraints = 0;     ///< most constraints on one robot in a generated node

@@ -249,6 +249,7 @@ public:
     o.threads = resolveThreads(opts.threads);
     o.mergeBound = opts.mergeBound;
     o.focal = opts.focal;
+    o.bypass = true;
     o.name = name();
     o.onExpand = [&](const std::string &line) { reportProgress(opts, clock.seconds(), "node", -1.0, line); };
     const auto low = makeKcbsLowLevel(inst, opts.kcbsLowLevel, opts.seed);
