@@ -162,7 +162,10 @@ std::vector<Violation> checkKeepOuts(const Motion &motion, const std::vector<Mot
   return out;
 }
 
-CheckReport checkSolution(const Instance &inst, const Solution &sol) {
+namespace {
+
+/// checkSolution, or with only >= 0 the part of it that involves robot `only`.
+CheckReport check(const Instance &inst, const Solution &sol, int only) {
   CheckReport rep;
   if (sol.result.size() != inst.robots.size()) {
     rep.violations.push_back(make(ViolationKind::Length, -1, -1, 0,
@@ -172,7 +175,13 @@ CheckReport checkSolution(const Instance &inst, const Solution &sol) {
   }
   std::vector<Motion> motions;
   bool wellFormed = true;
+  const auto involved = [only](size_t i) { return only < 0 || static_cast<int>(i) == only; };
   for (size_t i = 0; i < inst.robots.size(); ++i) {
+    if (!involved(i)) {
+      rep.cost += sol.result[i].duration();
+      rep.makespan = std::max(rep.makespan, sol.result[i].duration());
+      continue;
+    }
     auto v = checkTrajectory(inst.env, queryOf(inst, static_cast<int>(i)), sol.result[i], static_cast<int>(i));
     for (const auto &x : v)
       wellFormed &=
@@ -204,7 +213,9 @@ CheckReport checkSolution(const Instance &inst, const Solution &sol) {
     return firstContact(bodies[i], bodies[j], 0.0, rep.makespan);
   };
   for (size_t i = 0; i < motions.size(); ++i)
-    for (size_t j = i + 1; j < motions.size(); ++j)
+    for (size_t j = i + 1; j < motions.size(); ++j) {
+      if (!involved(i) && !involved(j))
+        continue;
       if (auto c = conflict(i, j)) {
         const bool discs = shapes[i].isDisc() && shapes[j].isDisc();
         Violation v =
@@ -215,7 +226,16 @@ CheckReport checkSolution(const Instance &inst, const Solution &sol) {
         v.other = static_cast<int>(j);
         rep.violations.push_back(v);
       }
+    }
   return rep;
+}
+
+} // namespace
+
+CheckReport checkSolution(const Instance &inst, const Solution &sol) { return check(inst, sol, -1); }
+
+CheckReport checkRobotInSolution(const Instance &inst, const Solution &sol, int robot) {
+  return check(inst, sol, robot);
 }
 
 std::string describe(const Violation &v) {

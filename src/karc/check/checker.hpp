@@ -50,6 +50,12 @@ struct CheckReport {
 /// The whole solution: every robot alone, then every pair over [0, makespan].
 CheckReport checkSolution(const Instance &inst, const Solution &sol);
 
+/// What checkSolution tests that involves `robot`: its trajectory alone and its
+/// separation from every other robot, by the same rules. When sol without `robot` is
+/// valid (say, robot's trajectory was replaced in a valid plan), sol is valid exactly when
+/// this finds nothing, in n - 1 pair tests instead of n (n - 1) / 2.
+CheckReport checkRobotInSolution(const Instance &inst, const Solution &sol, int robot);
+
 /// "robot 2 step 14 t=1.400: kind: message"
 std::string describe(const Violation &v);
 

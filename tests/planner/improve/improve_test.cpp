@@ -70,6 +70,29 @@ TEST(Improve, OpenCross4MakespanWithinOneAndAHalfFreeFlow) {
   EXPECT_GE(r.stats["improve"]["accepted"].get<int>(), 1);
 }
 
+// The decoupled RRT's trajectories wander (2.5x their free flow here); planned again from
+// their guides among the others (replan), they leave the loops the local re-optimisation
+// keeps. Over two seeds at least one robot is replanned, and the plan stays valid.
+TEST(Improve, ReplansRrtDetoursFromTheirGuides) {
+  const Instance inst = makeScenario("open-cross", 2, "unicycle1");
+  int replanned = 0;
+  for (unsigned seed : {2u, 3u}) {
+    const PlanResult first = makePlanner("decoupled-rrt")->solve(inst, options(seed));
+    ASSERT_TRUE(first.solution.solved);
+    Solution sol = first.solution;
+    ImproveOptions io;
+    io.threads = 2;
+    io.seed = seed;
+    io.maxRounds = 2;
+    const ImproveStats st = improveSolution(inst, sol, io);
+    const CheckReport rep = checkSolution(inst, sol);
+    ASSERT_TRUE(rep.valid()) << describe(rep.violations.front());
+    EXPECT_LT(sol.cost, 0.7 * first.solution.cost) << "seed " << seed;
+    replanned += st.replanned;
+  }
+  EXPECT_GE(replanned, 1);
+}
+
 TEST(Improve, SameAnswerWithOneAndTwoThreads) {
   const Instance inst = makeScenario("open-cross", 4, "unicycle1");
   const PlanResult first = makePlanner("karc")->solve(inst, options(2));

@@ -1,7 +1,9 @@
 #include "karc/planner/improve/improve.hpp"
 
 #include "karc/check/checker.hpp"
+#include "karc/engine/guide/guide.hpp"
 #include "karc/engine/optimize/optimizer.hpp"
+#include "karc/engine/optimize/prioritized.hpp"
 #include "karc/planner/improve/waits.hpp"
 #include "karc/util/deadline.hpp"
 #include "karc/util/log.hpp"
@@ -28,6 +30,11 @@ constexpr int kPasses = 3;
 constexpr double kMinGain = 1e-3;
 /// Rounds stop when one lowers the cost by less than this share.
 constexpr double kMinRoundGain = 1e-3;
+/// A robot is planned again from its guide when its duration exceeds this multiple of
+/// its guide's length at top speed (a detour or a long wait the local re-optimisation keeps).
+constexpr double kReplanRatio = 1.25;
+/// Time for a robot's guide path (s).
+constexpr double kGuideBudget = 1.0;
 
 /// The trajectory's states at times k D / T, k = 0..T (D its duration), linear between its
 /// states, angles the short way.
@@ -55,14 +62,11 @@ std::vector<Vec> sampleAtEqualTimes(const Model &model, const Trajectory &traj, 
 
 /// Robot i's trajectory re-optimised among the others' trajectories in `sol` (kPasses times
 /// in a row while it gets shorter), or nullopt when the optimiser finds no valid shorter one.
-std::optional<Trajectory> reoptimize(const Instance &inst, const Solution &sol, int i, const ImproveOptions &opts) {
+std::optional<Trajectory> reoptimize(const Instance &inst, const Solution &sol, int i,
+                                     const std::vector<Motion> &others, const ImproveOptions &opts) {
   const RobotSpec &r = inst.robots[static_cast<size_t>(i)];
-  std::vector<Motion> others;
-  for (size_t j = 0; j < inst.robots.size(); ++j)
-    if (static_cast<int>(j) != i)
-      others.push_back(motionOf(*inst.robots[j].model, inst.robots[j].footprint, sol.result[j], inst.robots[j].radius));
   std::optional<Trajectory> best;
-  for (int pass = 0; pass < kPasses; ++pass) {
+  for (int pass = 0; pass < kPasses && !opts.deadline.expired(); ++pass) {
     const Trajectory &cur = best ? *best : sol.result[static_cast<size_t>(i)];
     const double D = cur.duration();
     const int T = std::max(8, static_cast<int>(std::ceil(D / kMaxStepDuration - 1e-9)));
@@ -86,6 +90,36 @@ std::optional<Trajectory> reoptimize(const Instance &inst, const Solution &sol, 
   return best;
 }
 
+/// Robot i planned again among the others from its own guide path: timed around them by
+/// the corridor search and optimised (prioritised optimisation of one robot), as K-ARC's
+/// prioritised level plans a robot. Unlike reoptimize it may leave the current
+/// trajectory's homotopy, so it removes the loops of RRT-level answers.
+std::optional<Trajectory> replan(const Instance &inst, int i, const GuidePath &guide, const std::vector<Motion> &others,
+                                 const ImproveOptions &opts) {
+  PrioritizedProblem p;
+  p.env = &inst.env;
+  p.robots = {queryOf(inst, i)};
+  p.warm = {guide.states};
+  p.steps = {stepsForWarmStart(*p.robots.front().model, guide.states.size())};
+  p.keepOuts = others;
+  p.order = {0};
+  p.beta = opts.effortWeight;
+  p.deadline = opts.deadline;
+  PrioritizedResult r = prioritizedOptimize(p);
+  if (!r.success)
+    return std::nullopt;
+  return std::move(r.trajs.front());
+}
+
+/// The others' trajectories of `sol` as robot i's keep-outs.
+std::vector<Motion> othersOf(const Instance &inst, const Solution &sol, int i) {
+  std::vector<Motion> others;
+  for (size_t j = 0; j < inst.robots.size(); ++j)
+    if (static_cast<int>(j) != i)
+      others.push_back(motionOf(*inst.robots[j].model, inst.robots[j].footprint, sol.result[j], inst.robots[j].radius));
+  return others;
+}
+
 } // namespace
 
 ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveOptions &opts) {
@@ -95,6 +129,10 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
   sol.updateCost();
   st.costOverTime.push_back({opts.clockOffset, sol.cost});
   const int threads = resolveThreads(opts.threads);
+  // Guide paths, for robots planned again (replan); each robot's own seed, so that they do
+  // not depend on the thread count.
+  std::vector<std::optional<GuidePath>> guides(static_cast<size_t>(n));
+  std::vector<char> guided(static_cast<size_t>(n), 0);
   while (st.rounds < opts.maxRounds && !opts.deadline.expired()) {
     ++st.rounds;
     // Waits first: exact and cheap, and what they leave is what the optimiser starts from.
@@ -102,7 +140,29 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
     st.waitsCut += ws.cut;
     // Every robot against the same plan, so that the candidates do not depend on scheduling.
     std::vector<std::optional<Trajectory>> cand(static_cast<size_t>(n));
-    parallelFor(n, threads, [&](int i) { cand[static_cast<size_t>(i)] = reoptimize(inst, sol, i, opts); });
+    std::vector<char> replanned(static_cast<size_t>(n), 0);
+    parallelFor(n, threads, [&](int i) {
+      if (opts.deadline.expired())
+        return; // no new work once the time is up
+      const auto u = static_cast<size_t>(i);
+      const std::vector<Motion> others = othersOf(inst, sol, i);
+      cand[u] = reoptimize(inst, sol, i, others, opts);
+      const RobotSpec &r = inst.robots[u];
+      if (!guided[u]) {
+        GuideOptions go;
+        go.seed = opts.seed * 7919u + static_cast<unsigned>(i);
+        go.deadline = opts.deadline.sub(kGuideBudget);
+        guides[u] = planGuide(inst.env, queryOf(inst, i), go);
+        guided[u] = 1;
+      }
+      const double D = (cand[u] ? *cand[u] : sol.result[u]).duration();
+      if (!guides[u] || opts.deadline.expired() || D <= kReplanRatio * guides[u]->length / r.model->maxSpeed())
+        return;
+      if (auto t = replan(inst, i, *guides[u], others, opts); t && t->duration() < D - kMinGain) {
+        cand[u] = std::move(t);
+        replanned[u] = 1;
+      }
+    });
     st.attempts += n;
     int accepted = 0;
     for (int i = 0; i < n; ++i) {
@@ -111,10 +171,12 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
       Solution trial = sol;
       trial.result[static_cast<size_t>(i)] = std::move(*cand[static_cast<size_t>(i)]);
       trial.updateCost();
-      // Candidates were planned around the others' previous trajectories: the checker decides.
-      if (trial.cost < sol.cost && checkSolution(inst, trial).valid()) {
+      // Candidates were planned around the others' previous trajectories: the checker decides
+      // (on what involves robot i; the rest of the plan is unchanged and valid).
+      if (trial.cost < sol.cost && checkRobotInSolution(inst, trial, i).valid()) {
         sol = std::move(trial);
         ++accepted;
+        st.replanned += replanned[static_cast<size_t>(i)];
       }
     }
     st.accepted += accepted;
@@ -142,6 +204,7 @@ PlanResult planAndImprove(Planner &planner, const Instance &inst, const PlanOpti
   ImproveOptions io;
   io.effortWeight = opts.effortWeight;
   io.maxRounds = opts.improveRounds;
+  io.seed = opts.seed;
   io.threads = opts.threads;
   io.deadline = Deadline(opts.timeLimit - 0.25 - first);
   io.clockOffset = first;
@@ -149,11 +212,9 @@ PlanResult planAndImprove(Planner &planner, const Instance &inst, const PlanOpti
   res.stats["cost_over_time"] = nlohmann::json::array();
   for (const auto &[t, c] : st.costOverTime)
     res.stats["cost_over_time"].push_back({{"t", t}, {"cost", c}});
-  res.stats["improve"] = {{"rounds", st.rounds},
-                          {"attempts", st.attempts},
-                          {"accepted", st.accepted},
-                          {"waits_cut", st.waitsCut},
-                          {"runtime", clock.seconds() - first}};
+  res.stats["improve"] = {{"rounds", st.rounds},      {"attempts", st.attempts},
+                          {"accepted", st.accepted},  {"replanned", st.replanned},
+                          {"waits_cut", st.waitsCut}, {"runtime", clock.seconds() - first}};
   finalizeResult(inst, planner.name(), clock.seconds(), res);
   return res;
 }

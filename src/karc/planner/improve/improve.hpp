@@ -2,8 +2,10 @@
 // cuts waits out of the plan where the others allow (waits.hpp), then every robot's
 // whole trajectory is re-optimised by the free-time optimiser (engine/optimize) with all
 // other robots' trajectories as moving keep-outs, warm-started from its current
-// trajectory sampled at equal times; a change is kept only when the checker accepts the
-// whole plan with it and the robot's duration, hence the cost, falls. Rounds optimise
+// trajectory sampled at equal times, and robots far slower than their guide path allows
+// are also planned again from it (timed corridor, then the optimiser); a change is kept
+// only when the checker accepts the plan with it and the robot's duration, hence the
+// cost, falls. Rounds optimise
 // every robot against the same plan (in parallel) and accept in index order, so the
 // answer does not depend on the thread count.
 #pragma once
@@ -20,13 +22,15 @@ struct ImproveOptions {
   double effortWeight = kDefaultEffortWeight; ///< the optimiser's beta
   int maxRounds = 8;                          ///< rounds over all robots; stops early when one changes nothing
   int threads = 0;                            ///< 0: all cores
+  unsigned seed = 0;                          ///< guide paths of robots planned again
   Deadline deadline = Deadline::never();
   double clockOffset = 0.0; ///< added to the times of costOverTime (time already spent planning)
 };
 
 struct ImproveStats {
   int rounds = 0, attempts = 0, accepted = 0;
-  int waitsCut = 0; ///< waits cut out at the start of the rounds (cutWaits)
+  int replanned = 0; ///< accepted changes that planned a robot again from its guide
+  int waitsCut = 0;  ///< waits cut out at the start of the rounds (cutWaits)
   /// (seconds since planning began, cost) after the first plan and after every round.
   std::vector<std::pair<double, double>> costOverTime;
 };
