@@ -259,5 +259,20 @@ TEST(Footprint, CoverDiscsContainEveryPartAtAnyPose) {
   EXPECT_DOUBLE_EQ(disc.coverRadius(), 0.3);
 }
 
+TEST(Footprint, DiscOfRadiusIsNoPartsOrOneCentredDisc) {
+  EXPECT_TRUE(Footprint{}.isDiscOfRadius());
+  EXPECT_TRUE(Footprint::disc(0.3).isDiscOfRadius());
+  Footprint offCentre = Footprint::disc(0.3);
+  offCentre.parts[0].offset = Eigen::Vector2d(0.1, 0.0);
+  EXPECT_FALSE(offCentre.isDiscOfRadius());
+  const Footprint box = Footprint::box(0.5, 0.25, 2);
+  EXPECT_FALSE(box.isDiscOfRadius());
+  EXPECT_DOUBLE_EQ(passRadius(Footprint{}, 0.4), 0.4);
+  EXPECT_DOUBLE_EQ(passRadius(box, 0.6), box.coverRadius());
+  const RobotQuery q{nullptr, 0.4, {}, {}, 0.2, {}};
+  EXPECT_TRUE(q.shape().isDisc());
+  EXPECT_DOUBLE_EQ(q.shape().parts[0].radius, 0.4);
+}
+
 } // namespace
 } // namespace karc

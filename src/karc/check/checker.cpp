@@ -82,7 +82,7 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
       out.push_back(make(ViolationKind::Length, robot, -1, t0, "control of wrong dimension"));
       return out;
     }
-  const bool disc = q.footprint.parts.empty() || q.footprint.isDisc();
+  const bool disc = q.footprint.isDiscOfRadius();
   if (m.distance(traj.states.front(), q.start) > 1e-9)
     out.push_back(make(ViolationKind::Start, robot, 0, t0, "first state is not the start"));
   double t = t0;

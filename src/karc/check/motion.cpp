@@ -43,7 +43,7 @@ Motion motionOf(const Model &model, const Trajectory &traj, double radius, doubl
 
 Motion motionOf(const Model &model, const Footprint &footprint, const std::vector<Vec> &states,
                 const std::vector<double> &times, double radius) {
-  if (footprint.parts.empty() || footprint.isDisc())
+  if (footprint.isDiscOfRadius())
     return motionOf(model, std::vector<FootprintPart>{}, states, times, radius);
   return motionOf(model, footprint.cover().parts, states, times, radius);
 }

@@ -12,6 +12,8 @@ struct RobotQuery {
   Vec start, goal;
   double goalTolerance = 0.2;
   Footprint footprint; ///< what the checker tests; none: the disc of `radius`
+
+  Footprint shape() const { return footprint.parts.empty() ? Footprint::disc(radius) : footprint; }
 };
 
 /// Robot `robot` of the instance: its model, radius, start, goal, the goal tolerance and footprint.

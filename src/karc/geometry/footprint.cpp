@@ -42,6 +42,8 @@ bool Footprint::isDisc() const {
   return parts.size() == 1 && parts[0].shape == FootprintPart::Shape::Disc && parts[0].offset.isZero(0.0);
 }
 
+bool Footprint::isDiscOfRadius() const { return parts.empty() || isDisc(); }
+
 double Footprint::coveringRadius() const {
   double r = 0.0;
   for (const auto &p : parts)
@@ -77,7 +79,7 @@ double Footprint::coverRadius() const {
 }
 
 double passRadius(const Footprint &footprint, double radius) {
-  return footprint.parts.empty() || footprint.isDisc() ? radius : footprint.coverRadius();
+  return footprint.isDiscOfRadius() ? radius : footprint.coverRadius();
 }
 
 PartPose partPose(const FootprintPart &part, const Eigen::Vector3d &position, double angle) {

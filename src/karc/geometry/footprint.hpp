@@ -35,6 +35,10 @@ struct Footprint {
   static Footprint box(double halfLength, double halfWidth, int angle);
   /// A single disc/sphere centred on the position: the closed-form tests apply.
   bool isDisc() const;
+  /// The robot is the disc of its radius (RobotQuery::radius, RobotSpec::radius): no parts
+  /// (robots built in code) or a single centred disc. The radius alone then decides every
+  /// test; otherwise the planners keep cover() clear and the checker tests the parts.
+  bool isDiscOfRadius() const;
   /// Radius of the smallest disc around the position that covers every part at any heading.
   double coveringRadius() const;
   /// Discs that together cover every part at every pose, each turning with its part: a disc

@@ -359,7 +359,7 @@ std::optional<std::vector<GuidePath>> plan(const Environment &env, const std::ve
     g.radius.push_back(passRadius(q.footprint, q.radius));
     // A box footprint's centre path keeps its cover discs' radius from the obstacles (the
     // optimiser then keeps each cover disc clear), or less where a start or goal has less.
-    const bool disc = q.footprint.parts.empty() || q.footprint.isDisc();
+    const bool disc = q.footprint.isDiscOfRadius();
     const double r = disc ? q.radius : std::min(q.footprint.coverRadius(), tight);
     g.obstacle.push_back(std::max(r, std::min(r + opt.clearance, tight)));
   }

@@ -10,7 +10,7 @@
 namespace karc::kinorrt {
 
 bool hitsObstacle(const Environment &env, const RobotQuery &q, const Vec &x, const Vec &y) {
-  if (q.footprint.parts.empty() || q.footprint.isDisc())
+  if (q.footprint.isDiscOfRadius())
     return env.collidingObstacle(q.model->position(x), q.model->position(y), q.radius) >= 0;
   return sweptObstacle(env, q.footprint, *q.model, x, y) >= 0;
 }
@@ -25,9 +25,9 @@ Layout::Layout(const KinoRrtProblem &p) : pb(&p) {
       angle[static_cast<size_t>(xDim + k)] = 1;
     xDim += q.model->stateDim();
     uDim += q.model->controlDim();
-    const bool disc = q.footprint.parts.empty() || q.footprint.isDisc();
+    const bool disc = q.footprint.isDiscOfRadius();
     cover.push_back(disc ? std::vector<FootprintPart>{} : q.footprint.cover().parts);
-    shape.push_back(q.footprint.parts.empty() ? Footprint::disc(q.radius) : q.footprint);
+    shape.push_back(q.shape());
   }
   angle.push_back(0); // time
   brakes = p.restAtEnd;

@@ -248,7 +248,7 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
   c.obstacleClearance = std::sqrt(want * want + half * half);
   // A box footprint keeps its cover discs clear; a disc's centre moves at most
   // vmax + (angle rate) |offset|.
-  if (!p.query.footprint.parts.empty() && !p.query.footprint.isDisc()) {
+  if (!p.query.footprint.isDiscOfRadius()) {
     c.discs = p.query.footprint.cover().parts;
     s.discs = c.discs;
     for (const FootprintPart &d : c.discs) {

@@ -32,7 +32,7 @@ struct OwnDiscs {
 
 OwnDiscs ownDiscs(const Model &model, const Footprint &footprint, double radius) {
   OwnDiscs o{&model, {}};
-  if (footprint.parts.empty() || footprint.isDisc()) {
+  if (footprint.isDiscOfRadius()) {
     o.discs.push_back(FootprintPart::disc(radius));
     return o;
   }
