@@ -1,4 +1,5 @@
-# The Python module karc (karc_module.cpp, docs/python.md), built when pybind11 (pybind11-dev),
+# The Python module karc (karc_module.cpp: the bindings; convert.cpp: Python data to and from
+# the library's types; plan.cpp: karc.plan; docs/python.md), built when pybind11 (pybind11-dev),
 # Python's headers (python3-dev) and numpy (python3-numpy) are installed; skipped otherwise.
 # Debian's interpreter comes first, being the one those packages are for, ahead of any other
 # python3 on PATH (pyenv, a virtualenv); -DPython3_EXECUTABLE=... chooses another.
@@ -21,7 +22,7 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND OR KARC_NO_NUMPY)
   return()
 endif()
 
-pybind11_add_module(karc_python karc_module.cpp)
+pybind11_add_module(karc_python karc_module.cpp convert.cpp plan.cpp)
 set_target_properties(karc_python PROPERTIES OUTPUT_NAME karc LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(karc_python PRIVATE karclib)
 target_compile_options(karc_python PRIVATE -Wall -Wextra)

@@ -2,6 +2,9 @@
 // data or generated (the paper's scenarios), every planner of the library with the GIL
 // released and Ctrl-C cancelling the run, the checker and the two renderers. Bad input raises
 // karc.InputError with the command line's one-line message.
+#include "convert.hpp"
+#include "plan.hpp"
+
 #include "karc/karc.hpp"
 #include "karc/render/html.hpp"
 #include "karc/render/svg.hpp"
@@ -11,225 +14,15 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <cmath>
-#include <condition_variable>
-#include <deque>
-#include <exception>
 #include <filesystem>
-#include <mutex>
 #include <optional>
-#include <thread>
 
 namespace py = pybind11;
 
 namespace karc {
 namespace {
 
-/// Where karc.Instance(...) errors point: the data came from Python, not from a file.
-constexpr const char *kInstanceSource = "karc.Instance";
-
-/// Python data (dicts, lists, tuples, numbers, strings, numpy arrays and scalars) as JSON,
-/// which is YAML that parseInstance reads: one reader, one set of checks and messages.
-nlohmann::json toJson(py::handle h, const std::string &field) {
-  const std::string where = field.empty() ? "" : field + ": ";
-  if (h.is_none())
-    return nullptr;
-  if (py::isinstance<py::bool_>(h))
-    return h.cast<bool>();
-  if (py::isinstance<py::str>(h))
-    return h.cast<std::string>();
-  if (py::isinstance<py::int_>(h) || py::isinstance<py::float_>(h)) {
-    const double v = h.cast<double>();
-    if (!std::isfinite(v))
-      inputError(kInstanceSource, 0, field, "expected a finite number, got " + py::str(h).cast<std::string>());
-    return v;
-  }
-  if (py::hasattr(h, "tolist") && !py::isinstance<py::dict>(h)) // numpy arrays and scalars
-    return toJson(h.attr("tolist")(), field);
-  if (py::isinstance<py::dict>(h)) {
-    nlohmann::json out = nlohmann::json::object();
-    for (const auto &[key, value] : h.cast<py::dict>()) {
-      if (!py::isinstance<py::str>(key))
-        inputError(kInstanceSource, 0, field, "expected string keys, got " + py::repr(key).cast<std::string>());
-      const std::string k = key.cast<std::string>();
-      out[k] = toJson(value, field.empty() ? k : field + "." + k);
-    }
-    return out;
-  }
-  if (py::isinstance<py::list>(h) || py::isinstance<py::tuple>(h)) {
-    nlohmann::json out = nlohmann::json::array();
-    size_t i = 0;
-    for (const auto &item : h)
-      out.push_back(toJson(item, field + "[" + std::to_string(i++) + "]"));
-    return out;
-  }
-  inputError(kInstanceSource, 0, field,
-             "cannot use a value of type " + py::str(py::type::of(h).attr("__name__")).cast<std::string>());
-}
-
-Instance makeInstance(py::object min, py::object max, py::object robots, py::object obstacles, double goalTolerance,
-                      const std::string &name) {
-  nlohmann::json doc;
-  doc["name"] = name;
-  doc["environment"]["min"] = toJson(min, "environment.min");
-  doc["environment"]["max"] = toJson(max, "environment.max");
-  doc["environment"]["obstacles"] = toJson(obstacles, "environment.obstacles");
-  doc["robots"] = toJson(robots, "robots");
-  doc["goal_tolerance"] = goalTolerance;
-  try {
-    Instance inst = parseInstance(doc.dump(), kInstanceSource);
-    for (auto &r : inst.robots)
-      r.line = 0;
-    for (auto &o : inst.env.obstacles)
-      o.line = 0;
-    return inst;
-  } catch (const InputError &e) {
-    // The JSON text is one line, so a line number would say nothing: drop it.
-    std::string what = e.what();
-    const std::string prefix = std::string(kInstanceSource) + ":1: ";
-    if (what.rfind(prefix, 0) == 0)
-      what = std::string(kInstanceSource) + ": " + what.substr(prefix.size());
-    throw InputError(what);
-  }
-}
-
-py::array_t<double> matrixOf(const std::vector<Vec> &rows, Eigen::Index width) {
-  py::array_t<double> out({static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(width)});
-  auto view = out.mutable_unchecked<2>();
-  for (size_t i = 0; i < rows.size(); ++i)
-    for (Eigen::Index j = 0; j < width; ++j)
-      view(static_cast<py::ssize_t>(i), j) = rows[i][j];
-  return out;
-}
-
-py::array_t<double> vectorOf(const Vec &v, Eigen::Index size) {
-  py::array_t<double> out(static_cast<py::ssize_t>(size));
-  auto view = out.mutable_unchecked<1>();
-  for (Eigen::Index j = 0; j < size; ++j)
-    view(j) = v[j];
-  return out;
-}
-
-std::vector<Vec> rowsOf(const py::array_t<double, py::array::c_style | py::array::forcecast> &a,
-                        const std::string &field) {
-  if (a.ndim() != 2)
-    inputError("karc.Trajectory", 0, field,
-               "expected a 2-D array (one row per step), got " + std::to_string(a.ndim()) + "-D");
-  std::vector<Vec> rows(static_cast<size_t>(a.shape(0)), Vec(a.shape(1)));
-  auto view = a.unchecked<2>();
-  for (py::ssize_t i = 0; i < a.shape(0); ++i)
-    for (py::ssize_t j = 0; j < a.shape(1); ++j)
-      rows[static_cast<size_t>(i)][j] = view(i, j);
-  return rows;
-}
-
-/// A solution as Python sees it: the library's Solution plus the planner's stats.
-struct PySolution {
-  Solution solution;
-  nlohmann::json stats = nlohmann::json::object();
-};
-
-py::object toPython(const nlohmann::json &j) { return py::module_::import("json").attr("loads")(j.dump()); }
-
-/// "name: must be from lo to hi, got v", as the command line says it of its options.
-template <class T> void requireIn(const char *name, T v, T lo, T hi) {
-  if (v < lo || v > hi)
-    inputError(name, 0, "",
-               "must be from " + formatDouble(double(lo)) + " to " + formatDouble(double(hi)) + ", got " +
-                   formatDouble(double(v)));
-}
-
-PySolution plan(const Instance &inst, const std::string &plannerName, double timeLimit, unsigned seed, int threads,
-                int segments, const std::string &kcbsLowLevel, int mergeBound, double focal, double effortWeight,
-                int improve, bool shortenRrt, py::object progress) {
-  auto planner = makePlanner(plannerName);
-  if (!planner) {
-    std::string known;
-    for (const auto &n : plannerNames())
-      known += (known.empty() ? "" : ", ") + n;
-    inputError("planner", 0, "", "unknown planner '" + plannerName + "' (known: " + known + ")");
-  }
-  requireIn("time_limit", timeLimit, 0.001, 1e7);
-  requireIn("threads", threads, 0, 1024);
-  requireIn("segments", segments, 0, 10000);
-  requireIn("merge_bound", mergeBound, 0, 1000000);
-  requireIn("focal", focal, 1.0, 100.0);
-  requireIn("effort_weight", effortWeight, 0.0, 100.0);
-  requireIn("improve", improve, 0, 100);
-  if (kcbsLowLevel != "sipp" && kcbsLowLevel != "rrt")
-    inputError("kcbs_low_level", 0, "", "expected 'sipp' or 'rrt', got '" + kcbsLowLevel + "'");
-
-  std::atomic<bool> cancel{false};
-  std::mutex mutex;
-  std::condition_variable wake;
-  std::deque<PlanProgress> reports;
-  bool finished = false;
-  PlanOptions opts;
-  opts.timeLimit = timeLimit;
-  opts.seed = seed;
-  opts.threads = threads;
-  opts.segments = segments;
-  opts.kcbsLowLevel = kcbsLowLevel;
-  opts.mergeBound = mergeBound;
-  opts.focal = focal;
-  opts.effortWeight = effortWeight;
-  opts.improveRounds = improve;
-  opts.shortenRrt = shortenRrt;
-  opts.cancel = &cancel;
-  if (!progress.is_none())
-    opts.progress = [&](const PlanProgress &p) {
-      const std::lock_guard<std::mutex> lock(mutex);
-      reports.push_back(p);
-      wake.notify_one();
-    };
-
-  // The planner runs on its own thread without the GIL; this thread waits for it, hands its
-  // progress reports to the Python callback and looks for signals (Ctrl-C) every 50 ms.
-  const auto start = std::chrono::steady_clock::now();
-  PlanResult result;
-  std::exception_ptr failure;
-  std::thread worker([&] {
-    try {
-      result = planAndImprove(*planner, inst, opts);
-    } catch (...) {
-      failure = std::current_exception();
-    }
-    const std::lock_guard<std::mutex> lock(mutex);
-    finished = true;
-    wake.notify_one();
-  });
-  std::optional<py::error_already_set> pythonError;
-  for (bool done = false; !done;) {
-    std::deque<PlanProgress> batch;
-    {
-      py::gil_scoped_release release;
-      std::unique_lock<std::mutex> lock(mutex);
-      wake.wait_for(lock, std::chrono::milliseconds(50), [&] { return finished || !reports.empty(); });
-      done = finished;
-      batch.swap(reports);
-    }
-    if (pythonError)
-      continue; // cancelled: wait for the planner to stop
-    try {
-      for (const PlanProgress &p : batch)
-        progress(py::cast(p));
-      if (PyErr_CheckSignals() != 0)
-        throw py::error_already_set();
-    } catch (py::error_already_set &e) {
-      pythonError = std::move(e);
-      cancel = true;
-    }
-  }
-  worker.join();
-  if (pythonError)
-    throw std::move(*pythonError);
-  if (failure)
-    std::rethrow_exception(failure);
-  result.stats["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return PySolution{std::move(result.solution), std::move(result.stats)};
-}
+using python::PySolution;
 
 void render(const Instance &inst, const PySolution *sol, const std::string &path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -262,6 +55,7 @@ std::string joined(const std::vector<std::string> &names) {
 
 PYBIND11_MODULE(karc, m) {
   using namespace karc;
+  using namespace karc::python;
   using namespace pybind11::literals;
   m.doc() =
       "karc: multi-robot kinodynamic planning (K-ARC, K-CBS, CB-MPC and naive baselines).\n\n"

@@ -1,5 +1,7 @@
 #include "karc/bench/report.hpp"
 
+#include "karc/bench/report_chart.hpp"
+#include "karc/bench/report_text.hpp"
 #include "karc/render/palette.hpp"
 
 #include <algorithm>
@@ -12,86 +14,7 @@ namespace karc::bench {
 
 namespace {
 
-std::string esc(const std::string &s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-    case '<':
-      o += "&lt;";
-      break;
-    case '>':
-      o += "&gt;";
-      break;
-    case '&':
-      o += "&amp;";
-      break;
-    case '"':
-      o += "&quot;";
-      break;
-    default:
-      o += c;
-    }
-  }
-  return o;
-}
-
-std::string fix(double v, int prec = 2) {
-  if (std::isnan(v))
-    return "-";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(prec);
-  s << v;
-  return s.str();
-}
-
-/// Three significant digits, for values from milliseconds to thousands.
-std::string sig(double v) {
-  if (std::isnan(v))
-    return "-";
-  const double a = std::fabs(v);
-  return fix(v, a >= 100 ? 0 : a >= 10 ? 1 : a >= 1 ? 2 : 3);
-}
-
-/// An axis label: whole numbers without decimals, others with up to three significant digits.
-std::string tickLabel(double v) {
-  if (std::fabs(v - std::round(v)) < 1e-9 * std::max(1.0, std::fabs(v)))
-    return std::to_string(std::llround(v));
-  std::string s = sig(v);
-  if (s.find('.') != std::string::npos) {
-    s.erase(s.find_last_not_of('0') + 1);
-    if (s.back() == '.')
-      s.pop_back();
-  }
-  return s;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty())
-    return kNone;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-double mean(const std::vector<double> &v) {
-  if (v.empty())
-    return kNone;
-  double s = 0;
-  for (double x : v)
-    s += x;
-  return s / static_cast<double>(v.size());
-}
-double stddev(const std::vector<double> &v) {
-  if (v.size() < 2)
-    return v.empty() ? kNone : 0.0;
-  const double m = mean(v);
-  double s = 0;
-  for (double x : v)
-    s += (x - m) * (x - m);
-  return std::sqrt(s / static_cast<double>(v.size() - 1));
-}
-double lo(const std::vector<double> &v) { return v.empty() ? kNone : *std::min_element(v.begin(), v.end()); }
-double hi(const std::vector<double> &v) { return v.empty() ? kNone : *std::max_element(v.begin(), v.end()); }
+using namespace report;
 
 /// What the report needs of one planner on one set of trials (a case, or a robot count of a group).
 struct Cell {
@@ -131,117 +54,6 @@ struct Cell {
     return s;
   }
 };
-
-struct Point {
-  size_t x = 0; ///< index of the robot count
-  double med = kNone, lo = kNone, hi = kNone;
-  std::string tip;
-};
-struct Series {
-  std::string name, color;
-  std::vector<Point> points;
-};
-
-/// Round step for about `n` ticks over [0, top].
-double niceStep(double top, int n) {
-  const double raw = top / n, mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
-    if (m * mag >= raw)
-      return m * mag;
-  return 10 * mag;
-}
-
-/// One chart: categorical x (robot counts), y linear from 0 or logarithmic; per series the
-/// median as a marker joined by a line, the spread as a whisker, a tooltip per point.
-std::string chart(const std::string &title, const std::string &yLabel, const std::vector<int> &xs,
-                  const std::vector<Series> &series, bool logY, double fixedTop = kNone) {
-  constexpr double W = 320, H = 230, L = 54, R = 10, T = 26, B = 38;
-  const double pw = W - L - R, ph = H - T - B;
-  double ymin = INFINITY, ymax = -INFINITY;
-  for (const Series &s : series)
-    for (const Point &p : s.points)
-      for (double v : {p.med, p.lo, p.hi})
-        if (!std::isnan(v) && (!logY || v > 0)) {
-          ymin = std::min(ymin, v);
-          ymax = std::max(ymax, v);
-        }
-  if (!std::isnan(fixedTop))
-    ymax = fixedTop;
-  std::ostringstream o;
-  o << "<svg class=\"chart\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << " " << H
-    << "\" role=\"img\"><title>" << esc(title) << "</title>";
-  o << "<text x=\"" << L + pw / 2 << "\" y=\"16\" text-anchor=\"middle\" class=\"ct\">" << esc(title) << "</text>";
-  const bool empty = !(ymax >= ymin);
-  std::vector<double> ticks;
-  double y0 = 0, y1 = 1;
-  if (empty) {
-    o << "<text x=\"" << L + pw / 2 << "\" y=\"" << T + ph / 2
-      << "\" text-anchor=\"middle\" class=\"na\">no data</text>";
-  } else if (logY) {
-    y0 = std::floor(std::log10(ymin));
-    y1 = std::ceil(std::log10(ymax));
-    if (y1 <= y0)
-      y1 = y0 + 1;
-    for (double e = y0; e <= y1 + 1e-9; ++e)
-      ticks.push_back(e);
-  } else {
-    y0 = 0;
-    const double step = niceStep(ymax > 0 ? ymax : 1, 4);
-    y1 = std::ceil((ymax > 0 ? ymax : 1) / step - 1e-9) * step;
-    for (double v = 0; v <= y1 + 1e-9 * step; v += step)
-      ticks.push_back(v);
-  }
-  auto ypix = [&](double v) {
-    const double u = logY ? std::log10(std::max(v, 1e-12)) : v;
-    return T + ph - (u - y0) / (y1 - y0) * ph;
-  };
-  const double slot = pw / static_cast<double>(std::max<size_t>(xs.size(), 1));
-  auto xpix = [&](size_t i, size_t s) {
-    const double spread = std::min(16.0, slot * 0.5);
-    const double off =
-        series.size() > 1 ? (static_cast<double>(s) / static_cast<double>(series.size() - 1) - 0.5) * spread : 0.0;
-    return L + slot * (static_cast<double>(i) + 0.5) + off;
-  };
-  o << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << pw << "\" height=\"" << ph << "\" class=\"pa\"/>";
-  for (double t : ticks) {
-    const double y = logY ? T + ph - (t - y0) / (y1 - y0) * ph : ypix(t);
-    const std::string lab = tickLabel(logY ? std::pow(10.0, t) : t);
-    o << "<line x1=\"" << L << "\" x2=\"" << L + pw << "\" y1=\"" << fix(y, 1) << "\" y2=\"" << fix(y, 1)
-      << "\" class=\"gr\"/><text x=\"" << L - 4 << "\" y=\"" << fix(y + 4, 1) << "\" text-anchor=\"end\" class=\"tk\">"
-      << lab << "</text>";
-  }
-  for (size_t i = 0; i < xs.size(); ++i)
-    o << "<text x=\"" << fix(L + slot * (static_cast<double>(i) + 0.5), 1) << "\" y=\"" << T + ph + 14
-      << "\" text-anchor=\"middle\" class=\"tk\">" << xs[i] << "</text>";
-  o << "<text x=\"" << L + pw / 2 << "\" y=\"" << H - 6 << "\" text-anchor=\"middle\" class=\"al\">robots</text>";
-  o << "<text transform=\"translate(13 " << T + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\" class=\"al\">"
-    << esc(yLabel) << "</text>";
-  if (!empty)
-    for (size_t s = 0; s < series.size(); ++s) {
-      const Series &se = series[s];
-      std::string line;
-      for (const Point &p : se.points)
-        if (!std::isnan(p.med) && (!logY || p.med > 0))
-          line += fix(xpix(p.x, s), 1) + "," + fix(ypix(p.med), 1) + " ";
-      o << "<g class=\"series\" data-planner=\"" << esc(se.name) << "\" stroke=\"" << se.color << "\" fill=\""
-        << se.color << "\">";
-      if (!line.empty())
-        o << "<polyline points=\"" << line << "\" fill=\"none\" stroke-width=\"1.5\"/>";
-      for (const Point &p : se.points) {
-        if (std::isnan(p.med) || (logY && p.med <= 0))
-          continue;
-        const double x = xpix(p.x, s);
-        o << "<g class=\"pt\"><title>" << esc(p.tip) << "</title>";
-        if (!std::isnan(p.lo) && !std::isnan(p.hi) && (!logY || p.lo > 0))
-          o << "<line x1=\"" << fix(x, 1) << "\" x2=\"" << fix(x, 1) << "\" y1=\"" << fix(ypix(p.lo), 1) << "\" y2=\""
-            << fix(ypix(p.hi), 1) << "\" stroke-width=\"1\"/>";
-        o << "<circle cx=\"" << fix(x, 1) << "\" cy=\"" << fix(ypix(p.med), 1) << "\" r=\"3.5\"/></g>";
-      }
-      o << "</g>";
-    }
-  o << "</svg>";
-  return o.str();
-}
 
 struct View {
   const Results &r;

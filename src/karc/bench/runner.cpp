@@ -1,27 +1,20 @@
 #include "karc/bench/runner.hpp"
 
 #include "karc/bench/machine.hpp"
-#include "karc/check/checker.hpp"
+#include "karc/bench/trial_process.hpp"
 #include "karc/io/error.hpp"
 #include "karc/io/instance.hpp"
-#include "karc/io/solution.hpp"
 #include "karc/planner/free_flow.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <csignal>
-#include <cstring>
 #include <deque>
-#include <fcntl.h>
 #include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
-#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
 namespace karc::bench {
 
@@ -53,24 +46,6 @@ private:
   struct sigaction oldInt_ {
   }, oldTerm_{};
 };
-
-std::string readText(const fs::path &p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// The last non-empty line of a log, for messages.
-std::string lastLine(const std::string &log) {
-  size_t end = log.find_last_not_of("\n\r ");
-  if (end == std::string::npos)
-    return "";
-  const size_t start = log.rfind('\n', end);
-  std::string s =
-      log.substr(start == std::string::npos ? 0 : start + 1, end - (start == std::string::npos ? 0 : start + 1) + 1);
-  return s.size() > 300 ? s.substr(0, 300) + "..." : s;
-}
 
 std::string fmt(double v, int prec = 2) {
   std::ostringstream ss;
@@ -298,40 +273,10 @@ private:
       args.push_back(v);
     }
     args.insert(args.end(), {"-o", (dir / "solution.yaml").string(), "--stats", (dir / "stats.json").string()});
-    std::vector<char *> argv;
-    for (std::string &a : args)
-      argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const std::string log = (dir / "log.txt").string();
-    const rlim_t bytes = static_cast<rlim_t>(ex_.memoryLimit * 1024.0 * 1024.0);
-
     Running r;
     r.trial = t;
     r.start = Clock::now();
-    const pid_t pid = ::fork();
-    if (pid < 0)
-      throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-    if (pid == 0) {
-      // The child: its own process group (killed as a whole), gone with the harness,
-      // output to the trial's log, the memory limit, no core files.
-      ::setpgid(0, 0);
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int null = ::open("/dev/null", O_RDONLY);
-      if (fd >= 0) {
-        ::dup2(fd, 1);
-        ::dup2(fd, 2);
-      }
-      if (null >= 0)
-        ::dup2(null, 0);
-      const rlimit mem{bytes, bytes}, core{0, 0};
-      ::setrlimit(RLIMIT_AS, &mem);
-      ::setrlimit(RLIMIT_CORE, &core);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    ::setpgid(pid, pid);
-    r.pid = pid;
+    r.pid = spawnTrial(std::move(args), (dir / "log.txt").string(), ex_.memoryLimit);
     return r;
   }
 
@@ -356,85 +301,8 @@ private:
   }
 
   TrialRow finish(const Running &r, int st, const rusage &ru) {
-    const Trial &t = r.trial;
-    TrialRow row = rowOf(t);
-    row.wallTime = std::chrono::duration<double>(Clock::now() - r.start).count();
-    row.peakMemory = static_cast<double>(ru.ru_maxrss) / 1024.0;
-    row.cpuTime = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-                  1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-    const fs::path dir = trialDir(t);
-    const std::string log = readText(dir / "log.txt");
-    nlohmann::json stats;
-    std::error_code ec;
-    if (fs::is_regular_file(dir / "stats.json", ec)) {
-      try {
-        stats = nlohmann::json::parse(readText(dir / "stats.json"));
-        row.stats = stats.dump();
-      } catch (const nlohmann::json::exception &) {
-      }
-    }
-    auto number = [&](const char *k) {
-      return stats.is_object() && stats.contains(k) && stats[k].is_number() ? stats[k].get<double>() : kNone;
-    };
-    row.runtime = std::isnan(number("runtime")) ? row.wallTime : number("runtime");
-    row.conflicts = std::isnan(number("conflicts")) ? number("conflicts_found") : number("conflicts");
-    const bool outOfMemory =
-        log.find("out of memory") != std::string::npos || log.find("bad_alloc") != std::string::npos;
-
-    if (r.killed) {
-      row.status = "timeout";
-      row.message = "killed " + fmt(ex_.grace, 1) + " s after the time limit";
-    } else if (WIFSIGNALED(st)) {
-      row.signal = WTERMSIG(st);
-      row.status = outOfMemory ? "memory" : "crash";
-      row.message = std::string("signal ") + std::to_string(row.signal) + " (" + strsignal(row.signal) + ")";
-      if (!lastLine(log).empty())
-        row.message += ": " + lastLine(log);
-    } else {
-      row.exitCode = WEXITSTATUS(st);
-      if (row.exitCode == 0)
-        recheck(t, dir / "solution.yaml", stats, row);
-      else if (row.exitCode == 1) {
-        const double slack = std::min(1.0, 0.1 * ex_.timeLimit);
-        row.status = row.runtime >= ex_.timeLimit - slack ? "timeout" : "unsolved";
-        if (stats.is_object() && stats.contains("failure") && stats["failure"].is_string())
-          row.message = stats["failure"].get<std::string>();
-      } else {
-        row.status = row.exitCode == 4 || outOfMemory ? "memory" : "crash";
-        row.message = "exit " + std::to_string(row.exitCode) + ": " + lastLine(log);
-      }
-    }
-    if (row.status != "solved")
-      row.firstSolution = kNone;
-    return row;
-  }
-
-  /// The planner said solved: check its answer again, here, with the exact checker.
-  void recheck(const Trial &t, const fs::path &solution, const nlohmann::json &stats, TrialRow &row) {
-    const Instance &inst = instanceOf(t);
-    try {
-      const Solution sol = loadSolution(solution.string(), &inst);
-      const CheckReport rep = checkSolution(inst, sol);
-      row.cost = rep.cost;
-      row.makespan = rep.makespan;
-      if (rep.valid()) {
-        row.status = "solved";
-        row.firstSolution =
-            stats.is_object() && stats.contains("first_solution_time") && stats["first_solution_time"].is_number()
-                ? stats["first_solution_time"].get<double>()
-                : row.runtime;
-        return;
-      }
-      row.status = "invalid";
-      row.message = std::to_string(rep.violations.size()) + " violations, first: " + describe(rep.violations.front());
-    } catch (const InputError &e) {
-      row.status = "invalid";
-      row.message = std::string("unreadable solution: ") + e.what();
-    }
-    row.cost = row.makespan = kNone;
-    if (o_.err)
-      *o_.err << (o_.progressBar ? "\r\033[K" : "") << "INVALID ANSWER: " << row.key << ": " << row.message
-              << " (the planner reported it solved; kept in " << solution.string() << ")" << std::endl;
+    const TrialExit exit{st, ru, r.killed, std::chrono::duration<double>(Clock::now() - r.start).count()};
+    return finishedTrial(rowOf(r.trial), trialDir(r.trial), exit, ex_, instanceOf(r.trial), o_.err, o_.progressBar);
   }
 
   void report(const TrialRow &row, size_t ran, size_t total) {
