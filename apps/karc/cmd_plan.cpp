@@ -61,8 +61,10 @@ void addPlanCommand(CLI::App &app, Runner &run) {
                   "rounds of anytime improvement after the first solution (0: none), within the time limit")
       ->capture_default_str()
       ->check(integerIn(0, 100));
-  sub->add_flag("--shorten-rrt", o->plan.shortenRrt,
-                "K-ARC: re-optimise subproblem answers of the RRT levels before splicing (lower cost, slower)");
+  sub->add_flag(
+         "--shorten-rrt", o->plan.shortenRrt,
+         "K-ARC: re-optimise subproblem answers of the RRT levels before splicing (on; --shorten-rrt=false: off)")
+      ->capture_default_str();
   sub->add_option("-o,--output", o->output, "solution file to write (YAML)")->required();
   sub->add_option("--stats", o->stats, "statistics file to write (JSON)");
   sub->add_flag("--free-flow", o->freeFlow,

@@ -198,6 +198,34 @@ TEST(TinySweep, EndToEnd) {
   fs::remove_all(d);
 }
 
+// Options reach `karc plan` as --KEY=VALUE, so that a flag takes true or false (before, the
+// flag and its value went as two arguments and every trial ended with exit 2).
+TEST(TinySweep, FlagOptionsReachThePlanner) {
+  constexpr const char *kFlags = R"(name: flags
+time_limit: 30
+threads: 1
+seeds: 1
+free_flow: false
+cases:
+  - scenario: open-cross
+    robots: [2]
+planners:
+  - planner: karc
+    label: karc-shorten
+    options: {shorten-rrt: true, segments: 2}
+  - planner: karc
+    label: karc-plain
+    options: {shorten-rrt: false}
+)";
+  const Experiment ex = parseExperiment(kFlags, "flags.yaml", ".",
+                                        [](const std::string &k) { return k == "segments" || k == "shorten-rrt"; });
+  const fs::path dir = tempDir("flags");
+  const SweepSummary s = sweep(ex, kFlags, dir);
+  for (const TrialRow &t : Database(s.database).trials())
+    EXPECT_EQ(t.status, "solved") << t.key << ": " << t.message;
+  EXPECT_EQ(Database(s.database).trials().size(), 2u);
+}
+
 TEST(SweepMerge, RefusesDifferentExperimentsAndKeepsTheExistingOutput) {
   const fs::path d = tempDir("merge");
   const std::string a = kTiny;

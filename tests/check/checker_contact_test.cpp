@@ -172,5 +172,29 @@ TEST(Checker, KeepOutsAreCheckedInContinuousTime) {
   EXPECT_TRUE(checkKeepOuts(m, {far}, 4).empty());
 }
 
+// checkRobotInSolution: what checkSolution finds that involves one robot, and nothing else.
+// Robot 1 drives through robot 0, which stands still; robot 2 stands far away.
+TEST(Checker, OneRobotsPartOfTheCheck) {
+  const Instance inst =
+      instance({robot("unicycle1", v({2, 2, 0}), v({2, 2, 0})), robot("unicycle1", v({1, 2, 0}), v({3, 2, 0})),
+                robot("unicycle1", v({6, 6, 0}), v({6, 6, 0}))},
+               {}, 8.0);
+  Trajectory through = from(v({1, 2, 0}));
+  drive(through, unicycle(), v({0.5, 0}), 40);
+  Solution sol = solution({from(v({2, 2, 0})), through, from(v({6, 6, 0}))});
+  const CheckReport all = checkSolution(inst, sol);
+  expectOne(all, "collision", 0, 1, 0);
+  for (int i : {0, 1})
+    expectOne(checkRobotInSolution(inst, sol, i), "collision", 0, 1, 0);
+  const CheckReport far = checkRobotInSolution(inst, sol, 2);
+  EXPECT_TRUE(far.valid()) << describe(far.violations.front());
+  EXPECT_DOUBLE_EQ(far.cost, all.cost);
+  EXPECT_DOUBLE_EQ(far.makespan, all.makespan);
+  // A trajectory's own faults count for that robot only.
+  sol.result[2] = from(v({6.5, 6, 0}));
+  EXPECT_FALSE(checkRobotInSolution(inst, sol, 2).valid());
+  expectOne(checkRobotInSolution(inst, sol, 0), "collision", 0, 1, 0);
+}
+
 } // namespace
 } // namespace karc

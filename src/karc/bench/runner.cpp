@@ -268,10 +268,9 @@ private:
                                      formatDouble(ex_.timeLimit),
                                      "--threads",
                                      std::to_string(threads_)};
-    for (const auto &[k, v] : pc.options) {
-      args.push_back("--" + k);
-      args.push_back(v);
-    }
+    // One argument each, so that a flag takes its value too (--shorten-rrt=true).
+    for (const auto &[k, v] : pc.options)
+      args.push_back("--" + k + "=" + v);
     args.insert(args.end(), {"-o", (dir / "solution.yaml").string(), "--stats", (dir / "stats.json").string()});
     Running r;
     r.trial = t;

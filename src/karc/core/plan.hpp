@@ -50,9 +50,9 @@ struct PlanOptions {
   /// planner/improve/improve.hpp), 0 to 100; 0: the first solution as it is.
   int improveRounds = 0;
   /// K-ARC: re-optimise the members of every subproblem an RRT level solved, among the
-  /// others, before splicing (docs/karc.md, step 5): 5-15% lower cost on the large teams
-  /// at up to twice the runtime, and fewer large teams solved in a given time.
-  bool shortenRrt = false;
+  /// others, before splicing (docs/karc.md, step 5): 9-28% lower cost on the large teams,
+  /// the same teams solved (docs/results.md, "Timed corridor by safe intervals").
+  bool shortenRrt = true;
 };
 
 /// What planners call at a milestone: opts.progress, when set, with these values.

@@ -51,19 +51,18 @@ TEST(Karc, ClutteredCross4) {
   expectSolved(inst, plan(inst));
 }
 
-// --shorten-rrt: the cluttered cross's subproblems reach the decoupled RRT (seed 1: two
-// of four), whose members are re-optimised before splicing; the plan stays valid. (Each
-// member only gets shorter, but the plan's later conflicts change, so its cost can rise:
-// docs/results.md.)
+// Shortening RRT-level answers (on by default) and --shorten-rrt=false: both plans valid,
+// nothing shortened without it. (Each member only gets shorter, but the plan's later
+// conflicts change, so the cost can rise: docs/results.md.)
 TEST(Karc, ShortenRrtKeepsThePlanValid) {
   const Instance inst = makeScenario("cluttered-cross", 8, "unicycle1");
   // Seed 2: RRT levels solve some of its subproblems (seed 1: the prioritised level solves
   // all). Which ones depends on wall-clock budgets on a loaded machine, so that shortening
   // itself is asserted by KarcHierarchy.ShortenMembersKeepsAnRrtAnswerValidAndShortensIt.
-  const PlanResult plain = plan(inst, 2);
+  const PlanResult shortened = plan(inst, 2);
   PlanOptions o = test::planOptions(300, 2, 2);
-  o.shortenRrt = true;
-  const PlanResult shortened = test::planWith("karc", inst, o);
+  o.shortenRrt = false;
+  const PlanResult plain = test::planWith("karc", inst, o);
   expectSolved(inst, plain);
   expectSolved(inst, shortened);
   EXPECT_EQ(plain.stats["rrt_trajectories_shortened"].get<int>(), 0);
