@@ -1,6 +1,7 @@
 #include "karc/bench/runner.hpp"
 
 #include "karc/bench/machine.hpp"
+#include "karc/bench/report_text.hpp"
 #include "karc/bench/trial_process.hpp"
 #include "karc/io/error.hpp"
 #include "karc/io/instance.hpp"
@@ -46,14 +47,6 @@ private:
   struct sigaction oldInt_ {
   }, oldTerm_{};
 };
-
-std::string fmt(double v, int prec = 2) {
-  std::ostringstream ss;
-  ss.setf(std::ios::fixed);
-  ss.precision(prec);
-  ss << v;
-  return ss.str();
-}
 
 std::string duration(double s) {
   const long t = std::lround(std::max(0.0, s));
@@ -146,7 +139,7 @@ public:
               << missing << " to run (" << jobs << " at a time, " << threads_ << " thread(s) each) -> " << sum.database
               << std::endl;
     if (o_.err && run.loadStart > 0.5 * cores)
-      *o_.err << "warning: load average " << fmt(run.loadStart) << " on " << cores
+      *o_.err << "warning: load average " << report::fix(run.loadStart) << " on " << cores
               << " cores: other work is running, runtimes will be upper bounds" << std::endl;
 
     const StopSignals signals;
@@ -308,9 +301,10 @@ private:
     if (o_.progressBar || !o_.out)
       return;
     std::ostringstream line;
-    line << "[" << ran << "/" << total << "] " << row.key << ": " << row.status << " in " << fmt(row.runtime) << " s";
+    line << "[" << ran << "/" << total << "] " << row.key << ": " << row.status << " in " << report::fix(row.runtime)
+         << " s";
     if (row.status == "solved")
-      line << ", cost " << fmt(row.cost) << ", makespan " << fmt(row.makespan);
+      line << ", cost " << report::fix(row.cost) << ", makespan " << report::fix(row.makespan);
     else if (!row.message.empty())
       line << " (" << row.message << ")";
     *o_.out << line.str() << std::endl;

@@ -1,6 +1,7 @@
 // One trial of a sweep as a child process (trial_process.hpp).
 #include "karc/bench/trial_process.hpp"
 
+#include "karc/bench/report_text.hpp"
 #include "karc/check/checker.hpp"
 #include "karc/io/error.hpp"
 #include "karc/io/solution.hpp"
@@ -75,14 +76,6 @@ std::string lastLine(const std::string &log) {
   return s.size() > 300 ? s.substr(0, 300) + "..." : s;
 }
 
-std::string fmt(double v, int prec = 2) {
-  std::ostringstream ss;
-  ss.setf(std::ios::fixed);
-  ss.precision(prec);
-  ss << v;
-  return ss.str();
-}
-
 /// The planner said solved: check its answer again, here, with the exact checker.
 void recheck(const Instance &inst, const fs::path &solution, const nlohmann::json &stats, TrialRow &row,
              std::ostream *err, bool progressBar) {
@@ -140,7 +133,7 @@ TrialRow finishedTrial(TrialRow row, const fs::path &dir, const TrialExit &exit,
 
   if (exit.killed) {
     row.status = "timeout";
-    row.message = "killed " + fmt(ex.grace, 1) + " s after the time limit";
+    row.message = "killed " + report::fix(ex.grace, 1) + " s after the time limit";
   } else if (WIFSIGNALED(st)) {
     row.signal = WTERMSIG(st);
     row.status = outOfMemory ? "memory" : "crash";
