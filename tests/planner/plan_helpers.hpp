@@ -4,6 +4,7 @@
 
 #include "karc/check/checker.hpp"
 #include "karc/planner/planner.hpp"
+#include "karc/util/deadline.hpp"
 
 #include <gtest/gtest.h>
 
@@ -39,6 +40,22 @@ inline void expectAccepted(const Instance &inst, const PlanResult &r,
   EXPECT_NEAR(r.solution.cost, rep.cost, 1e-9);
   for (const char *k : statsKeys)
     EXPECT_TRUE(r.stats.contains(k)) << k;
+}
+
+/// `planner` on inst given o.timeLimit seconds ends, the planner and its result freed, within
+/// `slack` seconds more (the brief's promise is a second; this is loose so that a loaded
+/// machine does not fail it), and whatever it answers the checker agrees with.
+inline void expectEndsOnTime(const std::string &planner, const Instance &inst, const PlanOptions &o,
+                             double slack = 2.0) {
+  const Stopwatch clock;
+  bool solved = false, valid = false;
+  {
+    const PlanResult r = planWith(planner, inst, o);
+    solved = r.solution.solved;
+    valid = checkSolution(inst, r.solution).valid();
+  }
+  EXPECT_LE(clock.seconds(), o.timeLimit + slack) << planner;
+  EXPECT_EQ(solved, valid) << planner;
 }
 
 } // namespace karc::test

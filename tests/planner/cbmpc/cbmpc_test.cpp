@@ -54,6 +54,12 @@ TEST(Cbmpc, SameAnswerAtAnyThreadCount) {
     EXPECT_EQ(a.solution.result[i].states, b.solution.result[i].states);
 }
 
+// The 8-robot open cross is not solved in 2 s: guides, optimisations and the search all
+// stop at the time limit.
+TEST(Cbmpc, EndsOnTime) {
+  test::expectEndsOnTime("cbmpc", makeScenario("open-cross", 8, "unicycle1"), test::planOptions(2, 1, 2));
+}
+
 TEST(Cbmpc, ConstraintChangesTheOptimisedTrajectory) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");
   const auto guides = planGuides(inst, 1, Deadline(10.0), 1);

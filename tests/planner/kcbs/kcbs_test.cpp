@@ -70,6 +70,18 @@ TEST(Kcbs, SameAnswerAtAnyThreadCount) {
     EXPECT_EQ(a.solution.result[i].states, b.solution.result[i].states);
 }
 
+// The 16-robot open cross is not solved in 2 s: the search, the low-level trees and the
+// constraint tree's nodes (tens of thousands in a long run, freed when the search ends) must
+// all be done within the time limit.
+TEST(Kcbs, EndsOnTime) {
+  const Instance inst = makeScenario("open-cross", 16, "unicycle1");
+  for (const char *low : {"sipp", "rrt"}) {
+    PlanOptions o = test::planOptions(2, 1, 2);
+    o.kcbsLowLevel = low;
+    test::expectEndsOnTime("kcbs", inst, o);
+  }
+}
+
 TEST(KcbsRrt, OpenCross2) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");
   expectSolved(inst, plan(inst, "rrt"));

@@ -66,8 +66,40 @@ double separation(const Motion &a, const Motion &b, double from) {
   }
 }
 
+/// A trajectory in three flat arrays. A search holds one per generated node, and a Trajectory
+/// is two heap blocks per step: freeing tens of thousands of them after the search's deadline
+/// ended long K-CBS runs seconds past their time limit.
+class PackedTrajectory {
+public:
+  explicit PackedTrajectory(const Trajectory &t)
+      : stateDim_(t.states.empty() ? 0 : t.states.front().size()),
+        actionDim_(t.actions.empty() ? 0 : t.actions.front().size()), durations_(t.durations), duration_(t.duration()) {
+    states_.reserve(t.states.size() * static_cast<size_t>(stateDim_));
+    for (const Vec &x : t.states)
+      states_.insert(states_.end(), x.data(), x.data() + x.size());
+    actions_.reserve(t.actions.size() * static_cast<size_t>(actionDim_));
+    for (const Vec &u : t.actions)
+      actions_.insert(actions_.end(), u.data(), u.data() + u.size());
+  }
+  double duration() const { return duration_; }
+  Trajectory unpack() const {
+    Trajectory t;
+    t.durations = durations_;
+    for (size_t k = 0; k < states_.size(); k += static_cast<size_t>(stateDim_))
+      t.states.push_back(Eigen::Map<const Vec>(states_.data() + k, stateDim_));
+    for (size_t k = 0; k < actions_.size(); k += static_cast<size_t>(actionDim_))
+      t.actions.push_back(Eigen::Map<const Vec>(actions_.data() + k, actionDim_));
+    return t;
+  }
+
+private:
+  Eigen::Index stateDim_, actionDim_;
+  std::vector<double> states_, actions_, durations_;
+  double duration_;
+};
+
 struct Planned {
-  Trajectory traj;
+  PackedTrajectory traj;
   Motion motion; ///< with the cover discs of a footprint that is not one disc
   const Model *model = nullptr;
   Footprint footprint; ///< what the checker tests
@@ -78,8 +110,8 @@ struct Planned {
 std::optional<Conflict> pairConflict(const Planned &a, const Planned &b) {
   if (a.footprint.isDisc() && b.footprint.isDisc())
     return firstConflict(a.motion, b.motion);
-  return firstContact(bodyMotionOf(*a.model, a.footprint, a.traj), bodyMotionOf(*b.model, b.footprint, b.traj), -1e300,
-                      1e300);
+  return firstContact(bodyMotionOf(*a.model, a.footprint, a.traj.unpack()),
+                      bodyMotionOf(*b.model, b.footprint, b.traj.unpack()), -1e300, 1e300);
 }
 using PlannedPtr = std::shared_ptr<const Planned>;
 
@@ -183,14 +215,10 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
     res.stats.lowLevelSeconds += sw.seconds();
     return r;
   };
-  auto planned = [&](int robot, Trajectory t) {
-    auto p = std::make_shared<Planned>();
+  auto planned = [&](int robot, const Trajectory &t) {
     const RobotSpec &spec = inst.robots[static_cast<size_t>(robot)];
-    p->footprint = spec.shape();
-    p->model = spec.model.get();
-    p->motion = motionOf(*spec.model, spec.footprint, t, spec.radius);
-    p->traj = std::move(t);
-    return PlannedPtr(std::move(p));
+    return std::make_shared<const Planned>(Planned{
+        PackedTrajectory(t), motionOf(*spec.model, spec.footprint, t, spec.radius), spec.model.get(), spec.shape()});
   };
   // Conflicts of `node`, whose robots `changed` differ from those of `parent` (nullptr: all).
   auto findConflicts = [&](Node &node, const Node *parent, const std::vector<int> &changed) {
@@ -217,7 +245,7 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
         res.status = opt.deadline.expired() ? "time limit" : "root: robot " + std::to_string(i) + " has no trajectory";
         return res;
       }
-      root.paths[static_cast<size_t>(i)] = planned(i, std::move(t->front()));
+      root.paths[static_cast<size_t>(i)] = planned(i, t->front());
       root.group[static_cast<size_t>(i)] = i;
     }
     root.cost = costOf(root.paths);
@@ -244,9 +272,12 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
                        const std::vector<int> &group) -> std::optional<Node> {
     const Node &parent = nodes[static_cast<size_t>(parentId)];
     const auto cons = constraintsOf(parentId, robots, extra.get());
-    std::vector<const Trajectory *> current;
+    std::vector<Trajectory> unpacked;
     for (int r : robots)
-      current.push_back(&parent.paths[static_cast<size_t>(r)]->traj);
+      unpacked.push_back(parent.paths[static_cast<size_t>(r)]->traj.unpack());
+    std::vector<const Trajectory *> current;
+    for (const Trajectory &t : unpacked)
+      current.push_back(&t);
     std::vector<const Motion *> others;
     for (int r = 0; r < n; ++r)
       if (std::find(robots.begin(), robots.end(), r) == robots.end())
@@ -261,7 +292,7 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
     child.added = std::move(extra);
     child.constraints = static_cast<int>(cons.size());
     for (size_t k = 0; k < robots.size(); ++k)
-      child.paths[static_cast<size_t>(robots[k])] = planned(robots[k], std::move((*trajs)[k]));
+      child.paths[static_cast<size_t>(robots[k])] = planned(robots[k], (*trajs)[k]);
     child.cost = costOf(child.paths);
     findConflicts(child, &parent, robots);
     return child;
@@ -302,7 +333,7 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
     const Node &node = nodes[static_cast<size_t>(id)];
     if (!node.conflict) {
       for (const auto &p : node.paths)
-        res.trajs.push_back(p->traj);
+        res.trajs.push_back(p->traj.unpack());
       res.success = true;
       res.status = "solved";
       break;
@@ -369,6 +400,10 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
       nodes.push_back(std::move(*child));
       open.insert({nodes.back().cost, static_cast<int>(nodes.size()) - 1});
     }
+    // A split node is only an ancestor now: its constraint and parent are all that is read.
+    Node &split = nodes[static_cast<size_t>(id)];
+    split.paths = {};
+    split.conflicts = {};
   }
   logLine(LogLevel::Info, opt.name + ": " + res.status + " after " + std::to_string(res.stats.expanded) +
                               " expansions, " + std::to_string(res.stats.generated) + " nodes");
