@@ -81,6 +81,16 @@ TEST(Cbmpc, ConstraintChangesTheOptimisedTrajectory) {
   EXPECT_TRUE(checkTrajectory(inst.env, queryOf(inst, 0), second->front()).empty());
   const Motion after = motionOf(*r.model, second->front(), r.radius);
   EXPECT_FALSE(firstConflict(after, c.keepOut, c.keepOut.start(), c.keepOut.end()));
+  // The replan holds the trajectory until a second before the constraint.
+  size_t held = 0;
+  for (double t = 0.0; held < first->front().steps() && t + first->front().durations[held] <= c.keepOut.start() - 1.0;
+       ++held)
+    t += first->front().durations[held];
+  ASSERT_GT(held, 0u);
+  ASSERT_GT(second->front().states.size(), held);
+  for (size_t k = 0; k <= held; ++k)
+    EXPECT_EQ(second->front().states[k], first->front().states[k]) << k;
+  EXPECT_EQ(low->stats()["replans_from_prefix"].get<int>(), 1);
 }
 
 // Given the other robots' motions, a replan keeps clear of them as well as of its constraint.

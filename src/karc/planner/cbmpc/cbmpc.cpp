@@ -2,9 +2,10 @@
 // Setup"; Tajbakhsh, Biegler, Johnson, "Conflict-Based Model Predictive Control for Scalable
 // Multi-Robot Motion Planning", ICRA 2024): the CBS high level of planner/cbs; the low level
 // plans a robot with the free-time trajectory optimiser (engine/optimize, the K-ARC paper's
-// Eq. 2) over its whole trajectory, warm-started from its kinematic RRT guide path
-// (engine/guide) at the root and from its current trajectory in a replan, the node's
-// constraints entering as signed-distance keep-outs: for a constraint (c, [t, t + h]) the
+// Eq. 2), warm-started from its kinematic RRT guide path (engine/guide) at the root; a
+// replan keeps the current trajectory until shortly before its constraints (the receding
+// horizon) and optimises the rest, warm-started from the current trajectory. The node's
+// constraints enter as signed-distance keep-outs: for a constraint (c, [t, t + h]) the
 // footprint keeps r_i + r_c from c during [t, t + h] (the K-ARC paper's wording).
 #include "karc/planner/cbmpc/cbmpc.hpp"
 
@@ -27,6 +28,8 @@ namespace {
 /// 0.1-0.2 s an iteration (a 358-step replan on the 4-robot open cross ran 278 iterations,
 /// 48 s, machine loaded): a search is better off trying other nodes.
 constexpr int kIterations = 150;
+/// Seconds before a replan's earliest constraint from which it is optimised again.
+constexpr double kHold = 1.0;
 
 class OptimizerLowLevel final : public LowLevel {
 public:
@@ -49,17 +52,35 @@ public:
     for (const Constraint *c : constraints)
       for (const KeepOut &k : constraintDiscs(*c))
         op.timedKeepOuts.push_back({k.center, k.radius, k.t0, k.t1});
+    // A replan keeps the current trajectory up to kHold before its earliest constraint
+    // (no constraint reaches back there, so that part satisfies them all) and optimises
+    // only what follows, from the state there (the receding horizon of Tajbakhsh et al.:
+    // the past of a replan is not planned again).
+    Trajectory prefix;
+    size_t hold = 0; // steps kept
     if (current.empty()) {
       op.warmStates = guides_[static_cast<size_t>(i)]->states;
     } else {
-      op.warmStates = current.front()->states;
-      op.warmDt = current.front()->durations.empty() ? 0.0 : current.front()->durations.front();
+      const Trajectory &cur = *current.front();
+      double earliest = cur.duration();
+      for (const Constraint *c : constraints)
+        earliest = std::min(earliest, c->keepOut.start());
+      for (double t = 0.0; hold < cur.steps() && t + cur.durations[hold] <= earliest - kHold; ++hold)
+        t += cur.durations[hold];
+      const auto h = static_cast<long>(hold);
+      prefix.states.assign(cur.states.begin(), cur.states.begin() + h + 1);
+      prefix.actions.assign(cur.actions.begin(), cur.actions.begin() + h);
+      prefix.durations.assign(cur.durations.begin(), cur.durations.begin() + h);
+      op.query.start = cur.states[hold];
+      op.t0 = prefix.duration();
+      op.warmStates.assign(cur.states.begin() + h, cur.states.end());
+      op.warmDt = hold < cur.steps() ? cur.durations[hold] : 0.0;
     }
-    const int steps = stepsForWarmStart(model, op.warmStates.size());
-    const double warmDt = op.warmDt;
     std::vector<Motion> avoid;
     for (const Motion *m : others)
       avoid.push_back(*m);
+    const int steps = stepsForWarmStart(model, op.warmStates.size());
+    const double warmDt = op.warmDt;
     // First clear of the other robots' current trajectories as well (conflict avoidance),
     // then of the constraints only; each at the warm start's pace, then with twice the
     // steps (room to wait or detour at up to dtMax).
@@ -75,15 +96,17 @@ public:
         ++optimizations_;
         OptimizeResult r = optimizeTrajectory(op);
         if (logEnabled(LogLevel::Debug)) {
-          logLine(LogLevel::Debug, "cbmpc: robot " + std::to_string(i) + ": " + std::to_string(op.steps) + " steps, " +
-                                       std::to_string(op.keepOuts.size()) + " moving and " +
-                                       std::to_string(op.timedKeepOuts.size()) + " timed keep-outs: " + r.status +
-                                       " after " + std::to_string(r.iterations) + " iterations, " +
-                                       std::to_string(r.seconds) + " s");
+          logLine(LogLevel::Debug,
+                  "cbmpc: robot " + std::to_string(i) + ": " + std::to_string(op.steps) + " steps from step " +
+                      std::to_string(hold) + ", " + std::to_string(op.keepOuts.size()) + " moving and " +
+                      std::to_string(op.timedKeepOuts.size()) + " timed keep-outs: " + r.status + " after " +
+                      std::to_string(r.iterations) + " iterations, " + std::to_string(r.seconds) + " s");
         }
         if (r.success) {
           avoided_ += clear ? 1 : 0;
-          return std::vector<Trajectory>{std::move(r.traj)};
+          held_ += hold > 0 ? 1 : 0;
+          prefix.append(r.traj);
+          return std::vector<Trajectory>{std::move(prefix)};
         }
         ++failures_;
         if (deadline.expired())
@@ -96,14 +119,15 @@ public:
   nlohmann::json stats() const override {
     return {{"optimizations", optimizations_.load()},
             {"optimizer_failures", failures_.load()},
-            {"replans_clear_of_all", avoided_.load()}};
+            {"replans_clear_of_all", avoided_.load()},
+            {"replans_from_prefix", held_.load()}};
   }
 
 private:
   const Instance &inst_;
   const std::vector<std::optional<GuidePath>> &guides_;
   const double effortWeight_;
-  std::atomic<long> optimizations_{0}, failures_{0}, avoided_{0};
+  std::atomic<long> optimizations_{0}, failures_{0}, avoided_{0}, held_{0};
 };
 
 class CbmpcPlanner final : public Planner {
