@@ -31,6 +31,20 @@ TEST(DynobenchModels, CarWithTrailerAlone) {
       single("  - {type: car_first_order_with_1_trailers_0, start: [1, 1.5, 0, 0], goal: [4, 3.5, 0.5, 0.5]}\n"));
 }
 
+TEST(DynobenchModels, CarWithTrailerTurnsAroundOnArcs) {
+  // Facing away from its goal, a block in the way: the car's guide turns on arcs of its
+  // turning radius (engine/guide/car_guide), the answer passes the checker and is the
+  // same at one and two threads.
+  const Instance inst = single("  - {type: car_first_order_with_1_trailers_0, start: [1.5, 2.5, 3.14159, 3.14159], "
+                               "goal: [4, 2.5, 0, 0]}\n");
+  const PlanResult two = test::planWith("karc", inst, test::planOptions());
+  test::expectAccepted(inst, two);
+  const PlanResult one = test::planWith("karc", inst, test::planOptions(120, 1, 1));
+  ASSERT_TRUE(one.solution.solved);
+  ASSERT_EQ(one.solution.result.size(), 1u);
+  EXPECT_EQ(one.solution.result[0].states, two.solution.result[0].states);
+}
+
 TEST(DynobenchModels, BoxUnicycleAlone) {
   expectSolved(single("  - {type: unicycle_first_order_0, start: [1, 1, 0], goal: [4, 4, 1.5]}\n"));
 }

@@ -103,6 +103,22 @@ public:
     return restState(p, yaw);
   }
 
+  /// Smallest radius the footprint centre can keep turning on for good (0: it can turn on
+  /// the spot). Kinematic guides of such models follow arcs no tighter than this.
+  virtual double minTurningRadius() const { return 0.0; }
+  /// Largest speed of the footprint centre backwards along the heading, for models whose
+  /// speed along the heading is a control (0 elsewhere).
+  virtual double maxReverseSpeed() const { return 0.0; }
+  /// The state at position p with heading yaw reached from `prev` by moving the centre a
+  /// signed distance ds along the heading (negative: reversing): the components that the
+  /// pose does not fix (the trailer's angle) follow one Euler step of the dynamics; the
+  /// rest state elsewhere.
+  virtual Vec followState(const Vec &prev, const Eigen::Vector3d &p, double yaw, double ds) const {
+    (void)prev;
+    (void)ds;
+    return restState(p, yaw);
+  }
+
   /// Explicit Euler step x + f(x, u) dt.
   Vec step(const Vec &x, const Vec &u, double dt) const { return x + dynamics(x, u) * dt; }
   /// Position of the footprint centre, padded with z = 0 for planar models.

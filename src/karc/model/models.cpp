@@ -1,6 +1,7 @@
 // The built-in robot models (docs/formats.md, "Models") and dynobench's, by their db-CBS names.
 #include "karc/model/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -352,6 +353,22 @@ public:
   double maxTurnRate() const override { return uhi_[0] / kWheelbase * std::tan(uhi_[1]); }
   /// theta1' = v / d sin(theta0 - theta1), |v| <= 0.5.
   double maxAngleRate(int i) const override { return i == 3 ? uhi_[0] / kHitch : maxTurnRate(); }
+  /// On a turn of radius R for good the hitch settles at sin(theta0 - theta1) = d / R, so
+  /// the hitch limit pi/4 bounds R below by d / sin(pi/4) = 0.71 m (the steering's own
+  /// l / tan(pi/3) = 0.14 m binds only briefly).
+  double minTurningRadius() const override {
+    return std::max(kWheelbase / std::tan(uhi_[1]), kHitch / std::sin(std::numbers::pi / 4));
+  }
+  double maxReverseSpeed() const override { return -ulo_[0]; }
+  /// Forward, the trailer dragged by the car: theta1 += ds / d sin(theta0 - theta1).
+  /// Backward that drag is unstable (the hitch folds): the car reversing on a curvature
+  /// k = dtheta0 / ds holds the hitch where the trailer turns as fast, sin(theta0 - theta1) = d k.
+  Vec followState(const Vec &prev, const Eigen::Vector3d &p, double yaw, double ds) const override {
+    if (ds >= 0.0)
+      return vec({p.x(), p.y(), yaw, prev[3] + ds / kHitch * std::sin(prev[2] - prev[3])});
+    const double k = (yaw - prev[2]) / ds;
+    return vec({p.x(), p.y(), yaw, yaw - std::asin(std::clamp(kHitch * k, -1.0, 1.0))});
+  }
 };
 
 } // namespace

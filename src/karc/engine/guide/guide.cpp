@@ -9,6 +9,8 @@
 // workspaces and still quickly in narrow passages.
 #include "karc/engine/guide/guide.hpp"
 
+#include "karc/engine/guide/car_guide.hpp"
+
 #include "karc/util/parallel.hpp"
 #include "karc/util/seed.hpp"
 
@@ -387,6 +389,11 @@ std::optional<std::vector<GuidePath>> plan(const Environment &env, const std::ve
 } // namespace
 
 std::optional<GuidePath> planGuide(const Environment &env, const RobotQuery &q, const GuideOptions &opt) {
+  // A car-like robot follows curves it can drive; straight pieces and turns on the spot
+  // where none is found in time.
+  if (q.model->minTurningRadius() > 0.0)
+    if (auto c = planCarGuide(env, q, opt))
+      return c;
   auto r = plan(env, {q}, opt);
   if (!r)
     return std::nullopt;
