@@ -89,6 +89,11 @@ public:
   }
   /// Bound on the heading rate (0 where the model has no heading).
   virtual double maxTurnRate() const { return 0.0; }
+  /// A unicycle: the footprint centre moves only along the heading and the robot can turn on
+  /// the spot, so a path that changes direction takes time to turn (engine/guide/corridor).
+  virtual bool turnsOnTheSpot() const { return false; }
+  /// Moves along its heading both ways (a negative speed is within the bounds).
+  virtual bool drivesBackwards() const { return false; }
   /// Bound on the rate of angle component i (the heading's maxTurnRate unless a model says
   /// otherwise: the trailer's angle).
   virtual double maxAngleRate(int i) const {

@@ -53,6 +53,8 @@ public:
   Vec restState(const Eigen::Vector3d &p, double yaw) const override { return vec({p.x(), p.y(), yaw}); }
   double heading(const Vec &x) const override { return x[2]; }
   double maxTurnRate() const override { return uhi_[1]; }
+  bool turnsOnTheSpot() const override { return true; }
+  bool drivesBackwards() const override { return ulo_[0] < 0; }
 
 private:
   std::string name_;
@@ -102,6 +104,8 @@ public:
   Vec restState(const Eigen::Vector3d &p, double yaw) const override { return vec({p.x(), p.y(), yaw, 0.0, 0.0}); }
   double heading(const Vec &x) const override { return x[2]; }
   double maxTurnRate() const override { return xhi_[4]; }
+  bool turnsOnTheSpot() const override { return true; }
+  bool drivesBackwards() const override { return xlo_[3] < 0; }
   Vec movingState(const Eigen::Vector3d &p, double yaw, const Eigen::Vector3d &v, double w) const override {
     return vec({p.x(), p.y(), yaw, v.x() * std::cos(yaw) + v.y() * std::sin(yaw), w});
   }

@@ -116,6 +116,35 @@ TEST(Corridor, StepsAsideForAHeadOnRobot) {
   EXPECT_GT(side, 0.5); // the two lanes' footprints cannot overlap
 }
 
+/// The largest heading change of one step over the step's duration.
+double maxTurnRate(const CorridorProblem &p, const CorridorResult &r) {
+  double w = 0;
+  for (size_t k = 0; k + 1 < r.states.size(); ++k)
+    w = std::max(w, std::abs(std::remainder(r.states[k + 1][2] - r.states[k][2], 2 * M_PI)) / p.dt);
+  return w;
+}
+
+// Stepping aside, the untimed search turns the unicycle across its lane within a step, which
+// its dynamics cannot follow; with timeTurns it waits for every turn at 0.5 rad/s.
+TEST(Corridor, TimedTurnsKeepTheTurnRate) {
+  Fixture f;
+  CorridorProblem p = f.problem({5, 3, 0}, {1, 3, 0}, M_PI);
+  p.keepOuts = {straight({1, 3, 0}, {5, 3, 0}, 0.4)};
+  const CorridorResult fast = planCorridor(p);
+  expectSound(p, fast);
+  EXPECT_GT(maxTurnRate(p, fast), 2 * f.model->maxTurnRate());
+  p.timeTurns = true;
+  const CorridorResult r = planCorridor(p);
+  expectSound(p, r);
+  EXPECT_LE(maxTurnRate(p, r), f.model->maxTurnRate() + 1e-9);
+  double side = 0;
+  for (const Vec &x : r.states)
+    side = std::max(side, std::abs(x[1] - 3.0));
+  EXPECT_GT(side, 0.5);
+  EXPECT_GT(r.states.size(), fast.states.size()); // turning takes time
+  EXPECT_NEAR(std::remainder(r.states.back()[2] - M_PI, 2 * M_PI), 0.0, 1e-9);
+}
+
 TEST(Corridor, WaitsForACrossingRobot) {
   Fixture f;
   CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);

@@ -28,6 +28,7 @@ struct Node {
   std::int64_t cell; ///< packed grid coordinates
   int k;             ///< arrival step
   int iv;            ///< index of the cell's safe interval
+  int h;             ///< heading: a move direction (Search::headings_), -1 the start's
   int parent;
   bool done; ///< waited in its goal cell until the cell stays clear for good
 };
@@ -84,6 +85,15 @@ public:
         for (int z = -dz; z <= dz; ++z)
           if (x * x + y * y + z * z <= 4)
             moves_.emplace_back(x, y, z);
+    // A unicycle moves along its heading: a move in another direction waits for the turn.
+    turns_ = p.timeTurns && dim_ == 2 && model_.turnsOnTheSpot() && model_.maxTurnRate() > 0;
+    if (turns_) {
+      turnStep_ = model_.maxTurnRate() * p.dt;
+      for (const Eigen::Vector3i &mv : moves_) {
+        const int d = mv.isZero() ? -1 : static_cast<int>(std::lround(std::atan2(mv.y(), mv.x()) / (M_PI / 4)) + 8) % 8;
+        moveDirections_.push_back(d);
+      }
+    }
     // Thin the reference path to points about a cell apart for the corridor test.
     path_.push_back(start_);
     for (const auto &q : p.path)
@@ -144,21 +154,21 @@ public:
     // Earliest arrival pushed per (cell, safe interval): a later one in the same interval
     // can do nothing the earlier cannot (it may wait).
     std::unordered_map<StateKey, int, StateKeyHash> best;
-    const auto push = [&](std::int64_t cell, int k, int iv, int parent, bool done) {
+    const auto push = [&](std::int64_t cell, int k, int iv, int h, int parent, bool done) {
       if (!done) {
-        auto [it, fresh] = best.emplace(StateKey{cell, iv}, k);
+        auto [it, fresh] = best.emplace(StateKey{cell, stateIndex(iv, h)}, k);
         if (!fresh && it->second <= k)
           return;
         it->second = k;
       }
-      nodes_.push_back({cell, k, iv, parent, done});
+      nodes_.push_back({cell, k, iv, h, parent, done});
       open.push({{std::max(k + dist_.at(cell), waitUntil_), -k}, static_cast<int>(nodes_.size()) - 1});
     };
     {
       // The start need not be clear (a keep-out may start touching it): then it leaves at once.
       const std::int64_t s0 = pack({0, 0, 0});
       const auto &ivs = intervals(s0, start_);
-      push(s0, 0, !ivs.empty() && ivs.front().lo == 0 ? 0 : -1, -1, false);
+      push(s0, 0, !ivs.empty() && ivs.front().lo == 0 ? 0 : -1, -1, -1, false);
     }
     while (!open.empty()) {
       const int ni = open.top().second;
@@ -170,27 +180,30 @@ public:
         res.states = states(ni);
         return res;
       }
-      if (n.iv >= 0 && best.at(StateKey{n.cell, n.iv}) < n.k)
+      if (n.iv >= 0 && best.at(StateKey{n.cell, stateIndex(n.iv, n.h)}) < n.k)
         continue; // superseded by an earlier arrival
       const Eigen::Vector3i c = unpack(n.cell);
       const Eigen::Vector3d pos = at(c);
       const int hi = n.iv >= 0 ? intervals(n.cell, pos)[static_cast<size_t>(n.iv)].hi : 0;
       if ((pos - goal_).norm() <= reach_ + 1e-12) {
-        // Done once the cell stays clear for good; wait for that here if the cell allows.
+        // Done once the cell stays clear for good and the robot has turned to the goal's
+        // heading; wait for that here if the cell allows.
         const double free = freeAfter(n.cell, pos);
-        const int kf = std::max(n.k, static_cast<int>(std::ceil((free - p_.t0) / p_.dt - 1e-9)));
-        if (p_.t0 + n.k * p_.dt >= free) {
-          push(n.cell, n.k, n.iv, ni, true);
+        const int ready = n.k + (n.iv >= 0 ? turnSteps(yawOf(n.h), model_.heading(p_.query.goal)) : 0);
+        const int kf = std::max(ready, static_cast<int>(std::ceil((free - p_.t0) / p_.dt - 1e-9)));
+        if (ready == n.k && p_.t0 + n.k * p_.dt >= free) {
+          push(n.cell, n.k, n.iv, n.h, ni, true);
           continue;
         }
         if (n.iv >= 0 && kf <= hi)
-          push(n.cell, kf, n.iv, ni, true);
+          push(n.cell, kf, n.iv, n.h, ni, true);
       }
       if (++res.expansions > kMaxExpansions || ((res.expansions & 1023) == 0 && p_.deadline.expired())) {
         res.status = CorridorStatus::Deadline;
         return res;
       }
-      for (const Eigen::Vector3i &mv : moves_) {
+      for (size_t m = 0; m < moves_.size(); ++m) {
+        const Eigen::Vector3i &mv = moves_[m];
         if (mv.isZero())
           continue; // waiting is within the safe interval
         const Eigen::Vector3i d = c + mv;
@@ -206,11 +219,14 @@ public:
             continue;
           if (J.lo > hi + 1)
             break;
-          // Leave at the first step after which the robot is in J and clear half way.
+          // Leave, turned, at the first step after which the robot is in J and clear half
+          // way (a robot whose start is not clear leaves at once).
           const int last = std::min({hi, J.hi - 1, p_.maxSteps - 1});
-          for (int dep = std::max(n.k, J.lo - 1); dep <= last; ++dep)
+          const int h = turns_ ? heading(n.h, moveDirections_[m]) : -1;
+          const int turn = n.iv >= 0 && h >= 0 ? turnSteps(yawOf(n.h), yawOf(h)) : 0;
+          for (int dep = std::max(n.k + turn, J.lo - 1); dep <= last; ++dep)
             if (clearAt(mid, 2 * dep + 1)) {
-              push(key, dep + 1, static_cast<int>(j), ni, false);
+              push(key, dep + 1, static_cast<int>(j), h, ni, false);
               break;
             }
         }
@@ -222,6 +238,21 @@ public:
 
 private:
   Eigen::Vector3d at(const Eigen::Vector3i &c) const { return start_ + cell_ * c.cast<double>(); }
+
+  /// Heading h as an angle: a move direction, or the start's heading for -1.
+  double yawOf(int h) const { return h < 0 ? model_.heading(p_.query.start) : h * (M_PI / 4); }
+  /// Steps to turn on the spot from heading a to heading b (none where the model need not).
+  int turnSteps(double a, double b) const {
+    return turns_ ? static_cast<int>(std::ceil(std::abs(std::remainder(b - a, 2 * M_PI)) / turnStep_ - 1e-9)) : 0;
+  }
+  /// The heading a robot with heading h makes a move in direction d with: d, or (driving
+  /// backwards) its opposite when that is the shorter turn.
+  int heading(int h, int d) const {
+    const int back = (d + 4) % 8;
+    return model_.drivesBackwards() && turnSteps(yawOf(h), yawOf(back)) < turnSteps(yawOf(h), yawOf(d)) ? back : d;
+  }
+  /// The search state's index within a cell: its safe interval and its heading.
+  int stateIndex(int iv, int h) const { return turns_ ? iv * 9 + h + 1 : iv; }
 
   /// Steps from every cell of the corridor to the goal region ignoring the keep-outs
   /// (breadth-first from the goal cells): an exact heuristic for the static part, and
@@ -366,10 +397,13 @@ private:
       pos[k] = s / static_cast<double>(hi - lo + 1);
     }
     std::vector<double> yaw(n, model_.heading(p_.query.start));
-    for (size_t k = 1; k < n; ++k) {
-      const Eigen::Vector3d d = pos[std::min(n - 1, k + 1)] - pos[k - 1];
-      yaw[k] = d.head(2).norm() > 0.25 * cell_ ? std::atan2(d.y(), d.x()) : yaw[k - 1];
-    }
+    if (turns_)
+      turnedYaws(chain, yaw);
+    else
+      for (size_t k = 1; k < n; ++k) {
+        const Eigen::Vector3d d = pos[std::min(n - 1, k + 1)] - pos[k - 1];
+        yaw[k] = d.head(2).norm() > 0.25 * cell_ ? std::atan2(d.y(), d.x()) : yaw[k - 1];
+      }
     std::vector<Vec> out;
     out.push_back(p_.query.start);
     for (size_t k = 1; k + 1 < n; ++k) {
@@ -384,6 +418,32 @@ private:
     return out;
   }
 
+  /// Headings along the node chain, one per step: each node's heading from its arrival on,
+  /// turned on the spot (at the turn rate) during the steps before the next move, and to the
+  /// goal's heading before the end.
+  void turnedYaws(const std::vector<int> &chain, std::vector<double> &yaw) const {
+    const auto turnTo = [&](int from, int to, double target) {
+      const double a = yaw[static_cast<size_t>(from)];
+      const double b = a + std::remainder(target - a, 2 * M_PI);
+      const int steps = std::max(1, turnSteps(a, b));
+      for (int k = std::max(from, to - steps); k <= to; ++k)
+        yaw[static_cast<size_t>(k)] = a + (b - a) * std::min(1.0, static_cast<double>(k - (to - steps)) / steps);
+    };
+    for (size_t c = 1; c < chain.size(); ++c) {
+      const Node &prev = nodes_[static_cast<size_t>(chain[c - 1])], &n = nodes_[static_cast<size_t>(chain[c])];
+      for (int k = prev.k + 1; k <= n.k && k < static_cast<int>(yaw.size()); ++k)
+        yaw[static_cast<size_t>(k)] = yaw[static_cast<size_t>(prev.k)];
+      if (n.done)
+        turnTo(prev.k, std::min(n.k, static_cast<int>(yaw.size()) - 1), model_.heading(p_.query.goal));
+      else if (n.k > prev.k) {
+        turnTo(prev.k, n.k - 1, yawOf(n.h));
+        yaw[static_cast<size_t>(n.k)] = yaw[static_cast<size_t>(n.k - 1)];
+      }
+    }
+    for (double &y : yaw)
+      y = std::remainder(y, 2 * M_PI);
+  }
+
   const CorridorProblem &p_;
   const Model &model_;
   const int dim_;
@@ -393,6 +453,10 @@ private:
   std::vector<Eigen::Vector3i> moves_;
   double reach_ = 0.05; ///< the goal region of the search
   bool fits_ = true;    ///< the corridor fits the packed grid
+  bool turns_ = false;  ///< moves wait for the robot to turn to their direction
+  double turnStep_ = 0; ///< angle turned per step
+  /// Per move: its direction in eighths of a turn (-1: waiting).
+  std::vector<int> moveDirections_;
   std::unordered_map<std::int64_t, double> freeAfter_;
   std::unordered_map<std::int64_t, int> dist_;
   int waitUntil_ = 0;

@@ -41,6 +41,10 @@ struct CorridorProblem {
   double margin = kCorridorMargin;   ///< clearance beyond the radii, covers motion between steps
   double width = 0.8;                ///< the corridor: points this close to the path
   int maxSteps = 600;                ///< horizon in steps
+  /// A unicycle (Model::turnsOnTheSpot) moves along its heading only: a move in another
+  /// direction first waits for it to turn on the spot at its turn rate. Slower to search
+  /// (a state per heading), but a warm start its dynamics can follow.
+  bool timeTurns = false;
   Deadline deadline = Deadline::never();
 };
 

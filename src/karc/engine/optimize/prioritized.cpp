@@ -20,7 +20,7 @@ constexpr int kCorridorStep = 2;
 /// the given one; nullopt (and the search's status in `why`) when it finds none.
 std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const RobotQuery &q, double t0,
                                                const std::vector<Vec> &warm, const std::vector<Motion> &keepOuts,
-                                               const Deadline &deadline, CorridorStatus &why) {
+                                               const Deadline &deadline, bool timeTurns, CorridorStatus &why) {
   CorridorProblem cp;
   cp.env = &env;
   cp.query = q;
@@ -35,6 +35,7 @@ std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const Rob
   cp.width = 4.0 * q.radius;
   cp.maxSteps = kMaxPrioritizedSteps / kCorridorStep;
   cp.deadline = deadline;
+  cp.timeTurns = timeTurns;
   CorridorResult r = planCorridor(cp);
   why = r.status;
   if (!r.success)
@@ -75,7 +76,7 @@ OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vecto
   // of a guide (stretched to its step count) runs into them where the guide's did not.
   if (!keepOuts.empty()) {
     CorridorStatus why = CorridorStatus::NoPath;
-    auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.deadline, why);
+    auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.deadline, false, why);
     if (!w) {
       // No timed path in the corridor: the optimiser, local to the same corridor, would
       // only spend its iterations finding that out.
@@ -103,6 +104,23 @@ OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vecto
   }
   ++e.optimizations;
   OptimizeResult r = optimizeTrajectory(op);
+  if (!r.success && timed && q.model->turnsOnTheSpot() && !p.deadline.expired()) {
+    // Among the keep-outs the optimiser cannot follow a warm start that turns at once
+    // (without them it can, measured: docs/engines.md): time the turns, and try again.
+    CorridorStatus why = CorridorStatus::NoPath;
+    if (auto w = timedWarmStart(*p.env, q, p.t0, p.warm[static_cast<size_t>(i)], keepOuts, p.deadline, true, why);
+        w && static_cast<int>(w->size()) - 1 <= kMaxPrioritizedSteps) {
+      OptimizeProblem turned = op;
+      turned.warmStates = std::move(*w);
+      turned.steps = static_cast<int>(turned.warmStates.size()) - 1;
+      ++e.optimizations;
+      ++e.timedWarmStarts;
+      if (OptimizeResult rt = optimizeTrajectory(turned); rt.success) {
+        r = std::move(rt);
+        op = std::move(turned);
+      }
+    }
+  }
   if (!r.success && timed && !p.deadline.expired()) {
     // Half as much time again, waiting at the end of the timed warm start.
     const int more = std::min(op.steps / 2, kMaxPrioritizedSteps - op.steps);
