@@ -63,9 +63,9 @@ Motion motionOf(const Model &model, const std::vector<FootprintPart> &cover, con
       const double a = d.angle >= 0 ? states[k][d.angle] : 0.0;
       c.pos.push_back(partPose(d, m.pos[k], a).centre);
       if (k > 0 && d.angle >= 0) {
-        // Arc of the turning centre against its chord: |offset| (1 - cos(turn / 2)).
+        // Arc of the turning centre against its chord.
         const double turn = wrapAngle(a - states[k - 1][d.angle]);
-        sag = std::max(sag, d.offset.norm() * (1.0 - std::cos(0.5 * turn)));
+        sag = std::max(sag, turnSagitta(d.offset.norm(), turn));
       }
     }
     c.radius = d.radius + sag;

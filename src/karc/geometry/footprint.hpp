@@ -62,6 +62,11 @@ struct PartPose {
   double angle = 0.0;
 };
 PartPose partPose(const FootprintPart &part, const Eigen::Vector3d &position, double angle);
+/// How far the arc of a point `offset` from the position, turned by `turn` (rad) about it,
+/// strays from its chord: offset (1 - cos(turn / 2)), the sagitta. A disc that turns with the
+/// robot but is tested along the straight line between two states is grown by this; each
+/// caller bounds the turn its own way (a rate over a step, or the turn between two states).
+inline double turnSagitta(double offset, double turn) { return offset * (1.0 - std::cos(0.5 * turn)); }
 
 /// Separation of two placed parts: their Euclidean distance when apart (0 when touching),
 /// minus the depth of the overlap (along the best separating direction) when overlapping.

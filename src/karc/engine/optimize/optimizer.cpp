@@ -256,7 +256,7 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
       const double h = 0.5 * (c.vmax + rate * d.offset.norm()) * p.dtMax, w = d.radius + p.margin;
       c.discClearance.push_back(std::sqrt(w * w + h * h));
       const double turn = std::min(rate * p.dtMax, std::numbers::pi);
-      c.discRadius.push_back(d.radius + d.offset.norm() * (1.0 - std::cos(0.5 * turn)));
+      c.discRadius.push_back(d.radius + turnSagitta(d.offset.norm(), turn));
       c.discSpeed.push_back(c.vmax + rate * d.offset.norm());
     }
   }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <optional>
 #include <queue>
 #include <stdexcept>
@@ -11,127 +10,15 @@ namespace karc {
 
 namespace {
 
+using sipp::blockedDepartures;
+using sipp::earliestFree;
+using sipp::grow;
+using sipp::Grown;
+using sipp::ownDiscs;
+using sipp::OwnDiscs;
+using sipp::safeAt;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-/// The discs of the robot a keep-out is tested against: the covering disc around the
-/// position for a disc footprint, otherwise each disc of Footprint::cover, its radius grown
-/// by the sagitta of its arc in one roadmap step (the discs turn with the robot, their
-/// centres here move straight between states).
-struct OwnDiscs {
-  const Model *model = nullptr;
-  std::vector<FootprintPart> discs; ///< offset and turning angle; radius grown
-  /// Centre of each disc at state x.
-  std::vector<Eigen::Vector3d> at(const Vec &x) const {
-    const Eigen::Vector3d p = model->position(x);
-    std::vector<Eigen::Vector3d> out;
-    for (const FootprintPart &d : discs)
-      out.push_back(partPose(d, p, d.angle >= 0 ? x[d.angle] : 0.0).centre);
-    return out;
-  }
-};
-
-OwnDiscs ownDiscs(const Model &model, const Footprint &footprint, double radius) {
-  OwnDiscs o{&model, {}};
-  if (footprint.isDiscOfRadius()) {
-    o.discs.push_back(FootprintPart::disc(radius));
-    return o;
-  }
-  for (FootprintPart d : footprint.cover().parts) {
-    if (d.angle >= 0) {
-      const double turn = std::min(model.maxAngleRate(d.angle) * kMaxStepDuration, std::numbers::pi);
-      d.radius += d.offset.norm() * (1.0 - std::cos(0.5 * turn));
-    }
-    o.discs.push_back(d);
-  }
-  return o;
-}
-
-/// A keep-out as the planner sees it against own disc `disc`: grown by the margins, radius
-/// including the disc's; `reach` is how far that disc's centre is from the robot's position.
-struct Grown {
-  Eigen::Vector3d c;
-  double r, t0, t1;
-  size_t disc;
-  double reach;
-};
-
-std::vector<Grown> grow(const std::vector<KeepOut> &keepOuts, const OwnDiscs &own) {
-  std::vector<Grown> g;
-  g.reserve(keepOuts.size() * own.discs.size());
-  for (size_t d = 0; d < own.discs.size(); ++d)
-    for (const auto &k : keepOuts)
-      g.push_back({k.center, k.radius + own.discs[d].radius + kSippSpaceMargin, k.t0 - kSippTimeMargin,
-                   k.t1 + kSippTimeMargin, d, own.discs[d].offset.norm()});
-  return g;
-}
-
-/// Safe intervals of a state whose own discs are centred at `centres`.
-std::vector<TimeInterval> safeAt(const std::vector<Eigen::Vector3d> &centres, const std::vector<Grown> &keepOuts) {
-  std::vector<TimeInterval> unsafe;
-  for (const auto &k : keepOuts)
-    if ((centres[k.disc] - k.c).squaredNorm() < k.r * k.r && k.t0 <= k.t1)
-      unsafe.push_back({k.t0, k.t1});
-  std::sort(unsafe.begin(), unsafe.end(), [](const TimeInterval &a, const TimeInterval &b) { return a.lo < b.lo; });
-  std::vector<TimeInterval> safe;
-  double from = -kInf;
-  for (const auto &u : unsafe) {
-    if (u.lo > from)
-      safe.push_back({from, u.lo});
-    from = std::max(from, u.hi);
-  }
-  if (from < kInf)
-    safe.push_back({from, kInf});
-  return safe;
-}
-
-/// Departure times (open intervals, sorted by start) at which the edge's motion overlaps a
-/// keep-out. Inside Euler step j each own disc's centre moves linearly, so the relative
-/// times at which it is within r of the centre form one interval (s0, s1) from a quadratic;
-/// a departure at t overlaps iff t + s lies in [t0, t1] for some such s, i.e. t in (t0 - s1, t1 - s0).
-std::vector<TimeInterval> blockedDepartures(const OwnDiscs &own, const RoadmapEdge &e,
-                                            const std::vector<Grown> &keepOuts) {
-  std::vector<TimeInterval> out;
-  std::vector<std::vector<Eigen::Vector3d>> centres;
-  for (const auto &k : keepOuts) {
-    if (!(k.t0 <= k.t1) || e.bounds.exteriorDistance(k.c) >= k.r + k.reach)
-      continue;
-    if (centres.empty())
-      for (const Vec &x : e.motion.states)
-        centres.push_back(own.at(x));
-    double tau = 0.0;
-    for (size_t j = 0; j < e.motion.actions.size(); ++j) {
-      const double dt = e.motion.durations[j];
-      const Eigen::Vector3d p = centres[j][k.disc] - k.c;
-      const Eigen::Vector3d v = centres[j + 1][k.disc] - k.c - p;
-      const double a = v.squaredNorm(), b = p.dot(v), c = p.squaredNorm() - k.r * k.r;
-      double s0 = 1.0, s1 = 0.0;
-      if (a < 1e-30) {
-        if (c < 0.0)
-          s0 = 0.0, s1 = 1.0;
-      } else if (const double disc = b * b - a * c; disc > 0.0) {
-        const double sq = std::sqrt(disc);
-        s0 = std::max(0.0, (-b - sq) / a);
-        s1 = std::min(1.0, (-b + sq) / a);
-      }
-      if (s1 > s0)
-        out.push_back({k.t0 - (tau + s1 * dt), k.t1 - (tau + s0 * dt)});
-      tau += dt;
-    }
-  }
-  std::sort(out.begin(), out.end(), [](const TimeInterval &a, const TimeInterval &b) { return a.lo < b.lo; });
-  return out;
-}
-
-/// Smallest t >= from outside every open interval of `blocked` (sorted by start).
-double earliestFree(const std::vector<TimeInterval> &blocked, double from) {
-  double t = from;
-  for (const auto &b : blocked) {
-    if (b.lo >= t)
-      break;
-    t = std::max(t, b.hi);
-  }
-  return t;
-}
 
 int stepsFor(double total) { return std::max(1, static_cast<int>(std::ceil(total / kMaxStepDuration - 1e-9))); }
 
@@ -156,41 +43,6 @@ struct Open {
 };
 
 } // namespace
-
-std::vector<TimeInterval> safeIntervals(const Eigen::Vector3d &p, double radius, const std::vector<KeepOut> &keepOuts) {
-  return safeAt({p}, grow(keepOuts, OwnDiscs{nullptr, {FootprintPart::disc(radius)}}));
-}
-
-std::vector<TimeInterval> safeIntervals(const Model &model, const Footprint &footprint, double radius, const Vec &x,
-                                        const std::vector<KeepOut> &keepOuts) {
-  const OwnDiscs own = ownDiscs(model, footprint, radius);
-  return safeAt(own.at(x), grow(keepOuts, own));
-}
-
-int keepOutViolated(const Model &model, double radius, const Trajectory &motion, double t0,
-                    const std::vector<KeepOut> &keepOuts) {
-  return keepOutViolated(model, Footprint{}, radius, motion, t0, keepOuts);
-}
-
-int keepOutViolated(const Model &model, const Footprint &footprint, double radius, const Trajectory &motion, double t0,
-                    const std::vector<KeepOut> &keepOuts) {
-  const Motion m = motionOf(model, footprint, motion, radius, t0);
-  for (size_t i = 0; i < keepOuts.size(); ++i) {
-    const KeepOut &k = keepOuts[i];
-    // Before its start the trajectory does not exist; after its end and t0 nothing moves.
-    const double from = std::max(k.t0, m.start());
-    const double to = std::min(k.t1, std::max(from, m.end()));
-    if (to < from)
-      continue;
-    Motion disc;
-    disc.pos = {k.center, k.center};
-    disc.times = {from, to};
-    disc.radius = k.radius;
-    if (firstConflict(m, disc, from, to))
-      return static_cast<int>(i);
-  }
-  return -1;
-}
 
 std::vector<double> timeToGoal(const Roadmap &rm, const RobotQuery &q) {
   const int nv = static_cast<int>(rm.numVertices());

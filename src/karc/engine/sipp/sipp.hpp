@@ -10,53 +10,13 @@
 // of time.
 #pragma once
 
-#include "karc/check/checker.hpp"
-#include "karc/engine/sipp/roadmap.hpp"
+#include "karc/engine/sipp/safe_intervals.hpp"
 #include "karc/util/deadline.hpp"
 
-#include <limits>
 #include <string>
 #include <vector>
 
 namespace karc {
-
-/// The robot's footprint must not overlap the disc/sphere (center, radius) at any time in
-/// [t0, t1] (absolute time; t1 may be +infinity). Touching is allowed.
-struct KeepOut {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  double radius = 0.0;
-  double t0 = 0.0;
-  double t1 = std::numeric_limits<double>::infinity();
-};
-
-/// A closed time interval; hi may be +infinity.
-struct TimeInterval {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-};
-
-/// The planner keeps this much extra distance (m) and time (s) from every keep-out, so
-/// that its closed-form times survive rounding and the exact final verification.
-inline constexpr double kSippSpaceMargin = 1e-5;
-inline constexpr double kSippTimeMargin = 1e-6;
-
-/// Maximal intervals (sorted, disjoint) in which a footprint of `radius` at p stays clear
-/// of every keep-out, keep-outs grown by the margins above.
-std::vector<TimeInterval> safeIntervals(const Eigen::Vector3d &p, double radius, const std::vector<KeepOut> &keepOuts);
-/// The same for a robot at state x: a footprint that is not one disc is tested by the
-/// discs of its cover (turned by x's angles), each against every keep-out.
-std::vector<TimeInterval> safeIntervals(const Model &model, const Footprint &footprint, double radius, const Vec &x,
-                                        const std::vector<KeepOut> &keepOuts);
-
-/// Whether `motion`, starting at absolute time t0 (and standing at its last state forever
-/// after), keeps clear of every keep-out in continuous time: the checker's exact
-/// firstConflict against each keep-out over its interval. Returns the index of the first
-/// keep-out it overlaps, or -1.
-int keepOutViolated(const Model &model, double radius, const Trajectory &motion, double t0,
-                    const std::vector<KeepOut> &keepOuts);
-/// The same with the cover discs of `footprint` when it is not one disc (motionOf).
-int keepOutViolated(const Model &model, const Footprint &footprint, double radius, const Trajectory &motion, double t0,
-                    const std::vector<KeepOut> &keepOuts);
 
 struct SippProblem {
   const Environment *env = nullptr;
