@@ -185,7 +185,7 @@ TEST(Optimizer, FixedStepDuration) {
 TEST(Optimizer, KeepsClearOfATimedKeepOut) {
   const Environment env = world(2, 5);
   auto p = problem(env, "unicycle1", vec({0.5, 2.5, 0}), vec({4, 2.5, 0}), 90);
-  TimedKeepOut t;
+  KeepOut t;
   t.center = {2.25, 2.5, 0};
   t.radius = 0.3;
   t.t0 = 1.0;

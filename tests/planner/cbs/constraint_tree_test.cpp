@@ -4,7 +4,7 @@
 #include "karc/planner/cbs/constraint_tree.hpp"
 
 #include "karc/check/checker.hpp"
-#include "karc/engine/sipp/roadmap.hpp"
+#include "karc/engine/sipp/sipp.hpp"
 #include "karc/io/instance.hpp"
 
 #include <gtest/gtest.h>

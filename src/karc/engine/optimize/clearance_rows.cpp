@@ -78,7 +78,7 @@ ClearanceRow postEndRow(const RowContext &c, int j, int i, int disc) {
 
 ClearanceRow timedRow(const RowContext &c, int k, int j, int disc) {
   // A fixed disc: the relative motion is the robot's own straight step, L <= v_i dt.
-  const TimedKeepOut &t = c.p.timedKeepOuts[static_cast<size_t>(j)];
+  const KeepOut &t = c.p.timedKeepOuts[static_cast<size_t>(j)];
   ClearanceRow r;
   r.knot = k;
   r.point = t.center;
@@ -187,7 +187,7 @@ int addRows(RowContext &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo,
     }
   }
   for (size_t j = 0; j < c.p.timedKeepOuts.size(); ++j) {
-    const TimedKeepOut &t = c.p.timedKeepOuts[j];
+    const KeepOut &t = c.p.timedKeepOuts[j];
     for (int disc : own)
       for (int k = 1; k <= c.T; ++k) {
         // Knot k's steps [t_k - dt, t_k + dt] can overlap [t.t0, t.t1]; after the end the robot stays.

@@ -112,7 +112,7 @@ std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj) 
       out.push_back(v);
     }
   for (size_t j = 0; j < p.timedKeepOuts.size(); ++j) {
-    const TimedKeepOut &t = p.timedKeepOuts[j];
+    const KeepOut &t = p.timedKeepOuts[j];
     if (t.t1 < p.t0)
       continue;
     Motion still;

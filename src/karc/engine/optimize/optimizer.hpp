@@ -8,6 +8,7 @@
 #pragma once
 
 #include "karc/check/motion.hpp"
+#include "karc/core/keep_out.hpp"
 #include "karc/core/plan.hpp"
 #include "karc/core/query.hpp"
 #include "karc/geometry/environment.hpp"
@@ -24,13 +25,6 @@ namespace karc {
 inline constexpr int kMaxOptimizeSteps = 2000;
 inline constexpr size_t kMaxClearanceRows = 20000;
 
-/// A disc/sphere at `center` that must be kept clear during [t0, t1] (absolute time).
-struct TimedKeepOut {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  double radius = 0.0;
-  double t0 = 0.0, t1 = 0.0;
-};
-
 struct OptimizeProblem {
   const Environment *env = nullptr;
   RobotQuery query;    ///< model, radius, start, goal, goal tolerance
@@ -46,7 +40,8 @@ struct OptimizeProblem {
   double warmDt = 0.0; ///< 0: from the warm states' own timing or dtMax
   /// Other robots' fixed trajectories to keep clear of (Motion::radius is theirs).
   std::vector<Motion> keepOuts;
-  std::vector<TimedKeepOut> timedKeepOuts;
+  /// Discs/spheres to keep clear of during their time intervals (t1 finite).
+  std::vector<KeepOut> timedKeepOuts;
   /// Extra clearance the optimiser asks for beyond r_i + r_j and obstacle contact, so
   /// that the checker's exact continuous-time tests pass.
   double margin = 0.02;

@@ -6,21 +6,13 @@
 #pragma once
 
 #include "karc/check/checker.hpp"
+#include "karc/core/keep_out.hpp"
 #include "karc/engine/sipp/roadmap.hpp"
 
 #include <limits>
 #include <vector>
 
 namespace karc {
-
-/// The robot's footprint must not overlap the disc/sphere (center, radius) at any time in
-/// [t0, t1] (absolute time; t1 may be +infinity). Touching is allowed.
-struct KeepOut {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  double radius = 0.0;
-  double t0 = 0.0;
-  double t1 = std::numeric_limits<double>::infinity();
-};
 
 /// A closed time interval; hi may be +infinity.
 struct TimeInterval {

@@ -49,9 +49,10 @@ public:
     op.deadline = deadline;
     op.maxIterations = kIterations;
     op.beta = effortWeight_;
-    for (const Constraint *c : constraints)
-      for (const KeepOut &k : constraintDiscs(*c))
-        op.timedKeepOuts.push_back({k.center, k.radius, k.t0, k.t1});
+    for (const Constraint *c : constraints) {
+      const std::vector<KeepOut> discs = constraintDiscs(*c);
+      op.timedKeepOuts.insert(op.timedKeepOuts.end(), discs.begin(), discs.end());
+    }
     // A replan keeps the current trajectory up to kHold before its earliest constraint
     // (no constraint reaches back there, so that part satisfies them all) and optimises
     // only what follows, from the state there (the receding horizon of Tajbakhsh et al.:

@@ -12,7 +12,7 @@
 
 #include "karc/check/motion.hpp"
 #include "karc/core/instance.hpp"
-#include "karc/engine/sipp/sipp.hpp"
+#include "karc/core/keep_out.hpp"
 #include "karc/util/deadline.hpp"
 
 #include <functional>

@@ -12,7 +12,7 @@
 #include "karc/planner/kcbs/kcbs.hpp"
 
 #include "karc/engine/kinorrt/kinorrt.hpp"
-#include "karc/engine/sipp/roadmap.hpp"
+#include "karc/engine/sipp/sipp.hpp"
 #include "karc/planner/cbs/constraint_tree.hpp"
 #include "karc/util/deadline.hpp"
 #include "karc/util/parallel.hpp"
