@@ -90,7 +90,7 @@ std::string legend(const View &v) {
   std::ostringstream o;
   o << "<p class=\"legend\">";
   for (const std::string &l : v.labels)
-    o << "<span><i style=\"background:" << v.color(l) << "\"></i>" << esc(l) << "</span>";
+    o << "<span><i style=\"background:" << v.color(l) << "\"></i>" << escapeXml(l) << "</span>";
   o << "</p>";
   return o.str();
 }
@@ -169,12 +169,12 @@ std::string caseTable(const View &v) {
         if (ci == v.cells.at(c->name).end())
           continue;
         const Cell &x = ci->second;
-        o << "<tr><td title=\"" << esc(c->origin) << "\">" << esc(c->name) << "</td><td>" << c->robots
-          << "</td><td><i class=\"sw\" style=\"background:" << v.color(l) << "\"></i>" << esc(l) << "</td><td>"
+        o << "<tr><td title=\"" << escapeXml(c->origin) << "\">" << escapeXml(c->name) << "</td><td>" << c->robots
+          << "</td><td><i class=\"sw\" style=\"background:" << v.color(l) << "\"></i>" << escapeXml(l) << "</td><td>"
           << x.solved << "/" << x.n << "</td><td>" << avgStd(x.runtime) << "</td><td>" << avgStd(x.cost) << "</td><td>"
           << avgStd(x.makespan) << "</td><td>" << avgStd(x.conflicts) << "</td><td>" << fix(median(x.ffCost))
           << "</td><td>" << fix(median(x.ffMakespan)) << "</td><td>" << fix(median(x.slCost)) << "</td><td>"
-          << fix(median(x.slMakespan)) << "</td><td>" << esc(x.failures()) << "</td></tr>";
+          << fix(median(x.slMakespan)) << "</td><td>" << escapeXml(x.failures()) << "</td></tr>";
       }
   o << "</tbody></table>";
   return o.str();
@@ -189,12 +189,12 @@ std::string ratioTable(const View &v) {
   if (others.empty())
     return "";
   std::ostringstream o;
-  o << "<p>Ratios of medians, each planner against <b>" << esc(ref)
+  o << "<p>Ratios of medians, each planner against <b>" << escapeXml(ref)
     << "</b> on the same case (same run, same seeds): runtime over all trials, cost over solved trials; "
        "above 1 means slower or costlier than "
-    << esc(ref) << ".</p><table class=\"ratios\"><thead><tr><th>case</th>";
+    << escapeXml(ref) << ".</p><table class=\"ratios\"><thead><tr><th>case</th>";
   for (const std::string &l : others)
-    o << "<th>" << esc(l) << "<br>runtime</th><th>" << esc(l) << "<br>cost</th>";
+    o << "<th>" << escapeXml(l) << "<br>runtime</th><th>" << escapeXml(l) << "<br>cost</th>";
   o << "</tr></thead><tbody>";
   std::map<std::string, std::vector<double>> allRt, allCost;
   for (const std::string &g : v.groups)
@@ -203,7 +203,7 @@ std::string ratioTable(const View &v) {
       if (!cc.count(ref))
         continue;
       const Cell &r = cc.at(ref);
-      o << "<tr><td>" << esc(c->name) << "</td>";
+      o << "<tr><td>" << escapeXml(c->name) << "</td>";
       for (const std::string &l : others) {
         double rt = kNone, co = kNone;
         if (cc.count(l)) {
@@ -251,11 +251,11 @@ std::string plannerSummary(const View &v) {
     }
     if (all.n == 0)
       continue;
-    o << "<tr><td><i class=\"sw\" style=\"background:" << v.color(l) << "\"></i>" << esc(l) << "</td><td>" << cases
-      << "</td><td>" << all.n << "</td><td>" << fix(static_cast<double>(all.solved) / static_cast<double>(all.n))
-      << "</td><td>" << sig(median(all.runtime)) << "</td><td>" << sig(median(all.firstSolution)) << "</td><td>"
-      << sig(median(all.cost)) << "</td><td>" << fix(median(all.ffCost)) << "</td><td>" << esc(all.failures())
-      << "</td></tr>";
+    o << "<tr><td><i class=\"sw\" style=\"background:" << v.color(l) << "\"></i>" << escapeXml(l) << "</td><td>"
+      << cases << "</td><td>" << all.n << "</td><td>"
+      << fix(static_cast<double>(all.solved) / static_cast<double>(all.n)) << "</td><td>" << sig(median(all.runtime))
+      << "</td><td>" << sig(median(all.firstSolution)) << "</td><td>" << sig(median(all.cost)) << "</td><td>"
+      << fix(median(all.ffCost)) << "</td><td>" << escapeXml(all.failures()) << "</td></tr>";
   }
   o << "</tbody></table>";
   return o.str();
@@ -268,17 +268,18 @@ std::string header(const Results &r) {
     plans += t.kind == "plan";
   o << "<p>" << r.trials.size() << " of " << r.expectedTrials << " trials recorded (" << plans
     << " planner runs, the rest robots planned alone for the free-flow reference); limit " << sig(r.timeLimit)
-    << " s and " << sig(r.memoryLimit) << " MiB per trial. Database: <code>" << esc(r.path) << "</code>.</p>";
+    << " s and " << sig(r.memoryLimit) << " MiB per trial. Database: <code>" << escapeXml(r.path) << "</code>.</p>";
   o << "<table class=\"runs\"><thead><tr><th>run</th><th>host</th><th>CPU</th><th>cores</th><th>memory</th>"
        "<th>OS</th><th>karc</th><th>shard</th><th>jobs x threads</th><th>started</th><th>finished</th>"
        "<th>load average<br>start / end</th></tr>"
        "</thead><tbody>";
   for (const RunRow &u : r.runs)
-    o << "<tr><td>" << u.id << "</td><td>" << esc(u.host) << "</td><td>" << esc(u.cpu) << "</td><td>" << u.cores
-      << "</td><td>" << fix(u.memoryMiB / 1024.0, 1) << " GiB</td><td>" << esc(u.os) << "</td><td>"
-      << esc(u.karcVersion) << "</td><td>" << esc(u.shard) << "</td><td>" << u.jobs << " x " << u.threads << "</td><td>"
-      << esc(u.started) << "</td><td>" << esc(u.finished.empty() ? "(did not finish)" : u.finished) << "</td><td>"
-      << fix(u.loadStart) << " / " << fix(u.loadEnd) << "</td></tr>";
+    o << "<tr><td>" << u.id << "</td><td>" << escapeXml(u.host) << "</td><td>" << escapeXml(u.cpu) << "</td><td>"
+      << u.cores << "</td><td>" << fix(u.memoryMiB / 1024.0, 1) << " GiB</td><td>" << escapeXml(u.os) << "</td><td>"
+      << escapeXml(u.karcVersion) << "</td><td>" << escapeXml(u.shard) << "</td><td>" << u.jobs << " x " << u.threads
+      << "</td><td>" << escapeXml(u.started) << "</td><td>"
+      << escapeXml(u.finished.empty() ? "(did not finish)" : u.finished) << "</td><td>" << fix(u.loadStart) << " / "
+      << fix(u.loadEnd) << "</td></tr>";
   o << "</tbody></table>";
   std::vector<const CaseRow *> skipped;
   for (const CaseRow &c : r.cases)
@@ -288,7 +289,7 @@ std::string header(const Results &r) {
     o << "<details><summary>" << skipped.size()
       << " cases skipped: karc cannot load them</summary><ul class=\"skipped\">";
     for (const CaseRow *c : skipped)
-      o << "<li>" << esc(c->name) << ": " << esc(c->error) << "</li>";
+      o << "<li>" << escapeXml(c->name) << ": " << escapeXml(c->error) << "</li>";
     o << "</ul></details>";
   }
   return o.str();
@@ -318,17 +319,18 @@ std::string renderReport(const std::vector<Results> &results) {
        "planner, options and seed; straight line: distance / top speed of each robot.</p>\n";
   for (const Results &r : results) {
     const View v(r);
-    o << "<section class=\"experiment\"><h2>" << esc(r.name) << "</h2>\n" << header(r);
+    o << "<section class=\"experiment\"><h2>" << escapeXml(r.name) << "</h2>\n" << header(r);
     if (v.labels.empty() || v.groups.empty()) {
       o << "<p>No planner runs recorded yet.</p></section>\n";
       continue;
     }
     o << "<h3>Planners over all cases</h3>" << plannerSummary(v) << legend(v);
     for (const std::string &g : v.groups)
-      o << "<h3>" << esc(g) << "</h3>\n" << groupCharts(v, g) << "\n";
+      o << "<h3>" << escapeXml(g) << "</h3>\n" << groupCharts(v, g) << "\n";
     o << "<h3>Per case (avg / std over trials, as the paper's Table I)</h3>\n" << caseTable(v) << "\n";
     o << "<h3>Ratios of medians</h3>\n" << ratioTable(v) << "\n";
-    o << "<details><summary>Experiment file</summary><pre>" << esc(r.experiment) << "</pre></details></section>\n";
+    o << "<details><summary>Experiment file</summary><pre>" << escapeXml(r.experiment)
+      << "</pre></details></section>\n";
   }
   o << "</body></html>\n";
   return o.str();

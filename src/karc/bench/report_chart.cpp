@@ -51,8 +51,9 @@ std::string chart(const std::string &title, const std::string &yLabel, const std
     ymax = fixedTop;
   std::ostringstream o;
   o << "<svg class=\"chart\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << " " << H
-    << "\" role=\"img\"><title>" << esc(title) << "</title>";
-  o << "<text x=\"" << L + pw / 2 << "\" y=\"16\" text-anchor=\"middle\" class=\"ct\">" << esc(title) << "</text>";
+    << "\" role=\"img\"><title>" << escapeXml(title) << "</title>";
+  o << "<text x=\"" << L + pw / 2 << "\" y=\"16\" text-anchor=\"middle\" class=\"ct\">" << escapeXml(title)
+    << "</text>";
   const bool empty = !(ymax >= ymin);
   std::vector<double> ticks;
   double y0 = 0, y1 = 1;
@@ -97,7 +98,7 @@ std::string chart(const std::string &title, const std::string &yLabel, const std
       << "\" text-anchor=\"middle\" class=\"tk\">" << xs[i] << "</text>";
   o << "<text x=\"" << L + pw / 2 << "\" y=\"" << H - 6 << "\" text-anchor=\"middle\" class=\"al\">robots</text>";
   o << "<text transform=\"translate(13 " << T + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\" class=\"al\">"
-    << esc(yLabel) << "</text>";
+    << escapeXml(yLabel) << "</text>";
   if (!empty)
     for (size_t s = 0; s < series.size(); ++s) {
       const Series &se = series[s];
@@ -105,7 +106,7 @@ std::string chart(const std::string &title, const std::string &yLabel, const std
       for (const Point &p : se.points)
         if (!std::isnan(p.med) && (!logY || p.med > 0))
           line += fix(xpix(p.x, s), 1) + "," + fix(ypix(p.med), 1) + " ";
-      o << "<g class=\"series\" data-planner=\"" << esc(se.name) << "\" stroke=\"" << se.color << "\" fill=\""
+      o << "<g class=\"series\" data-planner=\"" << escapeXml(se.name) << "\" stroke=\"" << se.color << "\" fill=\""
         << se.color << "\">";
       if (!line.empty())
         o << "<polyline points=\"" << line << "\" fill=\"none\" stroke-width=\"1.5\"/>";
@@ -113,7 +114,7 @@ std::string chart(const std::string &title, const std::string &yLabel, const std
         if (std::isnan(p.med) || (logY && p.med <= 0))
           continue;
         const double x = xpix(p.x, s);
-        o << "<g class=\"pt\"><title>" << esc(p.tip) << "</title>";
+        o << "<g class=\"pt\"><title>" << escapeXml(p.tip) << "</title>";
         if (!std::isnan(p.lo) && !std::isnan(p.hi) && (!logY || p.lo > 0))
           o << "<line x1=\"" << fix(x, 1) << "\" x2=\"" << fix(x, 1) << "\" y1=\"" << fix(ypix(p.lo), 1) << "\" y2=\""
             << fix(ypix(p.hi), 1) << "\" stroke-width=\"1\"/>";

@@ -5,41 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace karc::bench::report {
-
-std::string esc(const std::string &s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-    case '<':
-      o += "&lt;";
-      break;
-    case '>':
-      o += "&gt;";
-      break;
-    case '&':
-      o += "&amp;";
-      break;
-    case '"':
-      o += "&quot;";
-      break;
-    default:
-      o += c;
-    }
-  }
-  return o;
-}
 
 std::string fix(double v, int prec) {
   if (std::isnan(v))
     return "-";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(prec);
-  s << v;
-  return s.str();
+  return fixed(v, prec);
 }
 
 std::string sig(double v) {

@@ -2,13 +2,15 @@
 // text ("-" for a missing one) and the statistics of a sample of trials (kNone when empty).
 #pragma once
 
+#include "karc/util/text.hpp"
+
 #include <string>
 #include <vector>
 
 namespace karc::bench::report {
 
-std::string esc(const std::string &s);
-/// Fixed-point with `prec` decimals.
+/// Fixed-point with `prec` decimals (util/text.hpp fixed), "-" for NaN; HTML text is
+/// escaped with escapeXml.
 std::string fix(double v, int prec = 2);
 /// Three significant digits, for values from milliseconds to thousands.
 std::string sig(double v);

@@ -2,20 +2,14 @@
 
 #include "karc/io/error.hpp"
 #include "karc/io/limits.hpp"
+#include "karc/util/text.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 namespace karc {
 
 namespace {
-
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
 
 const std::string kOutOfRange = "state is outside karc's numeric range (+-" + formatDouble(kMaxMagnitude) + ")";
 
@@ -101,12 +95,12 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
     for (Eigen::Index i = 0; i < x.size(); ++i)
       if (x[i] < m.stateLower()[i] - 1e-9 || x[i] > m.stateUpper()[i] + 1e-9)
         out.push_back(make(ViolationKind::State, robot, ki, t,
-                           "component " + std::to_string(i) + " = " + fmt(x[i]) + " out of bounds"));
+                           "component " + std::to_string(i) + " = " + significant(x[i], 4) + " out of bounds"));
     for (const AngleLimit &l : m.angleLimits())
       if (const double gap = wrapAngle(x[l.a] - x[l.b]); std::abs(gap) > l.limit + 1e-9)
         out.push_back(make(ViolationKind::State, robot, ki, t,
                            "components " + std::to_string(l.a) + " and " + std::to_string(l.b) + " differ by " +
-                               fmt(gap) + ", beyond " + fmt(l.limit)));
+                               significant(gap, 4) + ", beyond " + significant(l.limit, 4)));
     const Eigen::Vector3d p = m.position(x);
     if (!env.inside(p))
       out.push_back(make(ViolationKind::Workspace, robot, ki, t, "footprint centre outside the workspace"));
@@ -123,7 +117,8 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
     const Vec &u = traj.actions[k];
     const double dt = traj.durations[k];
     if (!(dt > 0.0 && dt <= kMaxStepDuration + 1e-12))
-      out.push_back(make(ViolationKind::Duration, robot, ki, t, "duration " + fmt(dt) + " outside (0, 0.1]"));
+      out.push_back(
+          make(ViolationKind::Duration, robot, ki, t, "duration " + significant(dt, 4) + " outside (0, 0.1]"));
     if (!u.allFinite()) {
       out.push_back(make(ViolationKind::Control, robot, ki, t, "control is not finite"));
       return out;
@@ -131,10 +126,10 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
     for (Eigen::Index i = 0; i < u.size(); ++i)
       if (u[i] < m.controlLower()[i] - 1e-9 || u[i] > m.controlUpper()[i] + 1e-9)
         out.push_back(make(ViolationKind::Control, robot, ki, t,
-                           "component " + std::to_string(i) + " = " + fmt(u[i]) + " out of bounds"));
+                           "component " + std::to_string(i) + " = " + significant(u[i], 4) + " out of bounds"));
     const double err = m.difference(traj.states[k + 1], m.step(x, u, dt)).lpNorm<Eigen::Infinity>();
     if (!(err <= kDynamicsTolerance))
-      out.push_back(make(ViolationKind::Dynamics, robot, ki, t, "Euler step off by " + fmt(err)));
+      out.push_back(make(ViolationKind::Dynamics, robot, ki, t, "Euler step off by " + significant(err, 4)));
     const Eigen::Vector3d pn = m.position(traj.states[k + 1]);
     if (int o =
             disc ? env.collidingObstacle(p, pn, q.radius) : sweptObstacle(env, q.footprint, m, x, traj.states[k + 1]);
@@ -147,7 +142,8 @@ std::vector<Violation> checkTrajectory(const Environment &env, const RobotQuery 
   const double gd = m.distance(traj.states.back(), q.goal);
   if (!(gd <= q.goalTolerance))
     out.push_back(make(ViolationKind::Goal, robot, static_cast<int>(traj.states.size()) - 1, t,
-                       "last state is " + fmt(gd) + " from the goal (tolerance " + fmt(q.goalTolerance) + ")"));
+                       "last state is " + significant(gd, 4) + " from the goal (tolerance " +
+                           significant(q.goalTolerance, 4) + ")"));
   return out;
 }
 
@@ -156,7 +152,8 @@ std::vector<Violation> checkKeepOuts(const Motion &motion, const std::vector<Mot
   for (size_t j = 0; j < others.size(); ++j)
     if (auto c = firstConflict(motion, others[j])) {
       out.push_back(make(ViolationKind::Collision, robot, stepAt(motion, c->time), c->time,
-                         "closer than " + fmt(motion.radius + others[j].radius) + " to keep-out " + std::to_string(j)));
+                         "closer than " + significant(motion.radius + others[j].radius, 4) + " to keep-out " +
+                             std::to_string(j)));
       out.back().other = static_cast<int>(j);
     }
   return out;
@@ -220,9 +217,10 @@ CheckReport check(const Instance &inst, const Solution &sol, int only) {
         const bool discs = shapes[i].isDisc() && shapes[j].isDisc();
         Violation v =
             make(ViolationKind::Collision, static_cast<int>(i), stepAt(motions[i], c->time), c->time,
-                 discs ? "closer than " + fmt(motions[i].radius + motions[j].radius) + " to robot " +
-                             std::to_string(j) + " (min distance " + fmt(c->distance) + ")"
-                       : "footprint meets robot " + std::to_string(j) + "'s (separation " + fmt(c->distance) + ")");
+                 discs ? "closer than " + significant(motions[i].radius + motions[j].radius, 4) + " to robot " +
+                             std::to_string(j) + " (min distance " + significant(c->distance, 4) + ")"
+                       : "footprint meets robot " + std::to_string(j) + "'s (separation " +
+                             significant(c->distance, 4) + ")");
         v.other = static_cast<int>(j);
         rep.violations.push_back(v);
       }
@@ -244,7 +242,7 @@ std::string describe(const Violation &v) {
     s += "robot " + std::to_string(v.robot);
   if (v.step >= 0)
     s += " step " + std::to_string(v.step);
-  s += " t=" + fmt(v.time) + ": " + kindName(v.kind) + ": " + v.message;
+  s += " t=" + significant(v.time, 4) + ": " + kindName(v.kind) + ": " + v.message;
   return s;
 }
 

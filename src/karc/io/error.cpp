@@ -109,10 +109,4 @@ bool sameFile(const std::string &a, const std::string &b) {
   return fs::weakly_canonical(ta, ea) == fs::weakly_canonical(tb, eb);
 }
 
-std::string formatDouble(double v) {
-  char buf[32];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
 } // namespace karc

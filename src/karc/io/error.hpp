@@ -1,6 +1,8 @@
 // Bad input is reported as one line "FILE:LINE: FIELD: what is wrong"; the CLI maps it to exit 2.
 #pragma once
 
+#include "karc/util/text.hpp"
+
 #include <stdexcept>
 #include <string>
 
@@ -25,8 +27,5 @@ void checkWritable(const std::string &path, const std::string &option);
 /// Whether two paths name the same file once symbolic links are followed (also when
 /// neither exists yet).
 bool sameFile(const std::string &a, const std::string &b);
-
-/// Shortest text that reads back to exactly the same double.
-std::string formatDouble(double v);
 
 } // namespace karc

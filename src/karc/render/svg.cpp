@@ -123,7 +123,8 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
     if (dim == 3) {
       v.cutAxis = k == 0 ? 2 : 1;
       v.cut = median(k == 0 ? zs : ys);
-      v.label = std::string(k == 0 ? "top view, section z = " : "side view, section y = ") + fmt(v.cut) + " m";
+      v.label =
+          std::string(k == 0 ? "top view, section z = " : "side view, section y = ") + significant(v.cut, 4) + " m";
     } else {
       v.label = "top view";
     }
@@ -161,8 +162,8 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
   std::string info;
   if (sol) {
     const double cost = report ? report->cost : sol->cost, makespan = report ? report->makespan : sol->makespan;
-    info = "planner " + (sol->planner.empty() ? std::string("?") : sol->planner) + " · cost " + fmt(cost) +
-           " s · makespan " + fmt(makespan) + " s";
+    info = "planner " + (sol->planner.empty() ? std::string("?") : sol->planner) + " · cost " + significant(cost, 4) +
+           " s · makespan " + significant(makespan, 4) + " s";
     if (report && report->valid()) {
       info += " · valid";
     } else if (report) {
@@ -176,12 +177,12 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
     }
   } else {
     info = std::to_string(n) + " robots (" + models + ") · " + std::to_string(inst.env.obstacles.size()) +
-           " obstacles · goal tolerance " + fmt(inst.goalTolerance);
+           " obstacles · goal tolerance " + significant(inst.goalTolerance, 4);
   }
   o << "<text x=\"" << num(margin) << "\" y=\"26\" font-size=\"18\" font-weight=\"bold\" fill=\"#222\">"
-    << escape(inst.name.empty() ? "unnamed instance" : inst.name) << "</text>\n";
+    << escapeXml(inst.name.empty() ? "unnamed instance" : inst.name) << "</text>\n";
   o << "<text class=\"info\" x=\"" << num(margin) << "\" y=\"46\" font-size=\"13\" fill=\""
-    << (report && !report->valid() ? "#c00" : "#444") << "\">" << escape(info) << "</text>\n";
+    << (report && !report->valid() ? "#c00" : "#444") << "\">" << escapeXml(info) << "</text>\n";
 
   for (const auto &v : views) {
     drawFrame(o, v);
@@ -200,7 +201,7 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
     const std::string color = robotColor(i);
     const bool heading = !r.model->angleIndices().empty();
     o << "<g class=\"robot\" id=\"robot-" << i << "\" data-robot=\"" << i << "\">\n<title>robot " << i << " ("
-      << escape(r.type) << ")</title>\n";
+      << escapeXml(r.type) << ")</title>\n";
     const Trajectory *t = sol && static_cast<size_t>(i) < sol->result.size() ? &sol->result[i] : nullptr;
     const size_t m = t ? drawableStates(r, *t) : 0;
     for (const auto &v : views) {
@@ -262,7 +263,7 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
   }
 
   o << "<g class=\"legend\" font-size=\"12\" fill=\"#333\">\n";
-  o << "<text x=\"" << num(margin) << "\" y=\"" << num(legendTop) << "\">" << (mixed ? "" : escape(models) + " · ")
+  o << "<text x=\"" << num(margin) << "\" y=\"" << num(legendTop) << "\">" << (mixed ? "" : escapeXml(models) + " · ")
     << (boxes ? "footprint and arrow: start · dashed footprint: goal" : "disc and arrow: start · dashed ring: goal")
     << (sol ? " · line: trajectory" : " · dotted: start to goal") << (sol && report ? " · red cross: violation" : "")
     << (dim == 3 ? " · dark grey: obstacle in the section, light: beyond it" : " · grey: obstacle") << "</text>\n";
@@ -270,7 +271,7 @@ std::string renderSvg(const Instance &inst, const Solution *sol, const CheckRepo
     const double ex = margin + (i % cols) * entryW, ey = legendTop + 22 + (i / cols) * entryH;
     o << "<circle cx=\"" << num(ex + 6) << "\" cy=\"" << num(ey - 4) << "\" r=\"5.5\" fill=\"" << robotColor(i)
       << "\"/><text x=\"" << num(ex + 16) << "\" y=\"" << num(ey) << "\">" << i
-      << (mixed ? " " + escape(inst.robots[i].type) : "") << "</text>\n";
+      << (mixed ? " " + escapeXml(inst.robots[i].type) : "") << "</text>\n";
   }
   o << "</g>\n</svg>\n";
   return o.str();

@@ -3,45 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 #include <utility>
 
 namespace karc::svg {
-
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f", v);
-  return b;
-}
-
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
-std::string escape(const std::string &s) {
-  std::string r;
-  for (char c : s)
-    switch (c) {
-    case '&':
-      r += "&amp;";
-      break;
-    case '<':
-      r += "&lt;";
-      break;
-    case '>':
-      r += "&gt;";
-      break;
-    case '"':
-      r += "&quot;";
-      break;
-    default:
-      r += c;
-    }
-  return r;
-}
 
 namespace {
 
@@ -77,16 +42,16 @@ void drawFrame(std::ostream &o, const View &v) {
         << num(v.py(b)) << "\"/>\n";
       if (axis == v.ax)
         labels << "<text x=\"" << num(v.px(a)) << "\" y=\"" << num(v.top + v.height() + 12)
-               << "\" text-anchor=\"middle\">" << fmt(t) << "</text>\n";
+               << "\" text-anchor=\"middle\">" << significant(t, 4) << "</text>\n";
       else
         labels << "<text x=\"" << num(v.left - 4) << "\" y=\"" << num(v.py(a) + 3) << "\" text-anchor=\"end\">"
-               << fmt(t) << "</text>\n";
+               << significant(t, 4) << "</text>\n";
     }
   }
   o << "</g>\n<g class=\"ticks\" font-size=\"10\" fill=\"#777\">\n" << labels.str() << "</g>\n";
   const char *names = "xyz";
   o << "<text x=\"" << num(v.left + v.width() / 2) << "\" y=\"" << num(v.top + v.height() + 27)
-    << "\" text-anchor=\"middle\" font-size=\"12\" fill=\"#444\">" << names[v.ax] << " (m) — " << escape(v.label)
+    << "\" text-anchor=\"middle\" font-size=\"12\" fill=\"#444\">" << names[v.ax] << " (m) — " << escapeXml(v.label)
     << "</text>\n<text x=\"" << num(v.left - 34) << "\" y=\"" << num(v.top + v.height() / 2)
     << "\" text-anchor=\"middle\" font-size=\"12\" fill=\"#444\">" << names[v.ay] << "</text>\n";
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "karc/core/instance.hpp"
+#include "karc/util/text.hpp"
 
 #include <Eigen/Core>
 #include <ostream>
@@ -11,12 +12,8 @@
 
 namespace karc::svg {
 
-/// A pixel coordinate (one decimal).
-std::string num(double v);
-/// A number for a label (four significant digits).
-std::string fmt(double v);
-/// Text for an SVG element or attribute.
-std::string escape(const std::string &s);
+/// A pixel coordinate (one decimal); labels use significant(v, 4), text escapeXml (util/text.hpp).
+inline std::string num(double v) { return fixed(v, 1); }
 
 /// One orthographic view: world axes `ax` (right) and `ay` (up) drawn at `scale` px/m.
 struct View {

@@ -7,12 +7,12 @@
 #include "karc/engine/optimize/clearance_rows.hpp"
 #include "karc/engine/optimize/ipopt_solve.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
+#include "karc/util/text.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
-#include <sstream>
 
 namespace karc {
 
@@ -37,13 +37,6 @@ constexpr double kSafetySlack = 0.1;
 constexpr int kMaxPasses = 4;
 /// Keep-out knots are matched over warm dt * [1 - w, 1 + w].
 constexpr double kTimeWindow = 0.3;
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
 
 /// The query's state sequence with angles unwrapped (consecutive differences wrapped) and
 /// the first angle moved next to the start's.
@@ -107,8 +100,8 @@ std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj) 
       v.kind = ViolationKind::Collision;
       v.other = static_cast<int>(j);
       v.time = c->time;
-      v.message = "closer than " + fmt(me.radius + p.keepOuts[j].radius) + " to keep-out " + std::to_string(j) +
-                  " (distance " + fmt(c->distance) + ")";
+      v.message = "closer than " + significant(me.radius + p.keepOuts[j].radius, 4) + " to keep-out " +
+                  std::to_string(j) + " (distance " + significant(c->distance, 4) + ")";
       out.push_back(v);
     }
   for (size_t j = 0; j < p.timedKeepOuts.size(); ++j) {
@@ -124,7 +117,7 @@ std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj) 
       v.kind = ViolationKind::Collision;
       v.other = static_cast<int>(j);
       v.time = c->time;
-      v.message = "closer than " + fmt(me.radius + t.radius) + " to timed keep-out " + std::to_string(j);
+      v.message = "closer than " + significant(me.radius + t.radius, 4) + " to timed keep-out " + std::to_string(j);
       out.push_back(v);
     }
   }
@@ -141,7 +134,7 @@ std::optional<std::string> invalid(const OptimizeProblem &p) {
       !p.query.goal.allFinite())
     return "start or goal of wrong dimension or not finite";
   if (!(p.dtMin > 0.0 && p.dtMin <= p.dtMax && p.dtMax <= kMaxStepDuration))
-    return "need 0 < dtMin <= dtMax <= " + fmt(kMaxStepDuration);
+    return "need 0 < dtMin <= dtMax <= " + significant(kMaxStepDuration, 4);
   for (const Vec &x : p.warmStates)
     if (x.size() != m->stateDim() || !x.allFinite())
       return "warm state of wrong dimension or not finite";
@@ -178,7 +171,8 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
   const double reach = c.T * p.dtMax * c.vmax;
   const double gap = (model.position(p.query.goal) - model.position(p.query.start)).norm() - p.query.goalTolerance;
   if (gap > reach)
-    return finish("unreachable: goal is " + fmt(gap) + " beyond the tolerance, T dtMax maxSpeed = " + fmt(reach));
+    return finish("unreachable: goal is " + significant(gap, 4) +
+                  " beyond the tolerance, T dtMax maxSpeed = " + significant(reach, 4));
 
   // Warm states: unwrapped, resampled to T+1, x_0 = start; straight line without any.
   std::vector<Vec> xs;

@@ -141,8 +141,8 @@ bool resolveConflicts(KarcRun &run, Window &w) {
           for (int r : g.robots)
             grew |= group.insert(r).second;
     }
-    run.log("conflict robots " + std::to_string(c->a) + "," + std::to_string(c->b) + " at t=" + fmt(c->time) +
-            ": subproblem of " + std::to_string(group.size()) + " robots");
+    run.log("conflict robots " + std::to_string(c->a) + "," + std::to_string(c->b) +
+            " at t=" + significant(c->time, 3) + ": subproblem of " + std::to_string(group.size()) + " robots");
     if (!solveSubproblem(run, w, group, c->time))
       return false;
   }
@@ -166,8 +166,8 @@ bool construct(KarcRun &run) {
     std::string line = "segment " + std::to_string(w.s);
     if (w.e > w.s)
       line += "-" + std::to_string(w.e);
-    line += ": t0 " + fmt(w.t0) + " s, duration " + fmt(w.duration()) + " s, " + std::to_string(w.groups.size()) +
-            " subproblems";
+    line += ": t0 " + significant(w.t0, 3) + " s, duration " + significant(w.duration(), 3) + " s, " +
+            std::to_string(w.groups.size()) + " subproblems";
     run.log(line);
     reportProgress(run.opts, run.clock.seconds(), "segment", double(w.e + 1) / run.segments->count(), line);
     run.done.push_back(std::move(w));

@@ -1,19 +1,10 @@
 #include "karc/planner/karc/params.hpp"
 
+#include "karc/util/text.hpp"
+
 #include <algorithm>
-#include <charconv>
 
 namespace karc {
-
-namespace {
-
-/// Shortest text that reads back to the same double.
-std::string num(double v) {
-  char b[32];
-  return std::string(b, std::to_chars(b, b + sizeof b, v).ptr);
-}
-
-} // namespace
 
 double KarcParams::localTolerance(double goalTolerance) const {
   return std::min(localToleranceFactor * goalTolerance, maxLocalTolerance);
@@ -25,29 +16,29 @@ double KarcParams::prioritizedSeconds(size_t k, double scale) const {
 
 std::vector<std::pair<std::string, std::string>> KarcParams::list() const {
   return {
-      {"reserve", num(budget.reserve)},
-      {"minimum_run", num(budget.minimum)},
-      {"guide_share", num(budget.guideShare)},
-      {"guide_minimum", num(budget.guideMinimum)},
-      {"segment_length", num(segmentLength)},
+      {"reserve", formatDouble(budget.reserve)},
+      {"minimum_run", formatDouble(budget.minimum)},
+      {"guide_share", formatDouble(budget.guideShare)},
+      {"guide_minimum", formatDouble(budget.guideMinimum)},
+      {"segment_length", formatDouble(segmentLength)},
       {"max_segments", std::to_string(maxSegments)},
-      {"local_tolerance_factor", num(localToleranceFactor)},
-      {"max_local_tolerance", num(maxLocalTolerance)},
-      {"subgoal_gap", num(subgoalGap)},
-      {"subgoal_path_gap", num(subgoalPathGap)},
-      {"optimize_budget", num(optimizeBudget)},
+      {"local_tolerance_factor", formatDouble(localToleranceFactor)},
+      {"max_local_tolerance", formatDouble(maxLocalTolerance)},
+      {"subgoal_gap", formatDouble(subgoalGap)},
+      {"subgoal_path_gap", formatDouble(subgoalPathGap)},
+      {"optimize_budget", formatDouble(optimizeBudget)},
       {"retry_step_factor", std::to_string(retryStepFactor)},
-      {"rrt_budget", num(rrtBudget)},
-      {"stretch_retry", num(stretchRetry)},
-      {"merge_span", num(mergeSpan)},
+      {"rrt_budget", formatDouble(rrtBudget)},
+      {"stretch_retry", formatDouble(stretchRetry)},
+      {"merge_span", formatDouble(mergeSpan)},
       {"max_group_with_blockers", std::to_string(maxGroupWithBlockers)},
       {"max_blocker_rounds", std::to_string(maxBlockerRounds)},
-      {"group_guide_budget", num(groupGuideBudget)},
-      {"prioritized_budget", num(prioritizedBudget)},
-      {"prioritized_per_robot", num(prioritizedPerRobot)},
-      {"decoupled_per_robot", num(decoupledPerRobot)},
-      {"composite_per_robot", num(compositePerRobot)},
-      {"scale_growth", num(scaleGrowth)},
+      {"group_guide_budget", formatDouble(groupGuideBudget)},
+      {"prioritized_budget", formatDouble(prioritizedBudget)},
+      {"prioritized_per_robot", formatDouble(prioritizedPerRobot)},
+      {"decoupled_per_robot", formatDouble(decoupledPerRobot)},
+      {"composite_per_robot", formatDouble(compositePerRobot)},
+      {"scale_growth", formatDouble(scaleGrowth)},
       {"order_batch", std::to_string(orderBatch)},
       {"max_permuted_group", std::to_string(maxPermutedGroup)},
       {"max_orders", std::to_string(maxOrders)},

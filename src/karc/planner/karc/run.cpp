@@ -5,8 +5,6 @@
 #include "karc/engine/optimize/prioritized.hpp"
 #include "karc/util/parallel.hpp"
 
-#include <cstdio>
-
 namespace karc {
 
 namespace {
@@ -29,13 +27,7 @@ KarcRun::KarcRun(const Instance &inst_, const PlanOptions &opts_, const KarcPara
 
 void KarcRun::log(const std::string &message, LogLevel level) const {
   if (logEnabled(level))
-    logLine(level, "[karc " + fmt(clock.seconds()) + " s] " + message);
-}
-
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
+    logLine(level, "[karc " + significant(clock.seconds(), 3) + " s] " + message);
 }
 
 std::optional<Trajectory> planSingle(KarcRun &run, int i, double t0, const Vec &start, int s, int e) {

@@ -10,6 +10,7 @@
 #include "karc/planner/karc/window.hpp"
 #include "karc/util/deadline.hpp"
 #include "karc/util/log.hpp"
+#include "karc/util/text.hpp"
 
 #include <optional>
 #include <string>
@@ -40,8 +41,5 @@ struct KarcRun {
 /// optimiser warm-started from its guide (again with more steps), the kinodynamic RRT as a
 /// fallback. Thread-safe (runs on parallelFor workers).
 std::optional<Trajectory> planSingle(KarcRun &run, int i, double t0, const Vec &start, int s, int e);
-
-/// "%.3g"
-std::string fmt(double v);
 
 } // namespace karc

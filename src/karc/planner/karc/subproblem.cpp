@@ -137,7 +137,8 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
         const int n = shortenMembers(sp, r.trajs, run.params.optimizeBudget, saved);
         run.stats.shortened += n;
         if (n > 0)
-          run.log("    " + std::to_string(n) + " of the RRT's trajectories shortened by " + fmt(saved) + " s");
+          run.log("    " + std::to_string(n) + " of the RRT's trajectories shortened by " + significant(saved, 3) +
+                  " s");
       }
       if (r.level >= 0) {
         for (size_t a = 0; a < members.size(); ++a)
@@ -146,7 +147,7 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
         run.stats.solved(r.level, adaptations);
         run.stats.phases["subproblems"] += sw.seconds();
         run.log("  solved by " + run.levels[static_cast<size_t>(r.level)]->name() + " after " +
-                std::to_string(adaptations) + " adaptations (" + fmt(sw.seconds()) + " s)");
+                std::to_string(adaptations) + " adaptations (" + significant(sw.seconds(), 3) + " s)");
         return padWindow(run, w);
       }
       if (r.hopeless)
@@ -159,7 +160,7 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
     ++adaptations;
     ++run.stats.adaptations;
     run.log("  adapted to segments " + std::to_string(w.s) + "-" + std::to_string(w.e) + ", " +
-            std::to_string(group.size()) + " robots, budget x" + fmt(scale));
+            std::to_string(group.size()) + " robots, budget x" + significant(scale, 3));
   }
   run.stats.phases["subproblems"] += sw.seconds();
   run.stats.failure = "time limit";
