@@ -139,6 +139,7 @@ if(KARC_BUILD_BENCH)
     add_executable(karc_bench ${KARC_BENCH})
     target_link_libraries(karc_bench PRIVATE karclib benchmark::benchmark benchmark::benchmark_main)
     target_compile_definitions(karc_bench PRIVATE KARC_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+    target_include_directories(karc_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests) # tests/worlds.hpp
   endif()
 endif()
 

@@ -3,25 +3,15 @@
 // swap in the product space. The seed varies per iteration; counter "ok" is the success rate.
 #include "karc/engine/guide/guide.hpp"
 
+#include "worlds.hpp"
+
 #include <benchmark/benchmark.h>
 
 namespace karc {
 namespace {
 
-Obstacle box(double x, double y, double hx, double hy) {
-  Obstacle o;
-  o.center = {x, y, 0};
-  o.half = {hx, hy, 0};
-  return o;
-}
-
-Environment env(double w, double h, std::vector<Obstacle> obs) {
-  Environment e;
-  e.min = {0, 0, 0};
-  e.max = {w, h, 0};
-  e.obstacles = std::move(obs);
-  return e;
-}
+using test::area;
+using test::box;
 
 RobotQuery unicycle(double x0, double y0, double t0, double x1, double y1, double t1) {
   const Model *m = makeModel("unicycle1").get();
@@ -41,10 +31,10 @@ void run(benchmark::State &state, const Environment &e, const std::vector<RobotQ
   state.counters["ok"] = ok / n;
 }
 
-void BM_GuideStraight(benchmark::State &state) { run(state, env(6, 6, {}), {unicycle(1, 3, 0, 5, 3, 0)}); }
+void BM_GuideStraight(benchmark::State &state) { run(state, area(6, 6, {}), {unicycle(1, 3, 0, 5, 3, 0)}); }
 
 void BM_GuideWall(benchmark::State &state) {
-  run(state, env(6, 4, {box(3, 1.4, 0.2, 1.4)}), {unicycle(1, 1, 1.57, 5, 1, -1.57)});
+  run(state, area(6, 4, {box(3, 1.4, 0.2, 1.4)}), {unicycle(1, 1, 1.57, 5, 1, -1.57)});
 }
 
 void BM_GuideForest(benchmark::State &state) {
@@ -52,12 +42,12 @@ void BM_GuideForest(benchmark::State &state) {
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
       obs.push_back(box(2 + 2 * i + (j % 2), 2 + 2 * j, 0.4, 0.4));
-  run(state, env(10, 10, obs), {unicycle(0.5, 0.5, 0, 9.5, 9.5, 0)});
+  run(state, area(10, 10, obs), {unicycle(0.5, 0.5, 0, 9.5, 9.5, 0)});
 }
 
 void BM_GroupGuideSwap2(benchmark::State &state) {
   const Model *m = makeModel("unicycle_first_order_0_sphere").get();
-  run(state, env(5, 5, {}),
+  run(state, area(5, 5, {}),
       {{m, m->radius(), Eigen::Vector3d(1, 2.5, 0), Eigen::Vector3d(4, 2.5, 0), 0.2},
        {m, m->radius(), Eigen::Vector3d(4, 2.5, 3.14), Eigen::Vector3d(1, 2.5, 3.14), 0.2}});
 }

@@ -5,21 +5,14 @@
 #include "karc/engine/kinorrt/kinorrt.hpp"
 #include "karc/io/instance.hpp"
 
+#include "worlds.hpp"
+
 #include <benchmark/benchmark.h>
 
 namespace karc {
 namespace {
 
-Environment field() {
-  Environment env;
-  env.min = {0, 0, 0};
-  env.max = {4, 4, 0};
-  Obstacle o;
-  o.center = {2, 2, 0};
-  o.half = {0.3, 0.8, 0};
-  env.obstacles = {o};
-  return env;
-}
+using test::field;
 
 RobotQuery query(const char *model, const Vec &start, const Vec &goal) {
   const Model *m = makeModel(model).get();

@@ -7,6 +7,8 @@
 #include "karc/engine/optimize/optimizer.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
 
+#include "worlds.hpp"
+
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -16,12 +18,7 @@
 namespace karc {
 namespace {
 
-Obstacle box(double x, double y, double hx, double hy) {
-  Obstacle o;
-  o.center = {x, y, 0};
-  o.half = {hx, hy, 0};
-  return o;
-}
+using test::box;
 
 Obstacle sphere(double x, double y, double z, double r) {
   Obstacle o;
@@ -32,14 +29,7 @@ Obstacle sphere(double x, double y, double z, double r) {
 }
 
 const Environment &planar() {
-  static const Environment env = [] {
-    Environment e;
-    e.dim = 2;
-    e.max = {5, 5, 0};
-    e.obstacles = {box(2.5, 2.5, 0.4, 0.4), box(1.2, 1.0, 0.3, 0.3), box(3.8, 4.0, 0.3, 0.3), box(1.2, 4.2, 0.3, 0.3),
-                   box(3.8, 0.8, 0.3, 0.3)};
-    return e;
-  }();
+  static const Environment env = test::fiveBoxes();
   return env;
 }
 

@@ -15,13 +15,8 @@ namespace karc::test {
 
 inline constexpr double kPi = std::numbers::pi;
 
-inline Vec v(std::initializer_list<double> l) {
-  Vec r(static_cast<Eigen::Index>(l.size()));
-  Eigen::Index i = 0;
-  for (double d : l)
-    r[i++] = d;
-  return r;
-}
+/// The checker tests' short name for vec() (model/model.hpp).
+inline Vec v(std::initializer_list<double> l) { return vec(l); }
 
 inline Obstacle box(Eigen::Vector3d center, Eigen::Vector3d size) {
   Obstacle o;

@@ -7,6 +7,14 @@
 
 namespace karc {
 
+Vec vec(std::initializer_list<double> v) {
+  Vec r(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double d : v)
+    r[i++] = d;
+  return r;
+}
+
 double wrapAngle(double a) {
   a = std::remainder(a, 2.0 * std::numbers::pi);
   return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;

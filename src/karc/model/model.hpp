@@ -8,6 +8,7 @@
 #include "karc/geometry/footprint.hpp"
 
 #include <Eigen/Dense>
+#include <initializer_list>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -18,6 +19,9 @@ namespace karc {
 
 using Vec = Eigen::VectorXd;
 using Mat = Eigen::MatrixXd;
+
+/// A state or control from its components: vec({x, y, theta}).
+Vec vec(std::initializer_list<double> v);
 
 /// Largest duration a control may be held for (db-CBS's dt).
 inline constexpr double kMaxStepDuration = 0.1;

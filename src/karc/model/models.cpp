@@ -12,14 +12,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Vec vec(std::initializer_list<double> v) {
-  Vec r(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double d : v)
-    r[i++] = d;
-  return r;
-}
-
 /// First-order unicycle: x = [x, y, theta], u = [v, omega].
 class Unicycle1 final : public Model {
 public:

@@ -3,6 +3,8 @@
 // the answer depends on the seed only.
 #include "karc/engine/guide/car_guide.hpp"
 
+#include "worlds.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,12 +13,7 @@
 namespace karc {
 namespace {
 
-Obstacle box(double x, double y, double hx, double hy) {
-  Obstacle o;
-  o.center = {x, y, 0};
-  o.half = {hx, hy, 0};
-  return o;
-}
+using test::box;
 
 RobotQuery car(Vec start, Vec goal) {
   RobotQuery q;

@@ -2,6 +2,8 @@
 #include "karc/engine/guide/guide.hpp"
 #include "karc/scenario/scenarios.hpp"
 
+#include "worlds.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,14 +13,9 @@
 namespace karc {
 namespace {
 
-Vec vec3(double a, double b, double c) { return Eigen::Vector3d(a, b, c); }
+using test::box;
 
-Obstacle box(double x, double y, double hx, double hy) {
-  Obstacle o;
-  o.center = {x, y, 0};
-  o.half = {hx, hy, 0};
-  return o;
-}
+Vec vec3(double a, double b, double c) { return Eigen::Vector3d(a, b, c); }
 
 /// [0,6]x[0,4] with a wall at x = 3 that leaves a gap near the top.
 Environment wallEnv() {

@@ -2,6 +2,8 @@
 #include "karc/engine/kinorrt/kinorrt.hpp"
 #include "karc/io/instance.hpp"
 
+#include "worlds.hpp"
+
 #include <gtest/gtest.h>
 
 #include <numbers>
@@ -10,23 +12,14 @@
 namespace karc {
 namespace {
 
-Environment field() {
-  Environment env;
-  env.min = {0, 0, 0};
-  env.max = {4, 4, 0};
-  Obstacle o;
-  o.center = {2, 2, 0};
-  o.half = {0.3, 0.8, 0};
-  env.obstacles = {o};
-  return env;
-}
+using test::field;
 
 RobotQuery query(const char *model, std::initializer_list<double> start, std::initializer_list<double> goal) {
   RobotQuery q;
   q.model = makeModel(model).get();
   q.radius = q.model->radius();
-  q.start = Eigen::Map<const Vec>(start.begin(), static_cast<Eigen::Index>(start.size()));
-  q.goal = Eigen::Map<const Vec>(goal.begin(), static_cast<Eigen::Index>(goal.size()));
+  q.start = vec(start);
+  q.goal = vec(goal);
   return q;
 }
 

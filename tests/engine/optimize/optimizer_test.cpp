@@ -1,8 +1,8 @@
 #include "karc/engine/optimize/optimizer.hpp"
 
-#include "engine/optimize/worlds.hpp"
 #include "karc/check/checker.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
+#include "worlds.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,14 +16,6 @@ namespace {
 using namespace test;
 
 constexpr double kPi = std::numbers::pi;
-
-Vec vec(std::initializer_list<double> v) {
-  Vec r(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double d : v)
-    r[i++] = d;
-  return r;
-}
 
 OptimizeProblem problem(const Environment &env, const char *model, Vec start, Vec goal, int steps) {
   OptimizeProblem p;

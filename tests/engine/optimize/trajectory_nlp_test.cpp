@@ -2,8 +2,8 @@
 // differences, for every model and every kind of row.
 #include "karc/engine/optimize/trajectory_nlp.hpp"
 
-#include "engine/optimize/worlds.hpp"
 #include "karc/model/model.hpp"
+#include "worlds.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,6 +6,7 @@
 #include "karc/io/instance.hpp"
 #include "karc/scenario/scenarios.hpp"
 
+#include "planner/cbs/low_level_checks.hpp"
 #include "planner/plan_helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -64,32 +65,19 @@ TEST(Cbmpc, ConstraintChangesTheOptimisedTrajectory) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");
   const auto guides = planGuides(inst, 1, Deadline(10.0), 1);
   const auto low = makeCbmpcLowLevel(inst, guides);
-  const auto first = low->plan({0}, {}, {}, {}, Deadline(30.0));
-  ASSERT_TRUE(first);
-  const RobotSpec &r = inst.robots[0];
-  const Motion before = motionOf(*r.model, first->front(), r.radius);
-  const double mid = 0.5 * before.end();
-  Constraint c;
-  c.robot = 0;
-  c.other = 1;
-  c.keepOut.pos = {before.at(mid), before.at(mid)};
-  c.keepOut.times = {mid - 1.0, mid + 1.0};
-  c.keepOut.radius = inst.robots[1].radius;
-  ASSERT_TRUE(firstConflict(before, c.keepOut, c.keepOut.start(), c.keepOut.end()));
-  const auto second = low->plan({0}, {&c}, {&first->front()}, {}, Deadline(30.0));
-  ASSERT_TRUE(second);
-  EXPECT_TRUE(checkTrajectory(inst.env, queryOf(inst, 0), second->front()).empty());
-  const Motion after = motionOf(*r.model, second->front(), r.radius);
-  EXPECT_FALSE(firstConflict(after, c.keepOut, c.keepOut.start(), c.keepOut.end()));
+  test::ConstraintReplan r;
+  test::expectConstraintChangesAnswer(inst, *low, &r);
+  if (HasFatalFailure())
+    return;
   // The replan holds the trajectory until a second before the constraint.
+  const Trajectory &first = r.first, &second = r.second;
   size_t held = 0;
-  for (double t = 0.0; held < first->front().steps() && t + first->front().durations[held] <= c.keepOut.start() - 1.0;
-       ++held)
-    t += first->front().durations[held];
+  for (double t = 0.0; held < first.steps() && t + first.durations[held] <= r.constraint.keepOut.start() - 1.0; ++held)
+    t += first.durations[held];
   ASSERT_GT(held, 0u);
-  ASSERT_GT(second->front().states.size(), held);
+  ASSERT_GT(second.states.size(), held);
   for (size_t k = 0; k <= held; ++k)
-    EXPECT_EQ(second->front().states[k], first->front().states[k]) << k;
+    EXPECT_EQ(second.states[k], first.states[k]) << k;
   EXPECT_EQ(low->stats()["replans_from_prefix"].get<int>(), 1);
 }
 

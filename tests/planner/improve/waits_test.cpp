@@ -11,14 +11,6 @@
 namespace karc {
 namespace {
 
-Vec v(std::initializer_list<double> l) {
-  Vec r(static_cast<Eigen::Index>(l.size()));
-  Eigen::Index i = 0;
-  for (double d : l)
-    r[i++] = d;
-  return r;
-}
-
 RobotSpec unicycle(Vec start, Vec goal) {
   RobotSpec r;
   r.type = "unicycle1";
@@ -34,11 +26,11 @@ Trajectory holdDriveHold(const RobotSpec &r, double seconds, double drive, doubl
   Trajectory t;
   t.states.push_back(r.start);
   for (int k = 0; k < static_cast<int>(seconds * 10 + 0.5); ++k)
-    t.push(*r.model, v({0.0, 0.0}), 0.1);
+    t.push(*r.model, vec({0.0, 0.0}), 0.1);
   for (int k = 0; k < static_cast<int>(drive * 10 + 0.5); ++k)
-    t.push(*r.model, v({0.5, 0.0}), 0.1);
+    t.push(*r.model, vec({0.5, 0.0}), 0.1);
   for (int k = 0; k < static_cast<int>(after * 10 + 0.5); ++k)
-    t.push(*r.model, v({0.0, 0.0}), 0.1);
+    t.push(*r.model, vec({0.0, 0.0}), 0.1);
   return t;
 }
 
@@ -50,8 +42,8 @@ TEST(Waits, CutWhereTheOthersAllowAndNoFurther) {
   Instance inst;
   inst.env.dim = 2;
   inst.env.max = Eigen::Vector3d(6, 6, 0);
-  inst.robots = {unicycle(v({1, 3, 0}), v({5, 3, 0})),
-                 unicycle(v({3, 5, -std::numbers::pi / 2}), v({3, 0.5, -std::numbers::pi / 2}))};
+  inst.robots = {unicycle(vec({1, 3, 0}), vec({5, 3, 0})),
+                 unicycle(vec({3, 5, -std::numbers::pi / 2}), vec({3, 0.5, -std::numbers::pi / 2}))};
   validateInstance(inst);
   Solution sol;
   sol.result = {holdDriveHold(inst.robots[0], 3.0, 8.0, 0.0), holdDriveHold(inst.robots[1], 0.0, 9.0, 2.0)};

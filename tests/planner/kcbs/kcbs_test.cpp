@@ -6,6 +6,7 @@
 #include "karc/io/instance.hpp"
 #include "karc/scenario/scenarios.hpp"
 
+#include "planner/cbs/low_level_checks.hpp"
 #include "planner/plan_helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -107,30 +108,14 @@ TEST(KcbsRrt, MergeBoundMergesThePair) {
 }
 
 // A keep-out on the robot's unconstrained trajectory: the replan avoids it, the first plan did not.
-void expectConstraintChangesAnswer(const std::string &kind) {
+void expectConstraintChangesReplan(const std::string &kind) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");
   const auto low = makeKcbsLowLevel(inst, kind, 3);
-  const auto first = low->plan({0}, {}, {}, {}, Deadline(30.0));
-  ASSERT_TRUE(first);
-  const RobotSpec &r = inst.robots[0];
-  const Motion before = motionOf(*r.model, first->front(), r.radius);
-  const double mid = 0.5 * before.end();
-  Constraint c;
-  c.robot = 0;
-  c.other = 1;
-  c.keepOut.pos = {before.at(mid), before.at(mid)};
-  c.keepOut.times = {mid - 1.0, mid + 1.0};
-  c.keepOut.radius = inst.robots[1].radius;
-  ASSERT_TRUE(firstConflict(before, c.keepOut, c.keepOut.start(), c.keepOut.end()));
-  const auto second = low->plan({0}, {&c}, {&first->front()}, {}, Deadline(30.0));
-  ASSERT_TRUE(second);
-  EXPECT_TRUE(checkTrajectory(inst.env, queryOf(inst, 0), second->front()).empty());
-  const Motion after = motionOf(*r.model, second->front(), r.radius);
-  EXPECT_FALSE(firstConflict(after, c.keepOut, c.keepOut.start(), c.keepOut.end()));
+  test::expectConstraintChangesAnswer(inst, *low);
 }
 
-TEST(Kcbs, ConstraintChangesTheTreeQuery) { expectConstraintChangesAnswer("sipp"); }
-TEST(KcbsRrt, ConstraintChangesTheReplan) { expectConstraintChangesAnswer("rrt"); }
+TEST(Kcbs, ConstraintChangesTheTreeQuery) { expectConstraintChangesReplan("sipp"); }
+TEST(KcbsRrt, ConstraintChangesTheReplan) { expectConstraintChangesReplan("rrt"); }
 
 } // namespace
 } // namespace karc

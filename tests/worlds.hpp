@@ -1,7 +1,11 @@
-// Workspaces shared by the optimiser's tests (optimizer_test.cpp, trajectory_nlp_test.cpp).
+// Workspaces shared by the tests and the benchmarks (bench/ includes tests/): boxes, empty
+// square worlds, the optimiser's five boxes and the kinodynamic RRT's field.
 #pragma once
 
 #include "karc/geometry/environment.hpp"
+
+#include <utility>
+#include <vector>
 
 namespace karc::test {
 
@@ -10,6 +14,15 @@ inline Obstacle box(double x, double y, double hx, double hy) {
   o.center = {x, y, 0};
   o.half = {hx, hy, 0};
   return o;
+}
+
+/// [0, w] x [0, h] with the given obstacles.
+inline Environment area(double w, double h, std::vector<Obstacle> obstacles = {}) {
+  Environment env;
+  env.min = {0, 0, 0};
+  env.max = {w, h, 0};
+  env.obstacles = std::move(obstacles);
+  return env;
 }
 
 inline Environment world(int dim, double side) {
@@ -27,5 +40,8 @@ inline Environment fiveBoxes() {
                    box(3.8, 0.8, 0.3, 0.3)};
   return env;
 }
+
+/// 4x4 with a 0.6 x 1.6 box in the middle (the kinodynamic RRT's tests and benchmark).
+inline Environment field() { return area(4, 4, {box(2, 2, 0.3, 0.8)}); }
 
 } // namespace karc::test
