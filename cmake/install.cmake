@@ -9,7 +9,7 @@ set(KARC_PUBLIC_HEADERS
     check/checker.hpp check/footprint_check.hpp check/motion.hpp core/instance.hpp core/plan.hpp core/query.hpp
     core/trajectory.hpp geometry/environment.hpp geometry/footprint.hpp io/error.hpp io/instance.hpp io/solution.hpp
     model/model.hpp planner/free_flow.hpp planner/improve/improve.hpp planner/planner.hpp
-    scenario/scenarios.hpp util/deadline.hpp util/log.hpp)
+    scenario/scenarios.hpp util/deadline.hpp util/log.hpp util/text.hpp)
 foreach(header ${KARC_PUBLIC_HEADERS})
   get_filename_component(dir ${header} DIRECTORY)
   install(FILES ${CMAKE_SOURCE_DIR}/src/karc/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/karc/${dir})

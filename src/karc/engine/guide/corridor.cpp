@@ -1,5 +1,7 @@
 #include "karc/engine/guide/corridor.hpp"
 
+#include "karc/engine/guide/cell_clock.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -18,11 +20,6 @@ constexpr int kMaxExpansions = 150'000;
 /// Speeds the search uses are reached from rest within this time (s).
 constexpr double kReachTime = 1.6;
 
-/// Steps a cell is clear in a row: [lo, hi], inclusive.
-struct Interval {
-  int lo, hi;
-};
-
 /// A robot that arrived in a cell at step k, within the cell's safe interval iv.
 struct Node {
   std::int64_t cell; ///< packed grid coordinates
@@ -32,9 +29,6 @@ struct Node {
   int parent;
   bool done; ///< waited in its goal cell until the cell stays clear for good
 };
-
-/// Keep-out positions are boxed over this many half-steps at a time for quick rejection.
-constexpr int kChunk = 32;
 
 std::int64_t pack(const Eigen::Vector3i &c) {
   return (static_cast<std::int64_t>(c.x() + kBias) << 42) | (static_cast<std::int64_t>(c.y() + kBias) << 21) |
@@ -116,6 +110,7 @@ public:
     // box; it must fit the packed grid coordinates.
     const double extent = (box.max() - start_).cwiseAbs().cwiseMax((box.min() - start_).cwiseAbs()).maxCoeff();
     fits_ = (extent + p.width + reach_) / cell_ + 4 < kBias;
+    clock_ = CellClock(p.keepOuts, near_, p.t0, p.dt, p.maxSteps, r_, p.margin);
   }
 
   CorridorResult run() {
@@ -142,13 +137,13 @@ public:
     double firstFree = std::numeric_limits<double>::infinity();
     for (const auto &[key, d] : dist_)
       if (d == 0)
-        firstFree = std::min(firstFree, freeAfter(key, at(unpack(key))));
+        firstFree = std::min(firstFree, clock_.freeAfter(key, at(unpack(key))));
     if (firstFree == std::numeric_limits<double>::infinity()) {
       res.status = CorridorStatus::GoalTaken;
       return res;
     }
     waitUntil_ = std::max(0, static_cast<int>(std::ceil((firstFree - p_.t0) / p_.dt - 1e-9)));
-    boxKeepOuts();
+    clock_.box();
     using Entry = std::pair<std::pair<int, int>, int>; // ((f, -g), node)
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
     // Earliest arrival pushed per (cell, safe interval): a later one in the same interval
@@ -167,7 +162,7 @@ public:
     {
       // The start need not be clear (a keep-out may start touching it): then it leaves at once.
       const std::int64_t s0 = pack({0, 0, 0});
-      const auto &ivs = intervals(s0, start_);
+      const auto &ivs = clock_.intervals(s0, start_);
       push(s0, 0, !ivs.empty() && ivs.front().lo == 0 ? 0 : -1, -1, -1, false);
     }
     while (!open.empty()) {
@@ -184,11 +179,11 @@ public:
         continue; // superseded by an earlier arrival
       const Eigen::Vector3i c = unpack(n.cell);
       const Eigen::Vector3d pos = at(c);
-      const int hi = n.iv >= 0 ? intervals(n.cell, pos)[static_cast<size_t>(n.iv)].hi : 0;
+      const int hi = n.iv >= 0 ? clock_.intervals(n.cell, pos)[static_cast<size_t>(n.iv)].hi : 0;
       if ((pos - goal_).norm() <= reach_ + 1e-12) {
         // Done once the cell stays clear for good and the robot has turned to the goal's
         // heading; wait for that here if the cell allows.
-        const double free = freeAfter(n.cell, pos);
+        const double free = clock_.freeAfter(n.cell, pos);
         const int ready = n.k + (n.iv >= 0 ? turnSteps(yawOf(n.h), model_.heading(p_.query.goal)) : 0);
         const int kf = std::max(ready, static_cast<int>(std::ceil((free - p_.t0) / p_.dt - 1e-9)));
         if (ready == n.k && p_.t0 + n.k * p_.dt >= free) {
@@ -212,9 +207,9 @@ public:
           continue;
         const Eigen::Vector3d q = at(d);
         const Eigen::Vector3d mid = 0.5 * (pos + q);
-        const auto &ivs = intervals(key, q);
+        const auto &ivs = clock_.intervals(key, q);
         for (size_t j = 0; j < ivs.size(); ++j) {
-          const Interval &J = ivs[j];
+          const StepInterval &J = ivs[j];
           if (J.hi < n.k + 1)
             continue;
           if (J.lo > hi + 1)
@@ -225,7 +220,7 @@ public:
           const int h = turns_ ? heading(n.h, moveDirections_[m]) : -1;
           const int turn = n.iv >= 0 && h >= 0 ? turnSteps(yawOf(n.h), yawOf(h)) : 0;
           for (int dep = std::max(n.k + turn, J.lo - 1); dep <= last; ++dep)
-            if (clearAt(mid, 2 * dep + 1)) {
+            if (clock_.clearAt(mid, 2 * dep + 1)) {
               push(key, dep + 1, static_cast<int>(j), h, ni, false);
               break;
             }
@@ -283,18 +278,6 @@ private:
     }
   }
 
-  /// The instant after which a robot resting at q (cell `key`) stays clear of every
-  /// keep-out for good (keep-outs stay at their last position).
-  double freeAfter(std::int64_t key, const Eigen::Vector3d &q) {
-    if (auto it = freeAfter_.find(key); it != freeAfter_.end())
-      return it->second;
-    double t = -std::numeric_limits<double>::infinity();
-    for (size_t m : near_)
-      t = std::max(t, lastTimeNear(p_.keepOuts[m], q, r_ + p_.keepOuts[m].radius + p_.margin));
-    freeAfter_.emplace(key, t);
-    return t;
-  }
-
   bool valid(const Eigen::Vector3i &c, const Eigen::Vector3d &q) {
     const std::int64_t key = pack(c);
     if (auto it = valid_.find(key); it != valid_.end())
@@ -308,66 +291,6 @@ private:
     }
     valid_.emplace(key, ok);
     return ok;
-  }
-
-  /// Keep-out positions at every half step h (time t0 + h dt / 2) of the horizon, and their
-  /// bounding boxes over chunks of kChunk half steps.
-  void boxKeepOuts() {
-    const int halves = 2 * p_.maxSteps + 1;
-    kpos_.assign(near_.size(), std::vector<Eigen::Vector3d>(static_cast<size_t>(halves)));
-    const int chunks = (halves + kChunk - 1) / kChunk;
-    kbox_.assign(near_.size(), std::vector<Eigen::AlignedBox3d>(static_cast<size_t>(chunks)));
-    for (size_t a = 0; a < near_.size(); ++a)
-      for (int h = 0; h < halves; ++h) {
-        const Eigen::Vector3d x = p_.keepOuts[near_[a]].at(p_.t0 + 0.5 * h * p_.dt);
-        kpos_[a][static_cast<size_t>(h)] = x;
-        kbox_[a][static_cast<size_t>(h / kChunk)].extend(x);
-      }
-  }
-
-  double need(size_t a) const { return r_ + p_.keepOuts[near_[a]].radius + p_.margin; }
-
-  /// q clear of every keep-out at half step h.
-  bool clearAt(const Eigen::Vector3d &q, int h) const {
-    for (size_t a = 0; a < near_.size(); ++a) {
-      const double r = need(a);
-      if (kbox_[a][static_cast<size_t>(h / kChunk)].squaredExteriorDistance(q) >= r * r)
-        continue;
-      if ((kpos_[a][static_cast<size_t>(h)] - q).squaredNorm() < r * r)
-        return false;
-    }
-    return true;
-  }
-
-  /// The steps k at which a robot may stand in the cell: clear at k and half a step
-  /// before (waiting covers the half steps too), as maximal runs within the horizon.
-  const std::vector<Interval> &intervals(std::int64_t key, const Eigen::Vector3d &q) {
-    if (auto it = intervals_.find(key); it != intervals_.end())
-      return it->second;
-    const int halves = 2 * p_.maxSteps + 1;
-    std::vector<char> blocked(static_cast<size_t>(halves), 0);
-    for (size_t a = 0; a < near_.size(); ++a) {
-      const double r2 = need(a) * need(a);
-      for (size_t j = 0; j < kbox_[a].size(); ++j) {
-        if (kbox_[a][j].squaredExteriorDistance(q) >= r2)
-          continue;
-        const int h1 = std::min(halves, static_cast<int>(j + 1) * kChunk);
-        for (int h = static_cast<int>(j) * kChunk; h < h1; ++h)
-          if ((kpos_[a][static_cast<size_t>(h)] - q).squaredNorm() < r2)
-            blocked[static_cast<size_t>(h)] = 1;
-      }
-    }
-    std::vector<Interval> out;
-    for (int k = 0; k <= p_.maxSteps; ++k) {
-      const bool ok = !blocked[static_cast<size_t>(2 * k)] && (k == 0 || !blocked[static_cast<size_t>(2 * k - 1)]);
-      if (!ok)
-        continue;
-      if (!out.empty() && out.back().hi == k - 1)
-        out.back().hi = k;
-      else
-        out.push_back({k, k});
-    }
-    return intervals_.emplace(key, std::move(out)).first->second;
   }
 
   /// The node chain as model states: positions smoothed by a moving average (the grid
@@ -457,16 +380,13 @@ private:
   double turnStep_ = 0; ///< angle turned per step
   /// Per move: its direction in eighths of a turn (-1: waiting).
   std::vector<int> moveDirections_;
-  std::unordered_map<std::int64_t, double> freeAfter_;
   std::unordered_map<std::int64_t, int> dist_;
   int waitUntil_ = 0;
   std::vector<Eigen::Vector3d> path_;
   std::vector<size_t> near_;
   std::vector<Node> nodes_;
   std::unordered_map<std::int64_t, bool> valid_;
-  std::unordered_map<std::int64_t, std::vector<Interval>> intervals_;
-  std::vector<std::vector<Eigen::Vector3d>> kpos_;     ///< [near keep-out][half step]
-  std::vector<std::vector<Eigen::AlignedBox3d>> kbox_; ///< [near keep-out][chunk]
+  CellClock clock_; ///< when the keep-outs leave a cell free
 };
 
 } // namespace

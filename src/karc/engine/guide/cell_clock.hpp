@@ -1,0 +1,55 @@
+// When the keep-outs leave a point of the timed corridor search's grid free
+// (engine/guide/corridor.cpp): the safe intervals of a cell, whether a point is clear at a
+// half step, and the instant after which a cell stays free for good.
+#pragma once
+
+#include "karc/check/motion.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace karc {
+
+/// Steps a cell is clear in a row: [lo, hi], inclusive.
+struct StepInterval {
+  int lo, hi;
+};
+
+class CellClock {
+public:
+  CellClock() = default;
+  /// The keep-outs keepOuts[m] for m in `near`, from t0 in half steps of dt / 2 over
+  /// maxSteps steps; a point is clear of keep-out m when farther than
+  /// radius + keepOuts[m].radius + margin from it. `keepOuts` must outlive the clock.
+  CellClock(const std::vector<Motion> &keepOuts, std::vector<size_t> near, double t0, double dt, int maxSteps,
+            double radius, double margin);
+
+  /// Keep-out positions at every half step, boxed over chunks of half steps for quick
+  /// rejection; before clearAt and intervals.
+  void box();
+  /// q clear of every keep-out at half step h.
+  bool clearAt(const Eigen::Vector3d &q, int h) const;
+  /// The steps k at which a robot may stand at q (cell `key`): clear at k and half a step
+  /// before (waiting covers the half steps too), as maximal runs within the horizon.
+  const std::vector<StepInterval> &intervals(std::int64_t key, const Eigen::Vector3d &q);
+  /// The instant after which a robot resting at q (cell `key`) stays clear of every
+  /// keep-out for good (keep-outs stay at their last position).
+  double freeAfter(std::int64_t key, const Eigen::Vector3d &q);
+
+private:
+  double need(size_t a) const;
+
+  const std::vector<Motion> *keepOuts_ = nullptr;
+  std::vector<size_t> near_;
+  double t0_ = 0, dt_ = 0, radius_ = 0, margin_ = 0;
+  int maxSteps_ = 0;
+  std::vector<std::vector<Eigen::Vector3d>> kpos_;     ///< [near keep-out][half step]
+  std::vector<std::vector<Eigen::AlignedBox3d>> kbox_; ///< [near keep-out][chunk]
+  std::unordered_map<std::int64_t, std::vector<StepInterval>> intervals_;
+  std::unordered_map<std::int64_t, double> freeAfter_;
+};
+
+} // namespace karc
