@@ -104,16 +104,21 @@ TEST(Corridor, GoalsBeyondTheHorizonFailAtOnce) {
   EXPECT_EQ(r.expansions, 0);
 }
 
+/// How far the robot leaves its lane y = 3.
+double offLane(const CorridorResult &r) {
+  double side = 0;
+  for (const Vec &x : r.states)
+    side = std::max(side, std::abs(x[1] - 3.0));
+  return side;
+}
+
 TEST(Corridor, StepsAsideForAHeadOnRobot) {
   Fixture f;
   CorridorProblem p = f.problem({5, 3, 0}, {1, 3, 0}, M_PI);
   p.keepOuts = {straight({1, 3, 0}, {5, 3, 0}, 0.4)};
   const CorridorResult r = planCorridor(p);
   expectSound(p, r);
-  double side = 0;
-  for (const Vec &x : r.states)
-    side = std::max(side, std::abs(x[1] - 3.0));
-  EXPECT_GT(side, 0.5); // the two lanes' footprints cannot overlap
+  EXPECT_GT(offLane(r), 0.5); // the two lanes' footprints cannot overlap
 }
 
 /// The largest heading change of one step over the step's duration.
@@ -137,10 +142,7 @@ TEST(Corridor, TimedTurnsKeepTheTurnRate) {
   const CorridorResult r = planCorridor(p);
   expectSound(p, r);
   EXPECT_LE(maxTurnRate(p, r), f.model->maxTurnRate() + 1e-9);
-  double side = 0;
-  for (const Vec &x : r.states)
-    side = std::max(side, std::abs(x[1] - 3.0));
-  EXPECT_GT(side, 0.5);
+  EXPECT_GT(offLane(r), 0.5);
   EXPECT_GT(r.states.size(), fast.states.size()); // turning takes time
   EXPECT_NEAR(std::remainder(r.states.back()[2] - M_PI, 2 * M_PI), 0.0, 1e-9);
 }
