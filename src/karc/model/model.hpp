@@ -96,8 +96,6 @@ public:
   /// A unicycle: the footprint centre moves only along the heading and the robot can turn on
   /// the spot, so a path that changes direction takes time to turn (engine/guide/corridor).
   virtual bool turnsOnTheSpot() const { return false; }
-  /// Moves along its heading both ways (a negative speed is within the bounds).
-  virtual bool drivesBackwards() const { return false; }
   /// Bound on the rate of angle component i (the heading's maxTurnRate unless a model says
   /// otherwise: the trailer's angle).
   virtual double maxAngleRate(int i) const {
@@ -115,8 +113,8 @@ public:
   /// Smallest radius the footprint centre can keep turning on for good (0: it can turn on
   /// the spot). Kinematic guides of such models follow arcs no tighter than this.
   virtual double minTurningRadius() const { return 0.0; }
-  /// Largest speed of the footprint centre backwards along the heading, for models whose
-  /// speed along the heading is a control (0 elsewhere).
+  /// Largest speed of the footprint centre backwards along the heading (0: the model only
+  /// drives forwards, or moves independently of its heading).
   virtual double maxReverseSpeed() const { return 0.0; }
   /// The state at position p with heading yaw reached from `prev` by moving the centre a
   /// signed distance ds along the heading (negative: reversing): the components that the

@@ -46,7 +46,7 @@ public:
   double heading(const Vec &x) const override { return x[2]; }
   double maxTurnRate() const override { return uhi_[1]; }
   bool turnsOnTheSpot() const override { return true; }
-  bool drivesBackwards() const override { return ulo_[0] < 0; }
+  double maxReverseSpeed() const override { return std::max(0.0, -ulo_[0]); }
 
 private:
   std::string name_;
@@ -97,7 +97,7 @@ public:
   double heading(const Vec &x) const override { return x[2]; }
   double maxTurnRate() const override { return xhi_[4]; }
   bool turnsOnTheSpot() const override { return true; }
-  bool drivesBackwards() const override { return xlo_[3] < 0; }
+  double maxReverseSpeed() const override { return std::max(0.0, -xlo_[3]); }
   Vec movingState(const Eigen::Vector3d &p, double yaw, const Eigen::Vector3d &v, double w) const override {
     return vec({p.x(), p.y(), yaw, v.x() * std::cos(yaw) + v.y() * std::sin(yaw), w});
   }

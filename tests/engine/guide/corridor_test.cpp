@@ -39,6 +39,12 @@ struct Fixture {
     p.dt = 0.2;
     return p;
   }
+  /// Along the lane y = 3 from x = 5 to x = 1, a robot coming the other way on it at 0.4 m/s.
+  CorridorProblem headOn() {
+    CorridorProblem p = problem({5, 3, 0}, {1, 3, 0}, M_PI);
+    p.keepOuts = {straight({1, 3, 0}, {5, 3, 0}, 0.4)};
+    return p;
+  }
 };
 
 /// Starts at the start, ends near the goal, no faster than the model's top speed, and at
@@ -114,8 +120,7 @@ double offLane(const CorridorResult &r) {
 
 TEST(Corridor, StepsAsideForAHeadOnRobot) {
   Fixture f;
-  CorridorProblem p = f.problem({5, 3, 0}, {1, 3, 0}, M_PI);
-  p.keepOuts = {straight({1, 3, 0}, {5, 3, 0}, 0.4)};
+  CorridorProblem p = f.headOn();
   const CorridorResult r = planCorridor(p);
   expectSound(p, r);
   EXPECT_GT(offLane(r), 0.5); // the two lanes' footprints cannot overlap
@@ -133,8 +138,7 @@ double maxTurnRate(const CorridorProblem &p, const CorridorResult &r) {
 // its dynamics cannot follow; with timeTurns it waits for every turn at 0.5 rad/s.
 TEST(Corridor, TimedTurnsKeepTheTurnRate) {
   Fixture f;
-  CorridorProblem p = f.problem({5, 3, 0}, {1, 3, 0}, M_PI);
-  p.keepOuts = {straight({1, 3, 0}, {5, 3, 0}, 0.4)};
+  CorridorProblem p = f.headOn();
   const CorridorResult fast = planCorridor(p);
   expectSound(p, fast);
   EXPECT_GT(maxTurnRate(p, fast), 2 * f.model->maxTurnRate());
@@ -198,8 +202,8 @@ TEST(Corridor, NoPathPastARobotParkedInANarrowCorridor) {
 
 TEST(Corridor, Deterministic) {
   Fixture f;
-  CorridorProblem p = f.problem({5, 3, 0}, {1, 3, 0}, M_PI);
-  p.keepOuts = {straight({1, 3, 0}, {5, 3, 0}, 0.4), straight({3, 1, 0}, {3, 5, 0}, 0.5)};
+  CorridorProblem p = f.headOn();
+  p.keepOuts.push_back(straight({3, 1, 0}, {3, 5, 0}, 0.5));
   const CorridorResult a = planCorridor(p), b = planCorridor(p);
   ASSERT_TRUE(a.success) << statusName(a.status);
   EXPECT_EQ(a.states, b.states);

@@ -19,13 +19,16 @@ constexpr int kMaxReachCells = 16;
 constexpr int kMaxExpansions = 150'000;
 /// Speeds the search uses are reached from rest within this time (s).
 constexpr double kReachTime = 1.6;
+/// Move directions in the plane (the axes and diagonals): the headings of timed turns.
+constexpr int kHeadings = 8;
+constexpr double kHeadingStep = 2 * M_PI / kHeadings;
 
 /// A robot that arrived in a cell at step k, within the cell's safe interval iv.
 struct Node {
   std::int64_t cell; ///< packed grid coordinates
   int k;             ///< arrival step
   int iv;            ///< index of the cell's safe interval
-  int h;             ///< heading: a move direction (Search::headings_), -1 the start's
+  int h;             ///< heading: a move direction (in kHeadings-ths of a turn), -1 the start's
   int parent;
   bool done; ///< waited in its goal cell until the cell stays clear for good
 };
@@ -83,9 +86,10 @@ public:
     turns_ = p.timeTurns && dim_ == 2 && model_.turnsOnTheSpot() && model_.maxTurnRate() > 0;
     if (turns_) {
       turnStep_ = model_.maxTurnRate() * p.dt;
+      backs_ = model_.maxReverseSpeed() > 0;
       for (const Eigen::Vector3i &mv : moves_) {
-        const int d = mv.isZero() ? -1 : static_cast<int>(std::lround(std::atan2(mv.y(), mv.x()) / (M_PI / 4)) + 8) % 8;
-        moveDirections_.push_back(d);
+        const int d = static_cast<int>(std::lround(std::atan2(mv.y(), mv.x()) / kHeadingStep) + kHeadings) % kHeadings;
+        moveDirections_.push_back(mv.isZero() ? -1 : d);
       }
     }
     // Thin the reference path to points about a cell apart for the corridor test.
@@ -235,7 +239,7 @@ private:
   Eigen::Vector3d at(const Eigen::Vector3i &c) const { return start_ + cell_ * c.cast<double>(); }
 
   /// Heading h as an angle: a move direction, or the start's heading for -1.
-  double yawOf(int h) const { return h < 0 ? model_.heading(p_.query.start) : h * (M_PI / 4); }
+  double yawOf(int h) const { return h < 0 ? model_.heading(p_.query.start) : h * kHeadingStep; }
   /// Steps to turn on the spot from heading a to heading b (none where the model need not).
   int turnSteps(double a, double b) const {
     return turns_ ? static_cast<int>(std::ceil(std::abs(std::remainder(b - a, 2 * M_PI)) / turnStep_ - 1e-9)) : 0;
@@ -243,11 +247,11 @@ private:
   /// The heading a robot with heading h makes a move in direction d with: d, or (driving
   /// backwards) its opposite when that is the shorter turn.
   int heading(int h, int d) const {
-    const int back = (d + 4) % 8;
-    return model_.drivesBackwards() && turnSteps(yawOf(h), yawOf(back)) < turnSteps(yawOf(h), yawOf(d)) ? back : d;
+    const int back = (d + kHeadings / 2) % kHeadings;
+    return backs_ && turnSteps(yawOf(h), yawOf(back)) < turnSteps(yawOf(h), yawOf(d)) ? back : d;
   }
   /// The search state's index within a cell: its safe interval and its heading.
-  int stateIndex(int iv, int h) const { return turns_ ? iv * 9 + h + 1 : iv; }
+  int stateIndex(int iv, int h) const { return turns_ ? iv * (kHeadings + 1) + h + 1 : iv; }
 
   /// Steps from every cell of the corridor to the goal region ignoring the keep-outs
   /// (breadth-first from the goal cells): an exact heuristic for the static part, and
@@ -377,6 +381,7 @@ private:
   double reach_ = 0.05; ///< the goal region of the search
   bool fits_ = true;    ///< the corridor fits the packed grid
   bool turns_ = false;  ///< moves wait for the robot to turn to their direction
+  bool backs_ = false;  ///< the robot may drive backwards (Model::maxReverseSpeed)
   double turnStep_ = 0; ///< angle turned per step
   /// Per move: its direction in eighths of a turn (-1: waiting).
   std::vector<int> moveDirections_;
