@@ -12,6 +12,7 @@
 #include <iostream>
 #include <memory>
 #include <unistd.h>
+#include <vector>
 
 namespace karc::cli {
 
@@ -19,12 +20,23 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Whether `karc plan` takes --name: the experiment's planner options are passed to it.
-bool planHasOption(const std::string &name) {
+/// Why `karc plan` would refuse `--name=value` (empty: it takes it): the experiment's planner
+/// options are passed to it so, and checked here by its own option declarations, their types
+/// and ranges, at load.
+std::string planOptionError(const std::string &name, const std::string &value) {
   CLI::App probe;
   Runner ignored;
   addPlanCommand(probe, ignored);
-  return probe.get_subcommand("plan")->get_option_no_throw("--" + name) != nullptr;
+  CLI::App *plan = probe.get_subcommand("plan");
+  if (plan->get_option_no_throw("--" + name) == nullptr)
+    return "`karc plan` has no option --" + name;
+  try {
+    // `karc plan probe.yaml -o probe.yaml --NAME=VALUE`, in CLI11's reversed order.
+    probe.parse(std::vector<std::string>{"--" + name + "=" + value, "probe.yaml", "-o", "probe.yaml", "plan"});
+  } catch (const CLI::ParseError &e) {
+    return std::string("`karc plan` refuses it: ") + e.what();
+  }
+  return "";
 }
 
 std::string selfExecutable() {
@@ -127,7 +139,7 @@ void addBenchCommand(CLI::App &app, Runner &run) {
       const auto [shard, shards] = bench::parseShard(o->shard);
       const std::string text = yaml::readFile(o->experiment);
       const bench::Experiment ex =
-          bench::parseExperiment(text, o->experiment, fs::path(o->experiment).parent_path().string(), planHasOption);
+          bench::parseExperiment(text, o->experiment, fs::path(o->experiment).parent_path().string(), planOptionError);
       if (o->list) {
         for (const bench::Trial &t : bench::shardTrials(ex, shard, shards)) {
           const bench::Case &c = ex.cases[static_cast<size_t>(t.caseIndex)];

@@ -1,7 +1,9 @@
 #include "karc/bench/experiment.hpp"
 
+#include "apps/karc_cli.hpp"
 #include "karc/io/error.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <gtest/gtest.h>
@@ -10,7 +12,12 @@
 namespace karc::bench {
 namespace {
 
-bool anyOption(const std::string &name) { return name == "segments" || name == "kcbs-low-level"; }
+/// Stands in for `karc plan`'s own check (cmd_bench.cpp; the CLI tests below use the real one).
+std::string anyOption(const std::string &name, const std::string &value) {
+  if (name != "segments" && name != "kcbs-low-level")
+    return "`karc plan` has no option --" + name;
+  return value == "many" ? "not a number" : "";
+}
 
 Experiment parse(const std::string &yaml) { return parseExperiment(yaml, "exp.yaml", KARC_DATA_DIR, anyOption); }
 
@@ -97,6 +104,9 @@ TEST(Experiment, BadInputNamesFileLineAndField) {
   bad.replace(bad.find("segments: 2"), 11, "segmnts: 2");
   EXPECT_NE(errorOf(bad).find("planners[1].options.segmnts: `karc plan` has no option --segmnts"), std::string::npos);
   bad = kBase;
+  bad.replace(bad.find("segments: 2"), 11, "segments: many");
+  EXPECT_NE(errorOf(bad).find("planners[1].options.segments: not a number"), std::string::npos);
+  bad = kBase;
   bad.replace(bad.find("segments: 2"), 11, "seed: 2");
   EXPECT_NE(errorOf(bad).find("set by the harness"), std::string::npos);
   bad = kBase;
@@ -137,6 +147,40 @@ TEST(Experiment, ShippedExperimentsTakeOnlyRealPlanOptions) {
     const int status = std::system(cmd.c_str());
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << file;
   }
+}
+
+// `karc bench` checks each planner option with `karc plan`'s own declarations (name, type,
+// range) when it loads the file: one line naming file, line and field, exit 2, nothing run.
+TEST(Experiment, PlannerOptionsCheckedByKarcPlanAtLoad) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "karc_experiment_options";
+  std::filesystem::create_directories(dir);
+  const std::string head = "time_limit: 1\nseeds: 1\ncases:\n  - scenario: open-cross\n    robots: 2\n"
+                           "planners:\n  - planner: karc\n    options:\n";
+  const std::pair<const char *, const char *> bad[] = {
+      {"segmnts: 2", "planners[0].options.segmnts: `karc plan` has no option --segmnts"},
+      {"segments: four", "planners[0].options.segments: `karc plan` refuses it: --segments: expected a whole number "
+                         "from 0 to 10000, got 'four'"},
+      {"improve: 500",
+       "planners[0].options.improve: `karc plan` refuses it: --improve: must be from 0 to 100, got 500"},
+      {"focal: .nan", "planners[0].options.focal: `karc plan` refuses it: --focal: expected a number from 1 to 100, "
+                      "got '.nan'"},
+      {"kcbs-low-level: bfs", "planners[0].options.kcbs-low-level: `karc plan` refuses it: --kcbs-low-level: bfs not "
+                              "in {sipp,rrt}"},
+      {"shorten-rrt: maybe",
+       "planners[0].options.shorten-rrt: `karc plan` refuses it: Could not convert: --shorten-rrt = maybe"},
+  };
+  for (const auto &[option, message] : bad) {
+    const std::filesystem::path file = dir / "exp.yaml";
+    std::ofstream(file) << head << "      " << option << "\n";
+    const test::KarcRun r = test::runKarc(dir, "bench '" + file.string() + "' --list");
+    EXPECT_EQ(r.rc, 2) << option;
+    EXPECT_EQ(r.out, "") << option;
+    EXPECT_EQ(r.err.rfind("error: " + file.string() + ":9: " + message, 0), 0u) << option << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  std::ofstream(dir / "exp.yaml") << head << "      segments: 4\n      shorten-rrt: false\n      focal: 1.5\n";
+  EXPECT_EQ(test::runKarc(dir, "bench '" + (dir / "exp.yaml").string() + "' --list").rc, 0);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Experiment, Shards) {

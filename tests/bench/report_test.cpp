@@ -34,7 +34,8 @@ planners:
 /// rrt takes twice as long at 1.5 times the cost, and its third seed on 4 robots times out.
 /// Free flow: every robot alone costs 4.
 fs::path syntheticDatabase(const fs::path &dir) {
-  const Experiment ex = parseExperiment(kExperiment, "synthetic.yaml", ".", [](const std::string &) { return true; });
+  const Experiment ex = parseExperiment(kExperiment, "synthetic.yaml", ".",
+                                        [](const std::string &, const std::string &) { return std::string(); });
   const fs::path path = dir / "synthetic.db";
   fs::remove(path);
   Database db(path.string());

@@ -23,7 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool planOption(const std::string &name) { return name == "segments"; }
+std::string planOption(const std::string &name, const std::string &) {
+  return name == "segments" ? "" : "no option --" + name;
+}
 
 using test::count;
 using test::readAll;
@@ -217,8 +219,9 @@ planners:
     label: karc-plain
     options: {shorten-rrt: false}
 )";
-  const Experiment ex = parseExperiment(kFlags, "flags.yaml", ".",
-                                        [](const std::string &k) { return k == "segments" || k == "shorten-rrt"; });
+  const Experiment ex = parseExperiment(kFlags, "flags.yaml", ".", [](const std::string &k, const std::string &) {
+    return k == "segments" || k == "shorten-rrt" ? "" : "no option --" + k;
+  });
   const fs::path dir = tempDir("flags");
   const SweepSummary s = sweep(ex, kFlags, dir);
   for (const TrialRow &t : Database(s.database).trials())

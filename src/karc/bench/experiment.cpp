@@ -173,7 +173,7 @@ struct Parser {
 const char *kindName(TrialKind k) { return k == TrialKind::Plan ? "plan" : "free_flow"; }
 
 Experiment parseExperiment(const std::string &text, const std::string &file, const std::string &baseDir,
-                           const std::function<bool(const std::string &)> &checkOption) {
+                           const OptionCheck &checkOption) {
   const YAML::Node root = yaml::parse(text, file);
   Parser p{file, baseDir};
   const yaml::Ctx &c = p.c;
@@ -267,9 +267,10 @@ Experiment parseExperiment(const std::string &text, const std::string &file, con
                                                     "stats",   "o",    "verbose",    "v"};
         if (owned.count(k))
           c.fail(kv.first, f + ".options." + k, "set by the harness (see docs/bench.md)");
-        if (!checkOption(k))
-          c.fail(kv.first, f + ".options." + k, "`karc plan` has no option --" + k);
-        pc.options[k] = c.string(kv.second, f + ".options." + k);
+        const std::string v = c.string(kv.second, f + ".options." + k);
+        if (const std::string why = checkOption(k, v); !why.empty())
+          c.fail(kv.first, f + ".options." + k, why);
+        pc.options[k] = v;
       }
     }
     ex.planners.push_back(std::move(pc));
@@ -318,7 +319,7 @@ Experiment parseExperiment(const std::string &text, const std::string &file, con
   return ex;
 }
 
-Experiment loadExperiment(const std::string &path, const std::function<bool(const std::string &)> &checkOption) {
+Experiment loadExperiment(const std::string &path, const OptionCheck &checkOption) {
   const std::string text = yaml::readFile(path);
   return parseExperiment(text, path, fs::path(path).parent_path().string(), checkOption);
 }

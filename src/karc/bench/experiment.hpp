@@ -67,12 +67,16 @@ struct Experiment {
   std::string fingerprint;
 };
 
+/// Why `karc plan` would refuse the option `--name=value` (its name, type or range), or empty
+/// when it takes it.
+using OptionCheck = std::function<std::string(const std::string &name, const std::string &value)>;
+
 /// Read and expand an experiment file; relative instance paths are resolved against the
-/// file's folder. `checkOption(name)` says whether `karc plan` takes `--name`; bad input
-/// throws InputError naming the file, line and field.
-Experiment loadExperiment(const std::string &path, const std::function<bool(const std::string &)> &checkOption);
+/// file's folder. Every planner option is checked by `checkOption`; bad input throws
+/// InputError naming the file, line and field.
+Experiment loadExperiment(const std::string &path, const OptionCheck &checkOption);
 Experiment parseExperiment(const std::string &yaml, const std::string &file, const std::string &baseDir,
-                           const std::function<bool(const std::string &)> &checkOption);
+                           const OptionCheck &checkOption);
 
 const char *kindName(TrialKind k);
 
