@@ -1,11 +1,15 @@
 // Anytime improvement: never a worse or invalid plan than the first one, a fleet's
-// makespan near free flow, the same answer at any thread count.
+// makespan near free flow, the same answer at any thread count, on time.
 #include "karc/check/checker.hpp"
 #include "karc/planner/free_flow.hpp"
 #include "karc/planner/improve/improve.hpp"
 #include "karc/scenario/scenarios.hpp"
 
 #include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
 
 namespace karc {
 namespace {
@@ -108,6 +112,48 @@ TEST(Improve, SameAnswerWithOneAndTwoThreads) {
     EXPECT_EQ(a.result[i].states, b.result[i].states) << "robot " << i;
     EXPECT_EQ(a.result[i].durations, b.result[i].durations) << "robot " << i;
   }
+}
+
+// The promise, not a speed: improvement of a 16-robot plan (every robot a 150-300-step
+// optimisation among 15 others) given 2 s ends within 2 s more, however far its rounds
+// got, with a valid plan no costlier than the first (the brief's promise is a second; the
+// margin is for a busy machine).
+TEST(Improve, EndsOnTime) {
+  const Instance inst = makeScenario("open-cross", 16, "unicycle1");
+  const PlanResult first = makePlanner("prioritized-opt")->solve(inst, options(1));
+  ASSERT_TRUE(first.solution.solved);
+  Solution sol = first.solution;
+  ImproveOptions io;
+  io.threads = 2;
+  io.maxRounds = 100;
+  const Stopwatch clock;
+  io.deadline = Deadline(2.0);
+  improveSolution(inst, sol, io);
+  EXPECT_LE(clock.seconds(), 4.0);
+  const CheckReport rep = checkSolution(inst, sol);
+  ASSERT_TRUE(rep.valid()) << describe(rep.violations.front());
+  EXPECT_LE(sol.cost, first.solution.cost);
+}
+
+// PlanOptions::cancel reaches the improvement too: cancelled 3 s in, a run given 300 s and
+// 100 rounds (planning, then improving) ends within 2 s more, and what it answers is valid.
+TEST(Improve, StopsWhenCancelled) {
+  const Instance inst = makeScenario("open-cross", 16, "unicycle1");
+  PlanOptions o = options(1);
+  o.improveRounds = 100;
+  std::atomic<bool> cancel{false};
+  o.cancel = &cancel;
+  const Stopwatch clock;
+  std::thread timer([&cancel] {
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    cancel = true;
+  });
+  const PlanResult r = planAndImprove(*makePlanner("prioritized-opt"), inst, o);
+  const double ended = clock.seconds();
+  timer.join();
+  EXPECT_LE(ended, 3.0 + 2.0) << r.stats.dump();
+  if (r.solution.solved)
+    EXPECT_TRUE(checkSolution(inst, r.solution).valid());
 }
 
 } // namespace

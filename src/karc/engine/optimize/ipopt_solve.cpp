@@ -78,8 +78,15 @@ SolveOutcome solveNlp(NlpSetup setup, const OptimizeProblem &p, LinearSolver sol
   // Sequential MUMPS is not thread-safe: with IPOPT's MUMPS interface the whole application
   // (its constructor and destructor call MUMPS too) runs under the lock.
   std::unique_lock<std::mutex> whole;
-  if (!kkt)
+  if (!kkt) {
     whole = std::unique_lock<std::mutex>(mumpsMutex());
+    // Another thread's solve may have held the lock until the shared deadline.
+    if (p.deadline.expired()) {
+      out.status = "deadline passed before solving";
+      out.deadlineHit = true;
+      return out;
+    }
+  }
   try {
     auto *raw = new TrajectoryNlp(std::move(setup), p.deadline);
     Ipopt::SmartPtr<Ipopt::TNLP> nlp = raw;

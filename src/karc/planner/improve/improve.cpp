@@ -165,7 +165,9 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
     });
     st.attempts += n;
     int accepted = 0;
-    for (int i = 0; i < n; ++i) {
+    // Each acceptance checks robot i against the n - 1 others (O(n) pair checks, n of them):
+    // once the deadline has passed the remaining candidates are dropped, not checked.
+    for (int i = 0; i < n && !opts.deadline.expired(); ++i) {
       if (!cand[static_cast<size_t>(i)])
         continue;
       Solution trial = sol;
@@ -206,7 +208,7 @@ PlanResult planAndImprove(Planner &planner, const Instance &inst, const PlanOpti
   io.maxRounds = opts.improveRounds;
   io.seed = opts.seed;
   io.threads = opts.threads;
-  io.deadline = Deadline(opts.timeLimit - 0.25 - first);
+  io.deadline = Deadline(opts.timeLimit - 0.25 - first, opts.cancel);
   io.clockOffset = first;
   const ImproveStats st = improveSolution(inst, res.solution, io);
   res.stats["cost_over_time"] = nlohmann::json::array();

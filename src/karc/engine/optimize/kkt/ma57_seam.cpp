@@ -32,6 +32,11 @@ constexpr int kMemPercent = 5, kMemRetries = 20;
 // 1500 rows are about 1e9 flops, well under a second; larger, the factorisation fails
 // (IPOPT ends that solve with an error) instead of outlasting the time limit.
 constexpr int kMaxRetryFront = 1500;
+// A MUMPS factorisation is not interruptible either: it starts only when its operation count,
+// as MUMPS's analysis estimates it (RINFOG(1)), fits in the time left at this rate (flop/s),
+// about a seventh of what Debian's reference BLAS did on that front (some 3.8e10 flops in 26 s
+// on a loaded machine), so that a factorisation started before the deadline ends near it.
+constexpr double kMumpsFlopRate = 2e8;
 
 std::atomic<long> kktCount{0}, mumpsCount{0};
 thread_local Scope *current = nullptr;
@@ -66,8 +71,10 @@ public:
   Mumps(const Mumps &) = delete;
   Mumps &operator=(const Mumps &) = delete;
 
-  /// An MA57 status; `negative` is set on success. Retries with more workspace only while
-  /// `late` says no and the front MUMPS reached stays below kMaxRetryFront.
+  /// An MA57 status; `negative` is set on success. `late(flops)` says whether a factorisation
+  /// of about `flops` operations must not start (the deadline passed, or it would outlast
+  /// what is left); it is asked before the first try and before every retry with more
+  /// workspace, which also stops once the front MUMPS reached exceeds kMaxRetryFront.
   template <class Late> int factorise(double *a, double pivtol, int &negative, Late late) {
     s_.cntl[0] = pivtol;
     s_.a = a;
@@ -80,10 +87,13 @@ public:
         return kError;
       analysed_ = true;
     }
+    const double flops = s_.rinfog[0]; // the analysis's estimate for the elimination
+    if (late(flops))
+      return kError;
     s_.job = kFactorise;
     call();
     for (int retry = 0; retry < kMemRetries && (s_.info[0] == kLowOnMemory1 || s_.info[0] == kLowOnMemory2); ++retry) {
-      if (s_.infog[10] > kMaxRetryFront || late())
+      if (s_.infog[10] > kMaxRetryFront || late(flops))
         return kError;
       s_.icntl[13] *= 2;
       call();
@@ -147,6 +157,16 @@ struct Access {
   /// True (and noted) when the current scope's deadline has passed.
   static bool late() {
     if (!current->deadline_.expired())
+      return false;
+    current->deadlineHit_ = true;
+    return true;
+  }
+  /// late(), or a MUMPS factorisation of `flops` operations would not end before the
+  /// deadline at kMumpsFlopRate (also noted as the deadline's).
+  static bool lateFor(double flops) {
+    if (late())
+      return true;
+    if (flops <= kMumpsFlopRate * current->deadline_.remaining())
       return false;
     current->deadlineHit_ = true;
     return true;
@@ -220,7 +240,7 @@ void ma57bd(int *, int *, double *a, double *fact, int *, int *, int *, int *, i
   if (!in->mumps)
     in->mumps = std::make_unique<Mumps>(in->n, in->irn, in->jcn);
   int negative = 0;
-  info[0] = in->mumps->factorise(a, cntl[0], negative, [] { return Access::late(); });
+  info[0] = in->mumps->factorise(a, cntl[0], negative, [](double flops) { return Access::lateFor(flops); });
   info[23] = negative;
   mumpsCount.fetch_add(1, std::memory_order_relaxed);
 }
