@@ -7,7 +7,8 @@
 # For refactorings that must not change behaviour (docs/karc.md, "Checking a refactoring").
 #   scripts/compare-answers.sh OLD_KARC NEW_KARC [WORKDIR]
 # Exit 0 when every case gives identical files (or is unsolved by both), 1 otherwise.
-# KARC_COMPARE_TIME_LIMIT overrides the time limit (default 300 s).
+# KARC_COMPARE_TIME_LIMIT overrides the time limit (default 300 s); KARC_COMPARE_ONLY=REGEX
+# plans only the cases whose name matches (e.g. 'kcbs|cbmpc' for a change to the constraint tree).
 set -euo pipefail
 
 if [[ $# -lt 2 ]]; then
@@ -20,6 +21,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 work=${3:-$(mktemp -d)}
 mkdir -p "$work"
 limit=${KARC_COMPARE_TIME_LIMIT:-300}
+only=${KARC_COMPARE_ONLY:-}
 
 # A case: instance file, then the planner options (none: K-ARC).
 cases=()
@@ -34,7 +36,9 @@ for f in swap2_unicycle_sphere swap1_double_integrator gen_p10_n4_1_unicycle_sph
   window2_unicycle; do
   cases+=("$root/data/instances/dbcbs/$f.yaml")
 done
-cases+=("$work/open-cross-4-unicycle1.yaml --planner kcbs --focal 1.5" "$work/open-cross-4-unicycle1.yaml --planner cbmpc")
+cases+=("$work/open-cross-4-unicycle1.yaml --planner kcbs --focal 1.5" "$work/open-cross-4-unicycle1.yaml --planner cbmpc"
+  "$work/open-cross-8-unicycle1.yaml --planner kcbs --focal 1.5"
+  "$root/data/instances/dbcbs/swap2_unicycle_sphere.yaml --planner kcbs --kcbs-low-level rrt --merge-bound 2")
 
 status=0
 for spec in "${cases[@]}"; do
@@ -42,6 +46,9 @@ for spec in "${cases[@]}"; do
   base=$(basename "$inst" .yaml)
   if [[ -n $opts ]]; then
     base="$base-$(sed 's/--//g; s/ /-/g' <<<"$opts")"
+  fi
+  if [[ -n $only && ! $base =~ $only ]]; then
+    continue
   fi
   for threads in 1 2; do
     for seed in 1; do

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "karc/check/checker.hpp"
+#include "karc/io/instance.hpp"
 #include "karc/planner/planner.hpp"
 #include "karc/util/deadline.hpp"
 
@@ -12,6 +13,11 @@
 #include <string>
 
 namespace karc::test {
+
+/// The db-CBS instance `name` of data/instances/dbcbs/.
+inline Instance dbcbsInstance(const std::string &name) {
+  return loadInstance(std::string(KARC_DATA_DIR) + "/instances/dbcbs/" + name + ".yaml");
+}
 
 /// The planner tests' options: `timeLimit` s (far above the solve times), seed, threads.
 inline PlanOptions planOptions(double timeLimit = 120, unsigned seed = 1, int threads = 2) {
@@ -40,6 +46,16 @@ inline void expectAccepted(const Instance &inst, const PlanResult &r,
   EXPECT_NEAR(r.solution.cost, rep.cost, 1e-9);
   for (const char *k : statsKeys)
     EXPECT_TRUE(r.stats.contains(k)) << k;
+}
+
+/// a and b are both solved with the same trajectories (a planner's answer at two thread counts).
+inline void expectSameAnswer(const PlanResult &a, const PlanResult &b) {
+  ASSERT_TRUE(a.solution.solved && b.solution.solved);
+  ASSERT_EQ(a.solution.result.size(), b.solution.result.size());
+  for (size_t i = 0; i < a.solution.result.size(); ++i) {
+    EXPECT_EQ(a.solution.result[i].states, b.solution.result[i].states) << "robot " << i;
+    EXPECT_EQ(a.solution.result[i].durations, b.solution.result[i].durations) << "robot " << i;
+  }
 }
 
 /// `planner` on inst given o.timeLimit seconds ends, the planner and its result freed, within

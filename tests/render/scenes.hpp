@@ -19,13 +19,33 @@ inline std::string readAll(const std::filesystem::path &p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-/// Four unicycles on separate lanes driving straight along +x; robot 0 is the slowest,
-/// so at t = 0.5 it still covers its start and at t = 3 it has left it.
+/// A scene: a problem and an answer driven in it.
 struct Lanes {
   Instance inst;
   Solution sol;
 };
 
+/// Robot i of l.inst drives from its start with control u for `steps` steps of 0.1 s; its
+/// goal is where it ends, and the trajectory is the solution's next one.
+inline void drive(Lanes &l, int i, const Vec &u, int steps) {
+  RobotSpec &r = l.inst.robots[static_cast<size_t>(i)];
+  Trajectory t;
+  t.states.push_back(r.start);
+  for (int k = 0; k < steps; ++k)
+    t.push(*r.model, u, 0.1);
+  r.goal = t.states.back();
+  l.sol.result.push_back(t);
+}
+
+/// The driven trajectories as a solved answer with its cost.
+inline void finish(Lanes &l) {
+  l.sol.planner = "test";
+  l.sol.solved = true;
+  l.sol.updateCost();
+}
+
+/// Four unicycles on separate lanes driving straight along +x; robot 0 is the slowest,
+/// so at t = 0.5 it still covers its start and at t = 3 it has left it.
 inline Lanes lanes() {
   Lanes l;
   l.inst.name = "four lanes";
@@ -38,19 +58,10 @@ inline Lanes lanes() {
     r.model = m;
     r.radius = m->radius();
     r.start = m->restState(Eigen::Vector3d(0.8, 1.0 + i, 0), 0.0);
-    Trajectory t;
-    t.states.push_back(r.start);
-    Vec u(2);
-    u << 0.2 + 0.1 * i, 0.0;
-    for (int k = 0; k < 40; ++k)
-      t.push(*m, u, 0.1);
-    r.goal = t.states.back();
     l.inst.robots.push_back(r);
-    l.sol.result.push_back(t);
+    drive(l, i, (Vec(2) << 0.2 + 0.1 * i, 0.0).finished(), 40);
   }
-  l.sol.planner = "test";
-  l.sol.solved = true;
-  l.sol.updateCost();
+  finish(l);
   return l;
 }
 
@@ -63,18 +74,9 @@ inline Lanes boxes() {
                          "  - {type: unicycle_first_order_0, start: [1, 3, 0], goal: [1, 3, 0]}\n",
                          "boxes.yaml");
   const Vec controls[2] = {(Vec(2) << 0.4, 0.3).finished(), (Vec(2) << 0.3, 0.0).finished()};
-  for (size_t i = 0; i < 2; ++i) {
-    RobotSpec &r = l.inst.robots[i];
-    Trajectory t;
-    t.states.push_back(r.start);
-    for (int k = 0; k < 30; ++k)
-      t.push(*r.model, controls[i], 0.1);
-    r.goal = t.states.back();
-    l.sol.result.push_back(t);
-  }
-  l.sol.planner = "test";
-  l.sol.solved = true;
-  l.sol.updateCost();
+  for (int i = 0; i < 2; ++i)
+    drive(l, i, controls[i], 30);
+  finish(l);
   return l;
 }
 

@@ -76,6 +76,13 @@ public:
   double real(int i) const { return sqlite3_column_type(s_, i) == SQLITE_NULL ? kNone : sqlite3_column_double(s_, i); }
   long long integer(int i) const { return sqlite3_column_int64(s_, i); }
 
+  /// Every remaining row, each made by `row(*this)`.
+  template <class F> auto all(F row) {
+    std::vector<decltype(row(*this))> out;
+    while (step())
+      out.push_back(row(*this));
+    return out;
+  }
   /// Binds the values to parameters 1, 2, ... in order (integers as 64-bit integers).
   template <class... T> Stmt &bindAll(const T &...values) {
     int i = 0;
@@ -235,53 +242,44 @@ std::set<std::string> Database::doneKeys() const {
 }
 
 std::vector<RunRow> Database::runs() const {
-  std::vector<RunRow> out;
-  Stmt s(db_,
-         "SELECT id, started, finished, host, cpu, cores, memory_mib, os, karc_version, shard, jobs, threads, "
-         "load_start, load_end FROM runs ORDER BY id",
-         path_);
-  while (s.step()) {
-    RunRow r;
-    s.read(r.id, r.started, r.finished, r.host, r.cpu, r.cores, r.memoryMiB, r.os, r.karcVersion, r.shard, r.jobs,
-           r.threads, r.loadStart, r.loadEnd);
-    out.push_back(r);
-  }
-  return out;
+  return Stmt(db_,
+              "SELECT id, started, finished, host, cpu, cores, memory_mib, os, karc_version, shard, jobs, threads, "
+              "load_start, load_end FROM runs ORDER BY id",
+              path_)
+      .all([](const Stmt &s) {
+        RunRow r;
+        s.read(r.id, r.started, r.finished, r.host, r.cpu, r.cores, r.memoryMiB, r.os, r.karcVersion, r.shard, r.jobs,
+               r.threads, r.loadStart, r.loadEnd);
+        return r;
+      });
 }
 
 std::vector<CaseRow> Database::cases() const {
-  std::vector<CaseRow> out;
-  Stmt s(db_,
-         "SELECT name, grp, scenario, model, origin, robots, straight_cost, straight_makespan, error FROM cases "
-         "ORDER BY rowid",
-         path_);
-  while (s.step()) {
-    CaseRow c;
-    s.read(c.name, c.group, c.scenario, c.model, c.origin, c.robots, c.straightCost, c.straightMakespan, c.error);
-    out.push_back(c);
-  }
-  return out;
+  return Stmt(db_,
+              "SELECT name, grp, scenario, model, origin, robots, straight_cost, straight_makespan, error FROM cases "
+              "ORDER BY rowid",
+              path_)
+      .all([](const Stmt &s) {
+        CaseRow c;
+        s.read(c.name, c.group, c.scenario, c.model, c.origin, c.robots, c.straightCost, c.straightMakespan, c.error);
+        return c;
+      });
 }
 
 std::vector<PlannerRow> Database::planners() const {
-  std::vector<PlannerRow> out;
-  Stmt s(db_, "SELECT label, planner, options FROM planners ORDER BY rowid", path_);
-  while (s.step())
-    out.push_back({s.text(0), s.text(1), s.text(2)});
-  return out;
+  return Stmt(db_, "SELECT label, planner, options FROM planners ORDER BY rowid", path_).all([](const Stmt &s) {
+    return PlannerRow{s.text(0), s.text(1), s.text(2)};
+  });
 }
 
 std::vector<TrialRow> Database::trials() const {
-  std::vector<TrialRow> out;
-  Stmt s(db_, std::string("SELECT ") + kTrialColumns + " FROM trials ORDER BY idx", path_);
-  while (s.step()) {
+  return Stmt(db_, std::string("SELECT ") + kTrialColumns + " FROM trials ORDER BY idx", path_).all([](const Stmt &s) {
     TrialRow t;
     s.read(t.index, t.key, t.kind, t.caseName, t.planner, t.seed, t.robot, t.status, t.runtime, t.wallTime, t.cpuTime,
            t.firstSolution, t.cost, t.makespan, t.conflicts, t.peakMemory, t.exitCode, t.signal, t.message, t.stats,
            t.runId);
-    out.push_back(t);
-  }
-  return out;
+    return t;
+  });
 }
 
 size_t mergeDatabases(const std::vector<std::string> &inputs, const std::string &output, size_t *duplicates) {

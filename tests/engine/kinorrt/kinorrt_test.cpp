@@ -23,6 +23,14 @@ RobotQuery query(const char *model, std::initializer_list<double> start, std::in
   return q;
 }
 
+/// The robots' queries in env, with the problem's defaults otherwise.
+KinoRrtProblem problemIn(const Environment &env, std::vector<RobotQuery> robots) {
+  KinoRrtProblem p;
+  p.env = &env;
+  p.robots = std::move(robots);
+  return p;
+}
+
 void expectValid(const KinoRrtProblem &p, const KinoRrtResult &r) {
   ASSERT_TRUE(r.success);
   ASSERT_EQ(r.trajs.size(), p.robots.size());
@@ -36,9 +44,7 @@ void expectValid(const KinoRrtProblem &p, const KinoRrtResult &r) {
 
 TEST(KinoRrt, UnicycleAroundAnObstacle) {
   const Environment env = field();
-  KinoRrtProblem p;
-  p.env = &env;
-  p.robots = {query("unicycle1", {1, 2, 0}, {3, 2, 0})};
+  KinoRrtProblem p = problemIn(env, {query("unicycle1", {1, 2, 0}, {3, 2, 0})});
   p.seed = 1;
   const KinoRrtResult r = planKinoRrt(p);
   expectValid(p, r);
@@ -47,9 +53,7 @@ TEST(KinoRrt, UnicycleAroundAnObstacle) {
 
 TEST(KinoRrt, DoubleIntegratorComesToRest) {
   const Environment env = field();
-  KinoRrtProblem p;
-  p.env = &env;
-  p.robots = {query("double_integrator", {1, 1, 0, 0}, {3, 3, 0, 0})};
+  KinoRrtProblem p = problemIn(env, {query("double_integrator", {1, 1, 0, 0}, {3, 3, 0, 0})});
   p.seed = 2;
   const KinoRrtResult r = planKinoRrt(p);
   expectValid(p, r);
@@ -60,10 +64,9 @@ TEST(KinoRrt, DoubleIntegratorComesToRest) {
 TEST(KinoRrt, RestAtEndBrakesToAHoldableState) {
   const Environment env = field();
   for (const char *model : {"unicycle2", "double_integrator"}) {
-    KinoRrtProblem p;
-    p.env = &env;
-    p.robots = {std::string(model) == "unicycle2" ? query(model, {1, 1, 0, 0, 0}, {3, 1, 0, 0, 0})
-                                                  : query(model, {1, 1, 0, 0}, {3, 1, 0, 0})};
+    KinoRrtProblem p =
+        problemIn(env, {std::string(model) == "unicycle2" ? query(model, {1, 1, 0, 0, 0}, {3, 1, 0, 0, 0})
+                                                          : query(model, {1, 1, 0, 0}, {3, 1, 0, 0})});
     p.robots[0].goalTolerance = 0.3;
     p.restAtEnd = true;
     p.seed = 5;
@@ -75,13 +78,9 @@ TEST(KinoRrt, RestAtEndBrakesToAHoldableState) {
 }
 
 TEST(KinoRrt, CompositeRestAtEndEveryRobotHolds) {
-  Environment env;
-  env.min = {0, 0, 0};
-  env.max = {4, 4, 0};
-  KinoRrtProblem p;
-  p.env = &env;
-  p.robots = {query("double_integrator", {1, 1, 0, 0}, {3, 3, 0, 0}),
-              query("double_integrator", {3, 1, 0, 0}, {1, 3, 0, 0})};
+  const Environment env = test::area(4, 4);
+  KinoRrtProblem p = problemIn(env, {query("double_integrator", {1, 1, 0, 0}, {3, 3, 0, 0}),
+                                     query("double_integrator", {3, 1, 0, 0}, {1, 3, 0, 0})});
   for (auto &q : p.robots)
     q.goalTolerance = 0.3;
   p.restAtEnd = true;
@@ -98,12 +97,8 @@ TEST(KinoRrt, CompositeRestAtEndEveryRobotHolds) {
 }
 
 TEST(KinoRrt, AvoidsAMovingKeepOutAndKeepsItsGoalFree) {
-  Environment env;
-  env.min = {0, 0, 0};
-  env.max = {4, 4, 0};
-  KinoRrtProblem p;
-  p.env = &env;
-  p.robots = {query("unicycle1", {0.5, 2, 0}, {2.5, 2, 0})};
+  const Environment env = test::area(4, 4);
+  KinoRrtProblem p = problemIn(env, {query("unicycle1", {0.5, 2, 0}, {2.5, 2, 0})});
   // A robot crossing the straight path around t = 2..4 and passing the goal at t = 6..8.
   Motion k;
   k.pos = {{1.5, 0.3, 0}, {1.5, 3.7, 0}, {2.5, 3.7, 0}, {2.5, 0.3, 0}};
@@ -138,9 +133,7 @@ TEST(KinoRrt, CompositeSwapPassesTheChecker) {
 
 TEST(KinoRrt, DeterministicPerSeedAndAcrossThreads) {
   const Environment env = field();
-  KinoRrtProblem p;
-  p.env = &env;
-  p.robots = {query("unicycle1", {1, 2, 0}, {3, 2, std::numbers::pi / 2})};
+  KinoRrtProblem p = problemIn(env, {query("unicycle1", {1, 2, 0}, {3, 2, std::numbers::pi / 2})});
   p.seed = 9;
   const KinoRrtResult a = planKinoRrt(p), b = planKinoRrt(p);
   ASSERT_TRUE(a.success && b.success);
@@ -157,9 +150,7 @@ TEST(KinoRrt, DeterministicPerSeedAndAcrossThreads) {
 
 TEST(KinoRrt, GoalBlockedForeverFails) {
   const Environment env = field();
-  KinoRrtProblem p;
-  p.env = &env;
-  p.robots = {query("unicycle1", {1, 1, 0}, {3, 1, 0})};
+  KinoRrtProblem p = problemIn(env, {query("unicycle1", {1, 1, 0}, {3, 1, 0})});
   // An earlier robot that ends next to the goal and stays there.
   Motion k;
   k.pos = {{3, 3.5, 0}, {3.2, 1.2, 0}};
@@ -181,9 +172,7 @@ TEST(KinoRrt, GoalBlockedForeverFails) {
 
 TEST(KinoRrt, AlreadyAtTheGoal) {
   const Environment env = field();
-  KinoRrtProblem p;
-  p.env = &env;
-  p.robots = {query("unicycle1", {1, 2, 0}, {1.05, 2, 0})};
+  KinoRrtProblem p = problemIn(env, {query("unicycle1", {1, 2, 0}, {1.05, 2, 0})});
   const KinoRrtResult r = planKinoRrt(p);
   expectValid(p, r);
   EXPECT_EQ(r.trajs[0].steps(), 0u);
@@ -192,12 +181,8 @@ TEST(KinoRrt, AlreadyAtTheGoal) {
 // A keep-out that exists only during [2, 6] at the middle of the straight path: avoided then,
 // and the goal region may be crossed by it before the robot gets there.
 TEST(KinoRrt, BoundedKeepOutOnlyDuringItsInterval) {
-  Environment env;
-  env.min = {0, 0, 0};
-  env.max = {4, 4, 0};
-  KinoRrtProblem p;
-  p.env = &env;
-  p.robots = {query("unicycle1", {0.5, 2, 0}, {3.5, 2, 0})};
+  const Environment env = test::area(4, 4);
+  KinoRrtProblem p = problemIn(env, {query("unicycle1", {0.5, 2, 0}, {3.5, 2, 0})});
   BoundedKeepOut k;
   k.motion.pos = {{2, 2, 0}, {2, 2, 0}};
   k.motion.times = {2.0, 6.0};
@@ -219,9 +204,7 @@ TEST(KinoRrt, BoundedKeepOutOnlyDuringItsInterval) {
 // same seed grows the same tree.
 TEST(KinoRrtTree, GrowsAndHandsOutReplayableEdges) {
   const Environment env = field();
-  KinoRrtProblem p;
-  p.env = &env;
-  p.robots = {query("unicycle1", {1, 2, 0}, {3, 2, 0})};
+  KinoRrtProblem p = problemIn(env, {query("unicycle1", {1, 2, 0}, {3, 2, 0})});
   p.seed = 5;
   KinoRrtTree a(p), b(p);
   const Model &m = *p.robots[0].model;

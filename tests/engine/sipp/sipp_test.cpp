@@ -38,6 +38,15 @@ Roadmap lineRoadmap(const Environment &env, const Model &model, double radius, i
   return buildRoadmap(env, model, radius, states, motions);
 }
 
+/// q on the roadmap rm in env, no keep-outs yet.
+SippProblem sippProblem(const Environment &env, const Roadmap &rm, const RobotQuery &q) {
+  SippProblem p;
+  p.env = &env;
+  p.roadmap = &rm;
+  p.query = q;
+  return p;
+}
+
 /// The result passes the checker and keeps clear of every keep-out (checked here with the
 /// checker's continuous-time clearance).
 void expectValid(const Environment &env, const RobotQuery &q, const SippProblem &p, const SippResult &r) {
@@ -46,11 +55,12 @@ void expectValid(const Environment &env, const RobotQuery &q, const SippProblem 
     ADD_FAILURE() << describe(v);
   const Motion m = motionOf(*q.model, r.traj, q.radius, p.t0);
   for (const auto &k : p.keepOuts) {
+    const double until = std::min(k.t1, std::max(k.t0, m.end()) + 1.0); // an endless keep-out: past the arrival
     Motion disc;
     disc.pos = {k.center, k.center};
-    disc.times = {k.t0, std::min(k.t1, std::max(k.t0, m.end()) + 1.0)};
+    disc.times = {k.t0, until};
     disc.radius = k.radius;
-    EXPECT_GE(minClearance(m, disc, k.t0, std::min(k.t1, std::max(k.t0, m.end()) + 1.0)), -1e-9);
+    EXPECT_GE(minClearance(m, disc, k.t0, until), -1e-9);
   }
   EXPECT_NEAR(r.arrival, p.t0 + r.traj.duration(), 1e-9);
 }
@@ -60,13 +70,7 @@ struct LineFixture {
   ModelPtr model = makeModel("unicycle1");
   RobotQuery q{model.get(), 0.28, state(0, 0, 0), state(3, 0, 0), 0.2};
   Roadmap rm = lineRoadmap(env, *model, 0.28, 4);
-  SippProblem problem() const {
-    SippProblem p;
-    p.env = &env;
-    p.roadmap = &rm;
-    p.query = q;
-    return p;
-  }
+  SippProblem problem() const { return sippProblem(env, rm, q); }
 };
 
 TEST(Sipp, WaitsForAKeepOutToPassAndArrivesAtTheEarliestTime) {
@@ -132,10 +136,7 @@ TEST(Sipp, WaitsOnlyWhereTheModelCanHoldStill) {
                                    {2, 3, std::vector<Vec>(5, brake), ramp}});
   ASSERT_EQ(rm.numEdges(), 3u);
   const RobotQuery q{m.get(), 0.1, a, d, 0.2};
-  SippProblem p;
-  p.env = &env;
-  p.roadmap = &rm;
-  p.query = q;
+  SippProblem p = sippProblem(env, rm, q);
   EXPECT_NEAR(planSipp(p).arrival, 2.5, 1e-9);
 
   p.keepOuts.push_back({{0.8, 0.0, 0.0}, 0.1, 0.0, 3.0});
@@ -163,13 +164,7 @@ struct LatticeFixture {
   ModelPtr model = makeModel("unicycle1");
   RobotQuery q{model.get(), 0.28, state(0.5, 1.5, 0.0), state(3.5, 1.5, 0.0), 0.2};
   Roadmap rm = buildUnicycleLattice(env, q);
-  SippProblem problem() const {
-    SippProblem p;
-    p.env = &env;
-    p.roadmap = &rm;
-    p.query = q;
-    return p;
-  }
+  SippProblem problem() const { return sippProblem(env, rm, q); }
 };
 
 TEST(Sipp, LatticeEdgesAreFreeEulerMotionsBetweenTheirVertices) {

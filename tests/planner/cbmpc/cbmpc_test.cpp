@@ -20,16 +20,10 @@ PlanResult plan(const Instance &inst, int threads = 2, unsigned seed = 1) {
   return test::planWith("cbmpc", inst, test::planOptions(300, seed, threads));
 }
 
-void expectSolved(const Instance &inst, const PlanResult &r) {
-  test::expectAccepted(inst, r,
-                       {"runtime", "cost", "makespan", "conflicts_found", "conflicts_resolved", "ct_nodes_expanded",
-                        "low_level_calls", "phases"});
-}
-
 TEST(Cbmpc, OpenCross2) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");
   const PlanResult r = plan(inst);
-  expectSolved(inst, r);
+  test::expectCbsAnswer(inst, r);
   EXPECT_GE(r.stats["conflicts_found"].get<int>(), 1);
 }
 
@@ -38,21 +32,18 @@ TEST(Cbmpc, OpenCross2) {
 TEST(Cbmpc, OpenCross4) {
   const Instance inst = makeScenario("open-cross", 4, "unicycle1");
   const PlanResult r = plan(inst);
-  expectSolved(inst, r);
+  test::expectCbsAnswer(inst, r);
   EXPECT_GE(r.stats["replans_clear_of_all"].get<int>(), 1);
 }
 
 TEST(Cbmpc, Swap2UnicycleSphere) {
-  const Instance inst = loadInstance(std::string(KARC_DATA_DIR) + "/instances/dbcbs/swap2_unicycle_sphere.yaml");
-  expectSolved(inst, plan(inst));
+  const Instance inst = test::dbcbsInstance("swap2_unicycle_sphere");
+  test::expectCbsAnswer(inst, plan(inst));
 }
 
 TEST(Cbmpc, SameAnswerAtAnyThreadCount) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");
-  const PlanResult a = plan(inst, 1), b = plan(inst, 2);
-  ASSERT_TRUE(a.solution.solved && b.solution.solved);
-  for (size_t i = 0; i < inst.robots.size(); ++i)
-    EXPECT_EQ(a.solution.result[i].states, b.solution.result[i].states);
+  test::expectSameAnswer(plan(inst, 1), plan(inst, 2));
 }
 
 // The 8-robot open cross is not solved in 2 s: guides, optimisations and the search all

@@ -1,13 +1,23 @@
-// The CBS low levels' shared check (K-CBS's SIPP and RRT low levels, CB-MPC's optimiser): a
+// The CBS planners' shared checks (K-CBS with its SIPP and RRT low levels, CB-MPC with its
+// optimiser): an answer the checker accepts with the constraint tree's stats, and a
 // constraint placed on a robot's unconstrained trajectory changes its replan.
 #pragma once
 
 #include "karc/check/checker.hpp"
 #include "karc/planner/cbs/constraint_tree.hpp"
 
+#include "planner/plan_helpers.hpp"
+
 #include <gtest/gtest.h>
 
 namespace karc::test {
+
+/// r is an answer the checker accepts, with the stats both CBS planners report.
+inline void expectCbsAnswer(const Instance &inst, const PlanResult &r) {
+  expectAccepted(inst, r,
+                 {"runtime", "cost", "makespan", "conflicts_found", "conflicts_resolved", "ct_nodes_expanded",
+                  "low_level_calls", "phases"});
+}
 
 /// Robot 0's plans and the constraint of expectConstraintChangesAnswer.
 struct ConstraintReplan {

@@ -23,29 +23,23 @@ PlanResult plan(const Instance &inst, const std::string &lowLevel = "sipp", int 
   return test::planWith("kcbs", inst, o);
 }
 
-void expectSolved(const Instance &inst, const PlanResult &r) {
-  test::expectAccepted(inst, r,
-                       {"runtime", "cost", "makespan", "conflicts_found", "conflicts_resolved", "ct_nodes_expanded",
-                        "low_level_calls", "phases"});
-}
-
 TEST(Kcbs, OpenCross2) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");
   const PlanResult r = plan(inst);
-  expectSolved(inst, r);
+  test::expectCbsAnswer(inst, r);
   EXPECT_GE(r.stats["conflicts_found"].get<int>(), 1); // the two robots swap along one lane
 }
 
 TEST(Kcbs, OpenCross4) {
   const Instance inst = makeScenario("open-cross", 4, "unicycle1");
-  expectSolved(inst, plan(inst));
+  test::expectCbsAnswer(inst, plan(inst));
 }
 
 // Plain best-first CBS does not finish the 8-robot open cross in minutes (node costs rise
 // by fractions of a second per constraint); the focal list goes deep where few pairs conflict.
 TEST(Kcbs, OpenCross8WithFocal) {
   const Instance inst = makeScenario("open-cross", 8, "unicycle1");
-  expectSolved(inst, plan(inst, "sipp", 2, 1, 0, 1.5));
+  test::expectCbsAnswer(inst, plan(inst, "sipp", 2, 1, 0, 1.5));
 }
 
 // Plain best-first CBS with bypasses: on seed 2 children that cost no more and conflict less
@@ -53,22 +47,20 @@ TEST(Kcbs, OpenCross8WithFocal) {
 TEST(Kcbs, OpenCross8BestFirstWithBypass) {
   const Instance inst = makeScenario("open-cross", 8, "unicycle1");
   const PlanResult r = plan(inst, "sipp", 2, 2);
-  expectSolved(inst, r);
+  test::expectCbsAnswer(inst, r);
   EXPECT_GT(r.stats["bypasses"].get<int>(), 0);
 }
 
 TEST(Kcbs, Swap2UnicycleSphere) {
-  const Instance inst = loadInstance(std::string(KARC_DATA_DIR) + "/instances/dbcbs/swap2_unicycle_sphere.yaml");
-  expectSolved(inst, plan(inst));
+  const Instance inst = test::dbcbsInstance("swap2_unicycle_sphere");
+  test::expectCbsAnswer(inst, plan(inst));
 }
 
 TEST(Kcbs, SameAnswerAtAnyThreadCount) {
   const Instance inst = makeScenario("open-cross", 4, "unicycle1");
   const PlanResult a = plan(inst, "sipp", 1), b = plan(inst, "sipp", 2);
-  ASSERT_TRUE(a.solution.solved && b.solution.solved);
+  test::expectSameAnswer(a, b);
   EXPECT_EQ(a.stats["ct_nodes_expanded"], b.stats["ct_nodes_expanded"]);
-  for (size_t i = 0; i < inst.robots.size(); ++i)
-    EXPECT_EQ(a.solution.result[i].states, b.solution.result[i].states);
 }
 
 // The 16-robot open cross is not solved in 2 s: the search, the low-level trees and the
@@ -85,17 +77,17 @@ TEST(Kcbs, EndsOnTime) {
 
 TEST(KcbsRrt, OpenCross2) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");
-  expectSolved(inst, plan(inst, "rrt"));
+  test::expectCbsAnswer(inst, plan(inst, "rrt"));
 }
 
 TEST(KcbsRrt, OpenCross4) {
   const Instance inst = makeScenario("open-cross", 4, "unicycle1");
-  expectSolved(inst, plan(inst, "rrt"));
+  test::expectCbsAnswer(inst, plan(inst, "rrt"));
 }
 
 TEST(KcbsRrt, Swap2UnicycleSphere) {
-  const Instance inst = loadInstance(std::string(KARC_DATA_DIR) + "/instances/dbcbs/swap2_unicycle_sphere.yaml");
-  expectSolved(inst, plan(inst, "rrt"));
+  const Instance inst = test::dbcbsInstance("swap2_unicycle_sphere");
+  test::expectCbsAnswer(inst, plan(inst, "rrt"));
 }
 
 // With a merge bound of 1 the first conflict of a pair merges it: the pair is planned by
@@ -103,7 +95,7 @@ TEST(KcbsRrt, Swap2UnicycleSphere) {
 TEST(KcbsRrt, MergeBoundMergesThePair) {
   const Instance inst = makeScenario("open-cross", 2, "unicycle1");
   const PlanResult r = plan(inst, "rrt", 2, 1, 1);
-  expectSolved(inst, r);
+  test::expectCbsAnswer(inst, r);
   EXPECT_EQ(r.stats["merges"].get<int>(), 1);
 }
 

@@ -1,7 +1,6 @@
 #include "karc/planner/cbs/constraint_tree.hpp"
 
-#include "karc/check/footprint_check.hpp"
-
+#include "karc/planner/cbs/node.hpp"
 #include "karc/util/log.hpp"
 #include "karc/util/parallel.hpp"
 
@@ -13,11 +12,16 @@
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <tuple>
 
 namespace karc {
 
 namespace {
+
+using cbs::costOf;
+using cbs::earliest;
+using cbs::Node;
+using cbs::pairConflicts;
+using cbs::plannedOf;
 
 constexpr double kScan = 0.02;   ///< step of the scan for the end of an overlap
 constexpr double kForever = 1e6; ///< length of a constraint whose robots stand overlapping for ever
@@ -64,102 +68,6 @@ double separation(const Motion &a, const Motion &b, double from) {
     if (t > last)
       return from + kForever; // both stand still, overlapping
   }
-}
-
-/// A trajectory in three flat arrays. A search holds one per generated node, and a Trajectory
-/// is two heap blocks per step: freeing tens of thousands of them after the search's deadline
-/// ended long K-CBS runs seconds past their time limit.
-class PackedTrajectory {
-public:
-  explicit PackedTrajectory(const Trajectory &t)
-      : stateDim_(t.states.empty() ? 0 : t.states.front().size()),
-        actionDim_(t.actions.empty() ? 0 : t.actions.front().size()), durations_(t.durations), duration_(t.duration()) {
-    states_.reserve(t.states.size() * static_cast<size_t>(stateDim_));
-    for (const Vec &x : t.states)
-      states_.insert(states_.end(), x.data(), x.data() + x.size());
-    actions_.reserve(t.actions.size() * static_cast<size_t>(actionDim_));
-    for (const Vec &u : t.actions)
-      actions_.insert(actions_.end(), u.data(), u.data() + u.size());
-  }
-  double duration() const { return duration_; }
-  Trajectory unpack() const {
-    Trajectory t;
-    t.durations = durations_;
-    for (size_t k = 0; k < states_.size(); k += static_cast<size_t>(stateDim_))
-      t.states.push_back(Eigen::Map<const Vec>(states_.data() + k, stateDim_));
-    for (size_t k = 0; k < actions_.size(); k += static_cast<size_t>(actionDim_))
-      t.actions.push_back(Eigen::Map<const Vec>(actions_.data() + k, actionDim_));
-    return t;
-  }
-
-private:
-  Eigen::Index stateDim_, actionDim_;
-  std::vector<double> states_, actions_, durations_;
-  double duration_;
-};
-
-struct Planned {
-  PackedTrajectory traj;
-  Motion motion; ///< with the cover discs of a footprint that is not one disc
-  const Model *model = nullptr;
-  Footprint footprint; ///< what the checker tests
-};
-
-/// The first conflict of a pair as the checker sees it: two discs in closed form, otherwise
-/// the exact footprint test (boxes whose covering discs overlap while they stay apart are none).
-std::optional<Conflict> pairConflict(const Planned &a, const Planned &b) {
-  if (a.footprint.isDisc() && b.footprint.isDisc())
-    return firstConflict(a.motion, b.motion);
-  return firstContact(bodyMotionOf(*a.model, a.footprint, a.traj.unpack()),
-                      bodyMotionOf(*b.model, b.footprint, b.traj.unpack()), -1e300, 1e300);
-}
-using PlannedPtr = std::shared_ptr<const Planned>;
-
-struct Node {
-  int parent = -1;
-  double cost = 0.0;
-  std::vector<PlannedPtr> paths;
-  std::vector<int> group;                  ///< per robot: the smallest robot of its group
-  std::shared_ptr<const Constraint> added; ///< the constraint this node adds (none: root, merge)
-  std::vector<Conflict> conflicts;         ///< the first conflict of every pair in conflict, by pair
-  std::optional<Conflict> conflict;        ///< the earliest of them (ties: the lowest pair)
-  int constraints = 0;                     ///< on the replanned robots, for the stats
-};
-
-/// The first conflict of every pair of robots; pairs of robots not in `changed` are taken
-/// from `inherited` (their trajectories are the parent's).
-std::vector<Conflict> pairConflicts(const std::vector<PlannedPtr> &paths, const std::vector<char> &changed,
-                                    const std::vector<Conflict> &inherited) {
-  std::vector<Conflict> out;
-  for (const Conflict &c : inherited)
-    if (!changed[static_cast<size_t>(c.a)] && !changed[static_cast<size_t>(c.b)])
-      out.push_back(c);
-  for (size_t i = 0; i < paths.size(); ++i)
-    for (size_t j = i + 1; j < paths.size(); ++j)
-      if (changed[i] || changed[j])
-        if (auto c = pairConflict(*paths[i], *paths[j])) {
-          c->a = static_cast<int>(i);
-          c->b = static_cast<int>(j);
-          out.push_back(*c);
-        }
-  std::sort(out.begin(), out.end(),
-            [](const Conflict &x, const Conflict &y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
-  return out;
-}
-
-std::optional<Conflict> earliest(const std::vector<Conflict> &conflicts) {
-  std::optional<Conflict> best;
-  for (const Conflict &c : conflicts) // sorted by pair: the first of equal times is the lowest pair
-    if (!best || c.time < best->time)
-      best = c;
-  return best;
-}
-
-double costOf(const std::vector<PlannedPtr> &paths) {
-  double c = 0.0;
-  for (const auto &p : paths)
-    c += p->traj.duration();
-  return c;
 }
 
 } // namespace
@@ -215,11 +123,6 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
     res.stats.lowLevelSeconds += sw.seconds();
     return r;
   };
-  auto planned = [&](int robot, const Trajectory &t) {
-    const RobotSpec &spec = inst.robots[static_cast<size_t>(robot)];
-    return std::make_shared<const Planned>(Planned{
-        PackedTrajectory(t), motionOf(*spec.model, spec.footprint, t, spec.radius), spec.model.get(), spec.shape()});
-  };
   // Conflicts of `node`, whose robots `changed` differ from those of `parent` (nullptr: all).
   auto findConflicts = [&](Node &node, const Node *parent, const std::vector<int> &changed) {
     const Stopwatch sw;
@@ -245,7 +148,7 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
         res.status = opt.deadline.expired() ? "time limit" : "root: robot " + std::to_string(i) + " has no trajectory";
         return res;
       }
-      root.paths[static_cast<size_t>(i)] = planned(i, t->front());
+      root.paths[static_cast<size_t>(i)] = plannedOf(inst, i, t->front());
       root.group[static_cast<size_t>(i)] = i;
     }
     root.cost = costOf(root.paths);
@@ -292,7 +195,7 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
     child.added = std::move(extra);
     child.constraints = static_cast<int>(cons.size());
     for (size_t k = 0; k < robots.size(); ++k)
-      child.paths[static_cast<size_t>(robots[k])] = planned(robots[k], (*trajs)[k]);
+      child.paths[static_cast<size_t>(robots[k])] = plannedOf(inst, robots[k], (*trajs)[k]);
     child.cost = costOf(child.paths);
     findConflicts(child, &parent, robots);
     return child;
@@ -321,7 +224,7 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
     open.erase(best);
     return id;
   };
-  std::map<std::pair<int, int>, int> pairConflicts;
+  std::map<std::pair<int, int>, int> pairCounts;
   res.status = "tree exhausted";
   while (!open.empty()) {
     if (opt.deadline.expired()) {
@@ -353,7 +256,7 @@ CbsResult searchConstraintTree(const Instance &inst, LowLevel &low, const CbsOpt
     }
     if (node.group[static_cast<size_t>(c.a)] == node.group[static_cast<size_t>(c.b)])
       continue; // a merged group's own plan collides: the low level failed it, drop the node
-    const int count = ++pairConflicts[{c.a, c.b}];
+    const int count = ++pairCounts[{c.a, c.b}];
     std::vector<std::optional<Node>> children;
     if (opt.mergeBound > 0 && count >= opt.mergeBound) {
       std::vector<int> group = node.group, robots = members(node, c.a);
