@@ -146,7 +146,7 @@ public:
       res.status = CorridorStatus::GoalTaken;
       return res;
     }
-    waitUntil_ = std::max(0, static_cast<int>(std::ceil((firstFree - p_.t0) / p_.dt - 1e-9)));
+    waitUntil_ = firstStepFrom(firstFree);
     clock_.box();
     using Entry = std::pair<std::pair<int, int>, int>; // ((f, -g), node)
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
@@ -189,7 +189,7 @@ public:
         // heading; wait for that here if the cell allows.
         const double free = clock_.freeAfter(n.cell, pos);
         const int ready = n.k + (n.iv >= 0 ? turnSteps(yawOf(n.h), model_.heading(p_.query.goal)) : 0);
-        const int kf = std::max(ready, static_cast<int>(std::ceil((free - p_.t0) / p_.dt - 1e-9)));
+        const int kf = std::max(ready, firstStepFrom(free));
         if (ready == n.k && p_.t0 + n.k * p_.dt >= free) {
           push(n.cell, n.k, n.iv, n.h, ni, true);
           continue;
@@ -238,6 +238,14 @@ public:
 private:
   Eigen::Vector3d at(const Eigen::Vector3i &c) const { return start_ + cell_ * c.cast<double>(); }
 
+  /// The first step at or after time t, at least 0; checked before the cast (a float to
+  /// int cast out of range is undefined). An infinite t gives 0, what the unchecked cast gave
+  /// on x86 and the measured answers rest on: a goal cell never free for good (+inf) is then
+  /// taken at once, and the optimiser and checker judge the plan.
+  int firstStepFrom(double t) const {
+    const double k = std::ceil((t - p_.t0) / p_.dt - 1e-9);
+    return std::isfinite(k) ? static_cast<int>(std::clamp(k, 0.0, 1e9)) : 0;
+  }
   /// Heading h as an angle: a move direction, or the start's heading for -1.
   double yawOf(int h) const { return h < 0 ? model_.heading(p_.query.start) : h * kHeadingStep; }
   /// Steps to turn on the spot from heading a to heading b (none where the model need not).
