@@ -30,7 +30,7 @@ template <class T> void requireIn(const char *name, T v, T lo, T hi) {
 
 PySolution plan(const Instance &inst, const std::string &plannerName, double timeLimit, unsigned seed, int threads,
                 int segments, const std::string &kcbsLowLevel, int mergeBound, double focal, double effortWeight,
-                int improve, bool shortenRrt, py::object progress) {
+                int improve, bool shortenRrt, bool replanSlowest, py::object progress) {
   auto planner = makePlanner(plannerName);
   if (!planner) {
     std::string known;
@@ -64,6 +64,7 @@ PySolution plan(const Instance &inst, const std::string &plannerName, double tim
   opts.effortWeight = effortWeight;
   opts.improveRounds = improve;
   opts.shortenRrt = shortenRrt;
+  opts.replanSlowest = replanSlowest;
   opts.cancel = &cancel;
   if (!progress.is_none())
     opts.progress = [&](const PlanProgress &p) {

@@ -65,6 +65,10 @@ void addPlanCommand(CLI::App &app, Runner &run) {
          "--shorten-rrt", o->plan.shortenRrt,
          "K-ARC: re-optimise subproblem answers of the RRT levels before splicing (on; --shorten-rrt=false: off)")
       ->capture_default_str();
+  sub->add_flag("--replan-slowest", o->plan.replanSlowest,
+                "K-ARC: plan the slowest robots of the assembled plan again among the others (on; "
+                "--replan-slowest=false: off)")
+      ->capture_default_str();
   sub->add_option("-o,--output", o->output, "solution file to write (YAML)")->required();
   sub->add_option("--stats", o->stats, "statistics file to write (JSON)");
   sub->add_flag("--free-flow", o->freeFlow,

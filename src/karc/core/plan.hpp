@@ -53,6 +53,10 @@ struct PlanOptions {
   /// others, before splicing (docs/karc.md, step 5): 9-28% lower cost on the large teams,
   /// the same teams solved (docs/results.md, "Timed corridor by safe intervals").
   bool shortenRrt = true;
+  /// K-ARC: once the plan is assembled, plan its slowest robots again among the others,
+  /// largest excess over their guide at top speed first (replanSlowest,
+  /// planner/improve/replan.hpp; docs/karc.md, step 8).
+  bool replanSlowest = true;
 };
 
 /// What planners call at a milestone: opts.progress, when set, with these values.

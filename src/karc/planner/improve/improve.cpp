@@ -4,6 +4,7 @@
 #include "karc/engine/guide/guide.hpp"
 #include "karc/engine/optimize/optimizer.hpp"
 #include "karc/engine/optimize/prioritized.hpp"
+#include "karc/planner/improve/replan.hpp"
 #include "karc/planner/improve/waits.hpp"
 #include "karc/util/deadline.hpp"
 #include "karc/util/log.hpp"
@@ -90,36 +91,6 @@ std::optional<Trajectory> reoptimize(const Instance &inst, const Solution &sol, 
   return best;
 }
 
-/// Robot i planned again among the others from its own guide path: timed around them by
-/// the corridor search and optimised (prioritised optimisation of one robot), as K-ARC's
-/// prioritised level plans a robot. Unlike reoptimize it may leave the current
-/// trajectory's homotopy, so it removes the loops of RRT-level answers.
-std::optional<Trajectory> replan(const Instance &inst, int i, const GuidePath &guide, const std::vector<Motion> &others,
-                                 const ImproveOptions &opts) {
-  PrioritizedProblem p;
-  p.env = &inst.env;
-  p.robots = {queryOf(inst, i)};
-  p.warm = {guide.states};
-  p.steps = {stepsForWarmStart(*p.robots.front().model, guide.states.size())};
-  p.keepOuts = others;
-  p.order = {0};
-  p.beta = opts.effortWeight;
-  p.deadline = opts.deadline;
-  PrioritizedResult r = prioritizedOptimize(p);
-  if (!r.success)
-    return std::nullopt;
-  return std::move(r.trajs.front());
-}
-
-/// The others' trajectories of `sol` as robot i's keep-outs.
-std::vector<Motion> othersOf(const Instance &inst, const Solution &sol, int i) {
-  std::vector<Motion> others;
-  for (size_t j = 0; j < inst.robots.size(); ++j)
-    if (static_cast<int>(j) != i)
-      others.push_back(motionOf(*inst.robots[j].model, inst.robots[j].footprint, sol.result[j], inst.robots[j].radius));
-  return others;
-}
-
 } // namespace
 
 ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveOptions &opts) {
@@ -158,7 +129,8 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
       const double D = (cand[u] ? *cand[u] : sol.result[u]).duration();
       if (!guides[u] || opts.deadline.expired() || D <= kReplanRatio * guides[u]->length / r.model->maxSpeed())
         return;
-      if (auto t = replan(inst, i, *guides[u], others, opts); t && t->duration() < D - kMinGain) {
+      if (auto t = replanRobot(inst, i, *guides[u], others, opts.effortWeight, opts.deadline);
+          t && t->duration() < D - kMinGain) {
         cand[u] = std::move(t);
         replanned[u] = 1;
       }

@@ -15,6 +15,7 @@
 
 #include "karc/check/footprint_check.hpp"
 #include "karc/engine/guide/guide.hpp"
+#include "karc/planner/improve/replan.hpp"
 #include "karc/planner/improve/waits.hpp"
 #include "karc/planner/karc/run.hpp"
 #include "karc/planner/karc/subproblem.hpp"
@@ -197,6 +198,7 @@ public:
     res.solution.result.resize(static_cast<size_t>(run.n));
     const bool ok = segmentGuides(run) && construct(run);
     WaitStats waits;
+    ReplanStats replans;
     if (ok) {
       for (int i = 0; i < run.n; ++i)
         for (const auto &w : run.done)
@@ -205,11 +207,28 @@ public:
       const Stopwatch sw;
       waits = cutWaits(inst, res.solution, 4, run.deadline);
       run.stats.phases["timing"] += sw.seconds();
+      if (opts.replanSlowest) {
+        // What sets the makespan, planned again against the whole plan (docs/karc.md, step 8).
+        const Stopwatch rw;
+        ReplanOptions ro;
+        ro.effortWeight = opts.effortWeight;
+        ro.ratio = params_.replanRatio;
+        ro.passes = params_.replanPasses;
+        ro.batch = params_.replanBatch;
+        ro.threads = run.threads;
+        ro.deadline = run.deadline;
+        replans = replanSlowest(inst, res.solution, run.segments->guides(), ro);
+        run.stats.phases["replan"] += rw.seconds();
+        run.log("slowest robots planned again: " + std::to_string(replans.accepted) + " of " +
+                std::to_string(replans.attempts) + " kept, " + significant(replans.saved, 3) + " s saved");
+      }
     }
     res.solution.solved = ok;
     res.stats = run.stats.toJson();
     res.stats["waits_cut"] = waits.cut;
     res.stats["wait_saved"] = waits.saved;
+    res.stats["slowest_replanned"] = {
+        {"attempts", replans.attempts}, {"accepted", replans.accepted}, {"saved", replans.saved}};
     finalizeResult(inst, name(), run.clock.seconds(), res);
     if (!res.solution.solved)
       res.solution.result.clear();

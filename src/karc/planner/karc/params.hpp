@@ -89,6 +89,16 @@ struct KarcParams {
   int maxPermutedGroup = 3;
   int maxOrders = 8;
 
+  // --- After assembly: the slowest robots planned again (PlanOptions::replanSlowest) ------
+  /// A robot is planned again when its duration exceeds replanRatio times its guide at top
+  /// speed; >= 1. Set by hand (measured effect: docs/results.md, "The slowest first").
+  double replanRatio = 1.1;
+  /// Passes over the slow robots (a pass that shortens nobody ends them); >= 0. Set by hand.
+  int replanPasses = 2;
+  /// Robots planned at a time against the same plan; >= 1. Fixed (not the thread count)
+  /// so that the answer does not depend on --threads.
+  int replanBatch = 4;
+
   // --- Seeds --------------------------------------------------------------------------
   /// Robot i's RRT fallback for segment e uses seed * rrtSeedSalt + i * robotSeedSalt + e;
   /// subproblem s uses seed * subproblemSeedSalt + s. Any values that keep the seeds of

@@ -48,6 +48,8 @@ public:
   /// Sub-goal tolerance (KarcParams::localTolerance).
   double tolerance() const { return tolerance_; }
   int subgoalsMoved() const { return moved_; }
+  /// Every robot's whole guide path.
+  const std::vector<GuidePath> &guides() const { return guides_; }
   /// Guide state index of robot i's sub-goal j (0: start, count(): goal).
   size_t cut(int i, int j) const { return cuts_[static_cast<size_t>(i)][static_cast<size_t>(j)]; }
 
