@@ -9,6 +9,12 @@
 
 namespace karc {
 
+/// Clearance beyond the radii the trajectory optimiser keeps from keep-outs
+/// (OptimizeProblem::margin, PrioritizedProblem::margin), and so the clearance a robot
+/// resting in the timed corridor search's goal region keeps (CorridorProblem::restMargin):
+/// the corridor must not call a goal taken that the optimiser can reach.
+inline constexpr double kKeepOutMargin = 0.02;
+
 /// The robot's footprint must not overlap the disc/sphere (center, radius) at any time in
 /// [t0, t1] (absolute time; t1 may be +infinity). Touching is allowed.
 struct KeepOut {

@@ -189,6 +189,27 @@ TEST(Corridor, GoalTakenForGood) {
   EXPECT_EQ(r.status, CorridorStatus::GoalTaken);
 }
 
+// A robot parked 0.5 m beside the goal: no point of the goal region (0.1 m around the goal)
+// clears it by the full margin (0.28 + 0.28 + 0.05 m), but the goal cells on the far side
+// clear it by the rest margin, the optimiser's own 0.02 m: the goal is not taken.
+TEST(Corridor, RestsBesideARobotParkedNextToTheGoal) {
+  Fixture f;
+  CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
+  Motion parked;
+  parked.radius = 0.28;
+  parked.pos = {{5, 3.5, 0}};
+  parked.times = {0.0};
+  p.keepOuts = {parked};
+  ASSERT_LT(0.5 + 0.1, 2 * 0.28 + p.margin);
+  const CorridorResult r = planCorridor(p);
+  expectSound(p, r);
+  const Eigen::Vector3d end = f.model->position(r.states.back());
+  EXPECT_GE((end - parked.pos.front()).norm(), 2 * 0.28 + p.restMargin - 1e-9);
+  // The same goal region held to the full margin is taken for good.
+  p.restMargin = p.margin;
+  EXPECT_EQ(planCorridor(p).status, CorridorStatus::GoalTaken);
+}
+
 TEST(Corridor, NoPathPastARobotParkedInANarrowCorridor) {
   Fixture f;
   CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);

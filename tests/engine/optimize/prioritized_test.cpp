@@ -1,6 +1,7 @@
 #include "karc/engine/optimize/prioritized.hpp"
 
 #include "engine/optimize/straight_robot.hpp"
+#include "karc/check/checker.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,6 +28,45 @@ Environment field() {
   env.min = {0, 0, 0};
   env.max = {6, 6, 0};
   return env;
+}
+
+// A robot parked 0.5 m beside another's goal, nearer than the timed corridor's 0.05 m
+// margin allows anywhere in its goal region but not nearer than the optimiser's 0.02 m:
+// the timed warm start rests on the far side (the goal is not taken), and the plan passes
+// the checker.
+TEST(Prioritized, ReachesAGoalBesideAParkedRobot) {
+  const Environment env = field();
+  const test::StraightRobot r = test::straightUnicycle(1, 3, 5, 3);
+  const Model &m = *r.query.model;
+  Trajectory parked;
+  parked.states = {m.restState({5, 3.5, 0}, 0.0)};
+  PrioritizedProblem p;
+  p.env = &env;
+  p.robots = {r.query};
+  p.warm = {r.warm};
+  p.steps = {stepsForWarmStart(m, r.warm.size())};
+  p.keepOuts = {motionOf(m, parked, m.radius())};
+  p.order = {0};
+  const PrioritizedResult res = prioritizedOptimize(p);
+  ASSERT_TRUE(res.success) << res.status;
+  EXPECT_EQ(res.timedWarmStarts, 1);
+
+  Instance inst;
+  inst.env = env;
+  for (const auto &[start, goal] :
+       {std::pair{r.query.start, r.query.goal}, std::pair{parked.states[0], parked.states[0]}}) {
+    RobotSpec rs;
+    rs.model = makeModel("unicycle1");
+    rs.radius = m.radius();
+    rs.start = start;
+    rs.goal = goal;
+    inst.robots.push_back(rs);
+  }
+  Solution sol;
+  sol.result = {res.trajs[0], parked};
+  sol.solved = true;
+  const CheckReport rep = checkSolution(inst, sol);
+  EXPECT_TRUE(rep.valid()) << describe(rep.violations.front());
 }
 
 TEST(Prioritized, OrderMemoSharesPrefixesWithoutChangingAnswers) {

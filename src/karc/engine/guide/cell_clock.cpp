@@ -12,11 +12,13 @@ constexpr int kChunk = 32;
 } // namespace
 
 CellClock::CellClock(const std::vector<Motion> &keepOuts, std::vector<size_t> near, double t0, double dt, int maxSteps,
-                     double radius, double margin)
+                     double radius, double margin, const GoalRegion &goal)
     : keepOuts_(&keepOuts), near_(std::move(near)), t0_(t0), dt_(dt), radius_(radius), margin_(margin),
-      maxSteps_(maxSteps) {}
+      maxSteps_(maxSteps), goal_(goal) {}
 
-double CellClock::need(size_t a) const { return radius_ + (*keepOuts_)[near_[a]].radius + margin_; }
+double CellClock::need(size_t a, const Eigen::Vector3d &q) const {
+  return radius_ + (*keepOuts_)[near_[a]].radius + (goal_.contains(q) ? goal_.restMargin : margin_);
+}
 
 void CellClock::box() {
   const int halves = 2 * maxSteps_ + 1;
@@ -33,7 +35,7 @@ void CellClock::box() {
 
 bool CellClock::clearAt(const Eigen::Vector3d &q, int h) const {
   for (size_t a = 0; a < near_.size(); ++a) {
-    const double r = need(a);
+    const double r = need(a, q);
     if (kbox_[a][static_cast<size_t>(h / kChunk)].squaredExteriorDistance(q) >= r * r)
       continue;
     if ((kpos_[a][static_cast<size_t>(h)] - q).squaredNorm() < r * r)
@@ -48,7 +50,7 @@ const std::vector<StepInterval> &CellClock::intervals(std::int64_t key, const Ei
   const int halves = 2 * maxSteps_ + 1;
   std::vector<char> blocked(static_cast<size_t>(halves), 0);
   for (size_t a = 0; a < near_.size(); ++a) {
-    const double r2 = need(a) * need(a);
+    const double r2 = need(a, q) * need(a, q);
     for (size_t j = 0; j < kbox_[a].size(); ++j) {
       if (kbox_[a][j].squaredExteriorDistance(q) >= r2)
         continue;
@@ -75,8 +77,8 @@ double CellClock::freeAfter(std::int64_t key, const Eigen::Vector3d &q) {
   if (auto it = freeAfter_.find(key); it != freeAfter_.end())
     return it->second;
   double t = -std::numeric_limits<double>::infinity();
-  for (size_t m : near_)
-    t = std::max(t, lastTimeNear((*keepOuts_)[m], q, radius_ + (*keepOuts_)[m].radius + margin_));
+  for (size_t a = 0; a < near_.size(); ++a)
+    t = std::max(t, lastTimeNear((*keepOuts_)[near_[a]], q, need(a, q)));
   freeAfter_.emplace(key, t);
   return t;
 }

@@ -13,6 +13,17 @@
 
 namespace karc {
 
+/// The corridor search's goal region: the points within `reach` of the goal position. A
+/// robot there keeps only `restMargin` beyond the radii from the keep-outs (it is about
+/// to rest, and the optimiser holds its end to that margin), elsewhere the full margin
+/// (which also covers the motion between steps).
+struct GoalRegion {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double reach = 0.0;
+  double restMargin = 0.0;
+  bool contains(const Eigen::Vector3d &q) const { return (q - centre).norm() <= reach + 1e-12; }
+};
+
 /// Steps a cell is clear in a row: [lo, hi], inclusive.
 struct StepInterval {
   int lo, hi;
@@ -23,9 +34,10 @@ public:
   CellClock() = default;
   /// The keep-outs keepOuts[m] for m in `near`, from t0 in half steps of dt / 2 over
   /// maxSteps steps; a point is clear of keep-out m when farther than
-  /// radius + keepOuts[m].radius + margin from it. `keepOuts` must outlive the clock.
+  /// radius + keepOuts[m].radius + margin from it (goal.restMargin instead of margin in
+  /// the goal region). `keepOuts` must outlive the clock.
   CellClock(const std::vector<Motion> &keepOuts, std::vector<size_t> near, double t0, double dt, int maxSteps,
-            double radius, double margin);
+            double radius, double margin, const GoalRegion &goal);
 
   /// Keep-out positions at every half step, boxed over chunks of half steps for quick
   /// rejection; before clearAt and intervals.
@@ -40,12 +52,14 @@ public:
   double freeAfter(std::int64_t key, const Eigen::Vector3d &q);
 
 private:
-  double need(size_t a) const;
+  /// Distance at which point q is clear of near keep-out a.
+  double need(size_t a, const Eigen::Vector3d &q) const;
 
   const std::vector<Motion> *keepOuts_ = nullptr;
   std::vector<size_t> near_;
   double t0_ = 0, dt_ = 0, radius_ = 0, margin_ = 0;
   int maxSteps_ = 0;
+  GoalRegion goal_;
   std::vector<std::vector<Eigen::Vector3d>> kpos_;     ///< [near keep-out][half step]
   std::vector<std::vector<Eigen::AlignedBox3d>> kbox_; ///< [near keep-out][chunk]
   std::unordered_map<std::int64_t, std::vector<StepInterval>> intervals_;

@@ -1,6 +1,9 @@
 #include "karc/engine/guide/corridor.hpp"
 
+#include "karc/engine/guide/car_corridor.hpp"
 #include "karc/engine/guide/cell_clock.hpp"
+#include "karc/engine/guide/search_keys.hpp"
+#include "karc/engine/guide/static_corridor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +15,12 @@
 namespace karc {
 namespace {
 
-constexpr int kBias = 1 << 20; ///< packed grid coordinates lie in (-kBias, kBias)
+using corridor::kBias;
+using corridor::pack;
+using corridor::StateKey;
+using corridor::StateKeyHash;
+using corridor::unpack;
+
 /// The search's goal region is at most this many cells wide (a large goal tolerance
 /// would otherwise make the goal cells, and their loop, as large as the tolerance).
 constexpr int kMaxReachCells = 16;
@@ -31,35 +39,6 @@ struct Node {
   int h;             ///< heading: a move direction (in kHeadings-ths of a turn), -1 the start's
   int parent;
   bool done; ///< waited in its goal cell until the cell stays clear for good
-};
-
-std::int64_t pack(const Eigen::Vector3i &c) {
-  return (static_cast<std::int64_t>(c.x() + kBias) << 42) | (static_cast<std::int64_t>(c.y() + kBias) << 21) |
-         static_cast<std::int64_t>(c.z() + kBias);
-}
-Eigen::Vector3i unpack(std::int64_t v) {
-  const std::int64_t mask = (1 << 21) - 1;
-  return {static_cast<int>(((v >> 42) & mask) - kBias), static_cast<int>(((v >> 21) & mask) - kBias),
-          static_cast<int>((v & mask) - kBias)};
-}
-
-double segmentPointDistance(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-  const Eigen::Vector3d ab = b - a;
-  const double l2 = ab.squaredNorm();
-  const double s = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
-}
-
-struct StateKey {
-  std::int64_t cell;
-  int k; ///< the safe interval's index
-  bool operator==(const StateKey &o) const { return cell == o.cell && k == o.k; }
-};
-struct StateKeyHash {
-  size_t operator()(const StateKey &s) const {
-    // Unsigned: the mix wraps around instead of overflowing.
-    return std::hash<std::uint64_t>()(static_cast<std::uint64_t>(s.cell) * 1000003u + static_cast<std::uint64_t>(s.k));
-  }
 };
 
 class Search {
@@ -109,30 +88,33 @@ public:
       if (b.intersects(box))
         near_.push_back(m);
     }
-    reach_ = std::min(std::max(2 * cell_, 0.5 * p.query.goalTolerance), kMaxReachCells * cell_);
+    goalRegion_ = {goal_, std::min(std::max(2 * cell_, 0.5 * p.query.goalTolerance), kMaxReachCells * cell_),
+                   p.restMargin};
     // Every cell the search may enter is within the corridor around the path's bounding
     // box; it must fit the packed grid coordinates.
     const double extent = (box.max() - start_).cwiseAbs().cwiseMax((box.min() - start_).cwiseAbs()).maxCoeff();
-    fits_ = (extent + p.width + reach_) / cell_ + 4 < kBias;
-    clock_ = CellClock(p.keepOuts, near_, p.t0, p.dt, p.maxSteps, r_, p.margin);
+    fits_ = (extent + p.width + goalRegion_.reach) / cell_ + 4 < kBias;
+    clock_ = CellClock(p.keepOuts, near_, p.t0, p.dt, p.maxSteps, r_, p.margin, goalRegion_);
   }
 
   CorridorResult run() {
     CorridorResult res;
+    // A keep-out resting too near every point of the goal region.
     for (size_t m : near_) {
       const Motion &mo = p_.keepOuts[m];
-      if ((mo.pos.back() - goal_).norm() < r_ + mo.radius + p_.margin - reach_) {
+      if ((mo.pos.back() - goal_).norm() < r_ + mo.radius + goalRegion_.restMargin - goalRegion_.reach) {
         res.status = CorridorStatus::GoalTaken;
         return res;
       }
     }
     // Moves cover at most two cells a step: a goal farther than maxSteps such moves away
     // is out of reach, whatever the corridor.
-    if (!fits_ || (goal_ - start_).norm() - reach_ > 2 * cell_ * p_.maxSteps) {
+    if (!fits_ || (goal_ - start_).norm() - goalRegion_.reach > 2 * cell_ * p_.maxSteps) {
       res.status = CorridorStatus::BeyondHorizon;
       return res;
     }
-    staticDistances();
+    dist_ = corridor::staticDistances(*p_.env, {start_, cell_}, goalRegion_, path_, p_.width, r_ + p_.margin, moves_,
+                                      p_.maxSteps, p_.deadline);
     if (!dist_.count(pack({0, 0, 0}))) {
       res.status = CorridorStatus::NoPath;
       return res;
@@ -184,7 +166,7 @@ public:
       const Eigen::Vector3i c = unpack(n.cell);
       const Eigen::Vector3d pos = at(c);
       const int hi = n.iv >= 0 ? clock_.intervals(n.cell, pos)[static_cast<size_t>(n.iv)].hi : 0;
-      if ((pos - goal_).norm() <= reach_ + 1e-12) {
+      if (goalRegion_.contains(pos)) {
         // Done once the cell stays clear for good and the robot has turned to the goal's
         // heading; wait for that here if the cell allows.
         const double free = clock_.freeAfter(n.cell, pos);
@@ -235,6 +217,8 @@ public:
     return res;
   }
 
+  const GoalRegion &goalRegion() const { return goalRegion_; }
+
 private:
   Eigen::Vector3d at(const Eigen::Vector3i &c) const { return start_ + cell_ * c.cast<double>(); }
 
@@ -260,50 +244,6 @@ private:
   }
   /// The search state's index within a cell: its safe interval and its heading.
   int stateIndex(int iv, int h) const { return turns_ ? iv * (kHeadings + 1) + h + 1 : iv; }
-
-  /// Steps from every cell of the corridor to the goal region ignoring the keep-outs
-  /// (breadth-first from the goal cells): an exact heuristic for the static part, and
-  /// cells it does not reach are never entered.
-  void staticDistances() {
-    std::vector<Eigen::Vector3i> frontier;
-    const int span = static_cast<int>(std::ceil(reach_ / cell_));
-    const Eigen::Vector3i g = ((goal_ - start_) / cell_).array().round().cast<int>();
-    const int sz = dim_ == 3 ? span : 0;
-    for (int x = -span; x <= span; ++x)
-      for (int y = -span; y <= span; ++y)
-        for (int z = -sz; z <= sz; ++z) {
-          const Eigen::Vector3i c = g + Eigen::Vector3i(x, y, z);
-          const Eigen::Vector3d q = at(c);
-          if ((q - goal_).norm() <= reach_ + 1e-12 && valid(c, q) && dist_.emplace(pack(c), 0).second)
-            frontier.push_back(c);
-        }
-    // Cells farther than maxSteps from the goal region cannot be on any path within the horizon.
-    for (int d = 1; !frontier.empty() && d <= p_.maxSteps && !p_.deadline.expired(); ++d) {
-      std::vector<Eigen::Vector3i> next;
-      for (const auto &c : frontier)
-        for (const auto &mv : moves_) {
-          const Eigen::Vector3i e = c + mv;
-          if (valid(e, at(e)) && dist_.emplace(pack(e), d).second)
-            next.push_back(e);
-        }
-      frontier = std::move(next);
-    }
-  }
-
-  bool valid(const Eigen::Vector3i &c, const Eigen::Vector3d &q) {
-    const std::int64_t key = pack(c);
-    if (auto it = valid_.find(key); it != valid_.end())
-      return it->second;
-    bool ok = p_.env->inside(q) && p_.env->collidingObstacle(q, r_ + p_.margin) < 0;
-    if (ok) {
-      double d = std::numeric_limits<double>::infinity();
-      for (size_t i = 1; i < path_.size() && d > p_.width; ++i)
-        d = std::min(d, segmentPointDistance(q, path_[i - 1], path_[i]));
-      ok = d <= p_.width;
-    }
-    valid_.emplace(key, ok);
-    return ok;
-  }
 
   /// The node chain as model states: positions smoothed by a moving average (the grid
   /// zig-zags), heading along the motion, velocities by central differences.
@@ -386,7 +326,7 @@ private:
   const Eigen::Vector3d start_, goal_;
   double cell_ = 0.05;
   std::vector<Eigen::Vector3i> moves_;
-  double reach_ = 0.05; ///< the goal region of the search
+  GoalRegion goalRegion_;
   bool fits_ = true;    ///< the corridor fits the packed grid
   bool turns_ = false;  ///< moves wait for the robot to turn to their direction
   bool backs_ = false;  ///< the robot may drive backwards (Model::maxReverseSpeed)
@@ -398,7 +338,6 @@ private:
   std::vector<Eigen::Vector3d> path_;
   std::vector<size_t> near_;
   std::vector<Node> nodes_;
-  std::unordered_map<std::int64_t, bool> valid_;
   CellClock clock_; ///< when the keep-outs leave a cell free
 };
 
@@ -420,6 +359,14 @@ const char *statusName(CorridorStatus s) {
   return "?";
 }
 
-CorridorResult planCorridor(const CorridorProblem &p) { return Search(p).run(); }
+CorridorResult planCorridor(const CorridorProblem &p) {
+  Search grid(p);
+  // A car cannot follow the grid's turns on the spot: the timing of a curve it can drive
+  // first, the grid's path where that finds none.
+  if (p.env->dim == 2 && p.query.model->minTurningRadius() > 0)
+    if (CorridorResult r = planCarCorridor(p, grid.goalRegion()); r.success)
+      return r;
+  return grid.run();
+}
 
 } // namespace karc

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "karc/check/motion.hpp"
+#include "karc/core/keep_out.hpp"
 #include "karc/core/query.hpp"
 #include "karc/geometry/environment.hpp"
 #include "karc/util/deadline.hpp"
@@ -39,8 +40,11 @@ struct CorridorProblem {
   double dt = kMaxStepDuration;      ///< time step of the result
   std::vector<Motion> keepOuts;      ///< other robots (stay at their last position afterwards)
   double margin = kCorridorMargin;   ///< clearance beyond the radii, covers motion between steps
-  double width = 0.8;                ///< the corridor: points this close to the path
-  int maxSteps = 600;                ///< horizon in steps
+  /// Clearance beyond the radii in the goal region, where the robot comes to rest: the
+  /// optimiser's own margin, so that a goal it can reach is not called taken.
+  double restMargin = kKeepOutMargin;
+  double width = 0.8; ///< the corridor: points this close to the path
+  int maxSteps = 600; ///< horizon in steps
   /// A unicycle (Model::turnsOnTheSpot) moves along its heading only: a move in another
   /// direction first waits for it to turn on the spot at its turn rate. Slower to search
   /// (a state per heading), but a warm start its dynamics can follow.
@@ -51,9 +55,10 @@ struct CorridorProblem {
 struct CorridorResult {
   bool success = false;
   /// One model state per step (moving states with the finite-difference velocity where the
-  /// model has velocities): front() is query.start; back() is within max(2 cells,
-  /// goalTolerance / 2), at most 16 cells, of the goal position, with the goal's other components, at a spot
-  /// that stays clear of every keep-out from then on.
+  /// model has velocities): front() is query.start; back() is in the goal region (within
+  /// max(2 cells, goalTolerance / 2), at most 16 cells, of the goal position), with the
+  /// goal's other components, at a spot that stays clear of every keep-out by restMargin
+  /// from then on.
   std::vector<Vec> states;
   int expansions = 0;
   CorridorStatus status = CorridorStatus::NoPath;
@@ -62,7 +67,9 @@ struct CorridorResult {
 /// Earliest-arrival timed path on a grid of cell v dt / 2, v = min(maxSpeed, 2 cruiseSpeed),
 /// with moves of up to two cells (Euclidean) or waiting per step; cells inside the
 /// corridor, the workspace and clear of obstacles; clear of every keep-out at the end and
-/// half way through every step. Deterministic. See docs/engines.md.
+/// half way through every step. Deterministic. A car-like robot (Model::minTurningRadius()
+/// > 0, planar) gets the timing of a curve it can drive instead (planCarCorridor,
+/// car_corridor.hpp), the grid's path only where that finds none. See docs/engines.md.
 CorridorResult planCorridor(const CorridorProblem &p);
 
 } // namespace karc

@@ -44,7 +44,7 @@ struct OptimizeProblem {
   std::vector<KeepOut> timedKeepOuts;
   /// Extra clearance the optimiser asks for beyond r_i + r_j and obstacle contact, so
   /// that the checker's exact continuous-time tests pass.
-  double margin = 0.02;
+  double margin = kKeepOutMargin;
   int maxIterations = 300;
   /// End exactly at rest (Model::restIndices of x_T zero), so that the model can hold the
   /// last state (Model::holdControl). The replay's rounding residue in those components

@@ -39,7 +39,7 @@ struct PrioritizedProblem {
   double t0 = 0.0;                    ///< absolute start time of every robot
   std::vector<Motion> keepOuts;       ///< fixed trajectories of robots outside the group
   std::vector<int> order;             ///< priority order (indices into robots)
-  double margin = 0.02;
+  double margin = kKeepOutMargin;
   double beta = kDefaultEffortWeight; ///< OptimizeProblem::beta of every robot
   bool restAtEnd = false;             ///< every robot ends at rest (OptimizeProblem::restAtEnd)
   Deadline deadline = Deadline::never();
