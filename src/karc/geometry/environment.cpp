@@ -1,9 +1,17 @@
 #include "karc/geometry/environment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace karc {
+
+double pointSegmentDistance(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * ab - p).norm();
+}
 
 double Obstacle::signedDistance(const Eigen::Vector3d &p) const {
   if (type == Type::Sphere)

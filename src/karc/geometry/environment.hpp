@@ -8,6 +8,9 @@
 
 namespace karc {
 
+/// Distance from p to the segment [a, b] (a point when a == b).
+double pointSegmentDistance(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b);
+
 struct Obstacle {
   enum class Type { Box, Sphere };
   Type type = Type::Box;

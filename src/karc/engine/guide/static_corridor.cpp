@@ -7,16 +7,6 @@
 #include <limits>
 
 namespace karc::corridor {
-namespace {
-
-double segmentPointDistance(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-  const Eigen::Vector3d ab = b - a;
-  const double l2 = ab.squaredNorm();
-  const double s = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
-}
-
-} // namespace
 
 std::unordered_map<std::int64_t, int> staticDistances(const Environment &env, const Grid &grid, const GoalRegion &goal,
                                                       const std::vector<Eigen::Vector3d> &path, double width,
@@ -32,7 +22,7 @@ std::unordered_map<std::int64_t, int> staticDistances(const Environment &env, co
     if (in) {
       double d = std::numeric_limits<double>::infinity();
       for (size_t i = 1; i < path.size() && d > width; ++i)
-        d = std::min(d, segmentPointDistance(q, path[i - 1], path[i]));
+        d = std::min(d, pointSegmentDistance(q, path[i - 1], path[i]));
       in = d <= width;
     }
     valid.emplace(key, in);

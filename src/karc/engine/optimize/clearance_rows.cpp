@@ -9,13 +9,6 @@ namespace karc::detail {
 
 namespace {
 
-double pointSegmentDistance(const Eigen::Vector3d &p, const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-  const Eigen::Vector3d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
-}
-
 /// Smallest distance from p to where m is during [ta, tb].
 double distanceDuring(const Motion &m, const Eigen::Vector3d &p, double ta, double tb) {
   Eigen::Vector3d prev = m.at(ta);

@@ -6,7 +6,6 @@
 #include "karc/util/parallel.hpp"
 
 #include <algorithm>
-#include <numeric>
 
 namespace karc {
 
