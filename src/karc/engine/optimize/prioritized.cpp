@@ -196,4 +196,24 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p, OrderMemo *me
   return res;
 }
 
+std::optional<Trajectory> optimizeOneAmong(const Environment &env, const RobotQuery &q, std::vector<Vec> warm,
+                                           const std::vector<Motion> &keepOuts, double t0, double beta, bool restAtEnd,
+                                           const Deadline &deadline) {
+  PrioritizedProblem p;
+  p.env = &env;
+  p.robots = {q};
+  p.steps = {stepsForWarmStart(*q.model, warm.size())};
+  p.warm = {std::move(warm)};
+  p.t0 = t0;
+  p.keepOuts = keepOuts;
+  p.order = {0};
+  p.beta = beta;
+  p.restAtEnd = restAtEnd;
+  p.deadline = deadline;
+  PrioritizedResult r = prioritizedOptimize(p);
+  if (!r.success)
+    return std::nullopt;
+  return std::move(r.trajs.front());
+}
+
 } // namespace karc

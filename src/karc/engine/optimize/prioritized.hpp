@@ -84,4 +84,11 @@ private:
 /// (PrioritizedResult::optimizations then counts only the work this call did).
 PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p, OrderMemo *memo = nullptr);
 
+/// One robot among `keepOuts` from t0, warm-started from `warm` (its guide states, the first
+/// its start), as robot 0 of a one-robot prioritizedOptimize with effort weight `beta`;
+/// nullopt when that finds nothing.
+std::optional<Trajectory> optimizeOneAmong(const Environment &env, const RobotQuery &q, std::vector<Vec> warm,
+                                           const std::vector<Motion> &keepOuts, double t0, double beta, bool restAtEnd,
+                                           const Deadline &deadline);
+
 } // namespace karc

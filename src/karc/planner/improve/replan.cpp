@@ -23,19 +23,7 @@ double excess(const Instance &inst, const Solution &sol, const std::vector<Guide
 
 std::optional<Trajectory> replanRobot(const Instance &inst, int i, const GuidePath &guide,
                                       const std::vector<Motion> &others, double beta, const Deadline &deadline) {
-  PrioritizedProblem p;
-  p.env = &inst.env;
-  p.robots = {queryOf(inst, i)};
-  p.warm = {guide.states};
-  p.steps = {stepsForWarmStart(*p.robots.front().model, guide.states.size())};
-  p.keepOuts = others;
-  p.order = {0};
-  p.beta = beta;
-  p.deadline = deadline;
-  PrioritizedResult r = prioritizedOptimize(p);
-  if (!r.success)
-    return std::nullopt;
-  return std::move(r.trajs.front());
+  return optimizeOneAmong(inst.env, queryOf(inst, i), guide.states, others, 0.0, beta, false, deadline);
 }
 
 std::vector<Motion> othersOf(const Instance &inst, const Solution &sol, int i) {

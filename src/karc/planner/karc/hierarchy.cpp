@@ -211,26 +211,17 @@ HierarchyResult solveWithHierarchy(const Hierarchy &levels, const Subproblem &sp
 int shortenMembers(const Subproblem &sp, std::vector<Trajectory> &trajs, double budget, double &saved) {
   int shortened = 0;
   for (size_t a = 0; a < sp.robots.size() && !sp.deadline.expired(); ++a) {
-    PrioritizedProblem p;
-    p.env = sp.env;
-    p.robots = {sp.robots[a]};
-    p.warm = {sp.guides[a]};
-    p.warm.front().front() = sp.robots[a].start;
-    p.steps = {stepsForWarmStart(*sp.robots[a].model, p.warm.front().size())};
-    p.t0 = sp.t0;
-    p.keepOuts = sp.keepOuts;
+    std::vector<Motion> keepOuts = sp.keepOuts;
     for (size_t b = 0; b < sp.robots.size(); ++b)
       if (b != a)
-        p.keepOuts.push_back(
-            motionOf(*sp.robots[b].model, sp.robots[b].footprint, trajs[b], sp.robots[b].radius, sp.t0));
-    p.order = {0};
-    p.beta = sp.effortWeight;
-    p.restAtEnd = sp.restAtEnd;
-    p.deadline = sp.deadline.sub(budget);
-    PrioritizedResult r = prioritizedOptimize(p);
-    const double gain = r.success ? trajs[a].duration() - r.trajs.front().duration() : 0.0;
+        keepOuts.push_back(motionOf(*sp.robots[b].model, sp.robots[b].footprint, trajs[b], sp.robots[b].radius, sp.t0));
+    std::vector<Vec> warm = sp.guides[a];
+    warm.front() = sp.robots[a].start;
+    auto t = optimizeOneAmong(*sp.env, sp.robots[a], std::move(warm), keepOuts, sp.t0, sp.effortWeight, sp.restAtEnd,
+                              sp.deadline.sub(budget));
+    const double gain = t ? trajs[a].duration() - t->duration() : 0.0;
     if (gain > 1e-9) {
-      trajs[a] = std::move(r.trajs.front());
+      trajs[a] = std::move(*t);
       saved += gain;
       ++shortened;
     }
