@@ -1,6 +1,7 @@
 #include "karc/bench/export.hpp"
 #include "karc/bench/report.hpp"
 #include "karc/bench/runner.hpp"
+#include "karc/bench/trial_process.hpp"
 
 #include "karc/check/checker.hpp"
 #include "karc/io/error.hpp"
@@ -269,6 +270,9 @@ planners:
   for (PlannerConfig &p : ex.planners)
     if (p.label != "karc")
       p.planner = p.label;
+  // Without the address-space limit (sanitizer builds) the hog would take the machine's memory.
+  if (!kTrialMemoryLimited)
+    std::erase_if(ex.planners, [](const PlannerConfig &p) { return p.label == "hog"; });
   const fs::path d = tempDir("faults");
   ::setenv("KARC_TEST_FAKE_PLAN", "1", 1);
   char self[4096] = {};
@@ -282,14 +286,17 @@ planners:
       by[t.planner] = t;
     else
       ++freeFlow[t.planner + " " + t.status];
-  ASSERT_EQ(by.size(), 4u);
+  ASSERT_EQ(by.size(), kTrialMemoryLimited ? 4u : 3u);
   // Robots alone are planned only where the plan trial was solved.
-  EXPECT_EQ(freeFlow, (std::map<std::string, size_t>{
-                          {"hog skipped", 2}, {"karc solved", 2}, {"segv skipped", 2}, {"sleep skipped", 2}}));
+  std::map<std::string, size_t> expected{{"karc solved", 2}, {"segv skipped", 2}, {"sleep skipped", 2}};
+  if (kTrialMemoryLimited)
+    expected["hog skipped"] = 2;
+  EXPECT_EQ(freeFlow, expected);
   EXPECT_EQ(by["sleep"].status, "timeout");
   EXPECT_GE(by["sleep"].wallTime, 5.5);
   EXPECT_LT(by["sleep"].wallTime, 30.0);
-  EXPECT_EQ(by["hog"].status, "memory") << by["hog"].message;
+  if (kTrialMemoryLimited)
+    EXPECT_EQ(by["hog"].status, "memory") << by["hog"].message;
   EXPECT_EQ(by["segv"].status, "crash");
   EXPECT_EQ(by["segv"].signal, SIGSEGV);
   EXPECT_NE(by["segv"].message.find("signal 11"), std::string::npos);

@@ -54,7 +54,8 @@ pid_t spawnTrial(std::vector<std::string> args, const std::string &logPath, doub
     if (null >= 0)
       ::dup2(null, 0);
     const rlimit mem{bytes, bytes}, core{0, 0};
-    ::setrlimit(RLIMIT_AS, &mem);
+    if (kTrialMemoryLimited)
+      ::setrlimit(RLIMIT_AS, &mem);
     ::setrlimit(RLIMIT_CORE, &core);
     ::execv(argv[0], argv.data());
     ::_exit(127);
