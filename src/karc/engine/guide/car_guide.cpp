@@ -1,14 +1,14 @@
 // Car-like guides (car_guide.hpp): RRT-Connect (Kuffner & LaValle 2000) in OMPL's Dubins
-// or Reeds-Shepp SE(2) space, motions validated along the curve, seeded shortcutting by
-// driving time, and a parameterisation that drives each curve piece in whole steps.
+// or Reeds-Shepp SE(2) space (the curves and their validity: car_curves.hpp), motions
+// validated along the curve, seeded shortcutting by driving time, and a parameterisation
+// that drives each curve piece in whole steps.
 #include "karc/engine/guide/car_guide.hpp"
 
+#include "karc/engine/guide/car_curves.hpp"
 #include "karc/util/seed.hpp"
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/SpaceInformation.h>
-#include <ompl/base/spaces/DubinsStateSpace.h>
-#include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
@@ -26,165 +26,16 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-/// Arc length between the samples a motion is validated at.
-constexpr double kValidationStep = 0.05;
 /// Longest time the forward-only search may take before forward and reverse curves are tried.
 constexpr double kForwardOnlySeconds = 1.0;
 /// Longest curve between two waypoints before shortcutting (more waypoints to cut between).
 constexpr double kWaypointSpacing = 0.5;
 
-struct Pose {
-  double x = 0.0, y = 0.0, yaw = 0.0;
-  Eigen::Vector3d position() const { return {x, y, 0.0}; }
-};
-
-void setPose(ob::State *s, const Pose &p) {
-  auto *se = s->as<ob::SE2StateSpace::StateType>();
-  se->setXY(p.x, p.y);
-  // OMPL's SO(2) bounds are [-pi, pi): pi itself counts as out of bounds.
-  const double yaw = wrapAngle(p.yaw);
-  se->setYaw(yaw >= std::numbers::pi ? yaw - 2.0 * std::numbers::pi : yaw);
-}
-
-Pose getPose(const ob::State *s) {
-  const auto *se = s->as<ob::SE2StateSpace::StateType>();
-  return {se->getX(), se->getY(), se->getYaw()};
-}
-
-/// Part of a curve driven in one direction: curve parameters t0 to t1, dir +1 forward, -1 reverse.
-struct Piece {
-  double t0 = 0.0, t1 = 1.0;
-  int dir = 1;
-};
-
-/// One curve family of one turning radius and the guide's validity rule: the footprint
-/// centre inside the workspace and `clearance` away from every obstacle along the curve.
-class Curves {
-public:
-  Curves(const Environment &env, double rho, bool reverse, double clearance, double forward, double backward)
-      : env_(env), rho_(rho), reverse_(reverse), clearance_(clearance), forward_(forward), backward_(backward) {
-    if (reverse)
-      space_ = reeds_ = std::make_shared<ob::ReedsSheppStateSpace>(rho);
-    else
-      space_ = dubins_ = std::make_shared<ob::DubinsStateSpace>(rho);
-    ob::RealVectorBounds b(2);
-    for (unsigned k = 0; k < 2; ++k) {
-      b.setLow(k, env.min[k]);
-      b.setHigh(k, env.max[k]);
-    }
-    space_->setBounds(b);
-  }
-
-  const std::shared_ptr<ob::SE2StateSpace> &space() const { return space_; }
-  const Environment &env() const { return env_; }
-
-  double length(const Pose &a, const Pose &b) const {
-    ob::ScopedState<> sa(space_), sb(space_);
-    setPose(sa.get(), a);
-    setPose(sb.get(), b);
-    return space_->distance(sa.get(), sb.get());
-  }
-
-  /// Poses at the curve parameters ts (in [0, 1]) of the curve from a to b.
-  std::vector<Pose> at(const Pose &a, const Pose &b, const std::vector<double> &ts) const {
-    ob::ScopedState<> sa(space_), sb(space_), out(space_);
-    setPose(sa.get(), a);
-    setPose(sb.get(), b);
-    std::vector<Pose> poses;
-    poses.reserve(ts.size());
-    bool first = true;
-    ob::ReedsSheppStateSpace::ReedsSheppPath rs;
-    ob::DubinsStateSpace::DubinsPath dubins;
-    for (double t : ts) {
-      if (reverse_)
-        reeds_->interpolate(sa.get(), sb.get(), t, first, rs, out.get());
-      else
-        dubins_->interpolate(sa.get(), sb.get(), t, first, dubins, out.get());
-      poses.push_back(getPose(out.get()));
-    }
-    return poses;
-  }
-
-  /// The curve's pieces of one driving direction (one forward piece for Dubins curves).
-  std::vector<Piece> pieces(const Pose &a, const Pose &b) const {
-    if (!reverse_)
-      return {Piece{}};
-    ob::ScopedState<> sa(space_), sb(space_);
-    setPose(sa.get(), a);
-    setPose(sb.get(), b);
-    const auto path = reeds_->reedsShepp(sa.get(), sb.get());
-    std::vector<Piece> out;
-    double s = 0.0;
-    for (double l : path.length_) {
-      if (std::abs(l) < 1e-12)
-        continue;
-      const int dir = l > 0 ? 1 : -1;
-      const double t0 = s / path.totalLength_, t1 = (s + std::abs(l)) / path.totalLength_;
-      if (!out.empty() && out.back().dir == dir)
-        out.back().t1 = t1;
-      else
-        out.push_back({t0, t1, dir});
-      s += std::abs(l);
-    }
-    if (out.empty())
-      out.push_back(Piece{});
-    out.back().t1 = 1.0;
-    return out;
-  }
-
-  double speed(int dir) const { return dir > 0 ? forward_ : backward_; }
-
-  /// Time to drive the curve from a to b: its forward length at the forward speed, its
-  /// reverse length at the reverse speed.
-  double seconds(const Pose &a, const Pose &b) const {
-    const double len = length(a, b);
-    double t = 0.0;
-    for (const Piece &p : pieces(a, b))
-      t += (p.t1 - p.t0) * len / speed(p.dir);
-    return t;
-  }
-
-  bool valid(const Pose &p) const {
-    return env_.inside(p.position()) && env_.collidingObstacle(p.position(), clearance_) < 0;
-  }
-
-  /// Number of leading samples of the curve a-b (kValidationStep apart) whose chords are
-  /// clear, widened by the arc's sagitta so that the arc between two samples is clear too;
-  /// the samples in `poses`. All samples: the motion is valid.
-  size_t validPrefix(const Pose &a, const Pose &b, std::vector<Pose> &poses) const {
-    const double len = length(a, b);
-    if (!std::isfinite(len))
-      return 0;
-    const int n = std::max(1, static_cast<int>(std::ceil(len / kValidationStep)));
-    std::vector<double> ts;
-    for (int k = 0; k <= n; ++k)
-      ts.push_back(static_cast<double>(k) / n);
-    poses = at(a, b, ts);
-    const double arc = len / n;
-    const double sagitta = rho_ * (1.0 - std::cos(std::min(arc / (2.0 * rho_), std::numbers::pi / 2)));
-    if (!valid(poses.front()))
-      return 0;
-    for (size_t k = 0; k + 1 < poses.size(); ++k)
-      if (!env_.inside(poses[k + 1].position()) ||
-          env_.collidingObstacle(poses[k].position(), poses[k + 1].position(), clearance_ + sagitta) >= 0)
-        return k + 1;
-    return poses.size();
-  }
-
-  bool validMotion(const Pose &a, const Pose &b) const {
-    std::vector<Pose> poses;
-    return validPrefix(a, b, poses) == poses.size();
-  }
-
-private:
-  const Environment &env_;
-  double rho_;
-  bool reverse_;
-  double clearance_, forward_, backward_;
-  std::shared_ptr<ob::SE2StateSpace> space_;
-  std::shared_ptr<ob::ReedsSheppStateSpace> reeds_; ///< space_ when reversing
-  std::shared_ptr<ob::DubinsStateSpace> dubins_;    ///< space_ otherwise
-};
+using car::Curves;
+using car::getPose;
+using car::Piece;
+using car::Pose;
+using car::setPose;
 
 /// Uniform poses with their own seed, each position drawn again (up to 200 times) until
 /// it is valid, as the other guides' sampler does.
