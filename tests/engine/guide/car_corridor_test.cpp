@@ -3,8 +3,8 @@
 // plans it from that warm start, and the checker accepts the plan.
 #include "karc/engine/guide/car_corridor.hpp"
 
+#include "engine/optimize/straight_robot.hpp"
 #include "karc/check/checker.hpp"
-#include "karc/engine/optimize/prioritized.hpp"
 
 #include <gtest/gtest.h>
 
@@ -101,43 +101,11 @@ TEST(CarCorridor, CurvesAroundARobotParkedOnTheWay) {
 
 TEST(CarCorridor, PrioritizedCarAmongACrossingRobotPassesTheChecker) {
   const Environment env = field();
-  const Model &u = *makeModel("unicycle1");
-  const Trajectory other = crossing();
-  const CorridorProblem cp = carProblem(env, {});
-  PrioritizedProblem pp;
-  pp.env = &env;
-  pp.robots = {cp.query};
   // The warm start a straight guide gives: the corridor search times the car's own curve.
   std::vector<Vec> warm;
   for (int k = 0; k <= 100; ++k)
     warm.push_back(carModel().restState({1 + 0.04 * k, 3, 0}, 0.0));
-  pp.warm = {warm};
-  pp.steps = {stepsForWarmStart(carModel(), warm.size())};
-  pp.keepOuts = {motionOf(u, other, u.radius())};
-  pp.order = {0};
-  const PrioritizedResult res = prioritizedOptimize(pp);
-  ASSERT_TRUE(res.success) << res.status;
-  EXPECT_EQ(res.timedWarmStarts, 1);
-
-  Instance inst;
-  inst.env = env;
-  RobotSpec car;
-  car.model = makeModel("car_first_order_with_1_trailers_0");
-  car.footprint = car.model->footprint();
-  car.radius = car.model->radius();
-  car.start = cp.query.start;
-  car.goal = cp.query.goal;
-  RobotSpec uni;
-  uni.model = makeModel("unicycle1");
-  uni.radius = u.radius();
-  uni.start = other.states.front();
-  uni.goal = other.states.back();
-  inst.robots = {car, uni};
-  Solution sol;
-  sol.result = {res.trajs[0], other};
-  sol.solved = true;
-  const CheckReport rep = checkSolution(inst, sol);
-  EXPECT_TRUE(rep.valid()) << describe(rep.violations.front());
+  test::expectPlannedBesideAndChecked(env, carProblem(env, {}).query, warm, *makeModel("unicycle1"), crossing());
 }
 
 } // namespace

@@ -1,7 +1,6 @@
 #include "karc/engine/optimize/prioritized.hpp"
 
 #include "engine/optimize/straight_robot.hpp"
-#include "karc/check/checker.hpp"
 
 #include <gtest/gtest.h>
 
@@ -40,33 +39,7 @@ TEST(Prioritized, ReachesAGoalBesideAParkedRobot) {
   const Model &m = *r.query.model;
   Trajectory parked;
   parked.states = {m.restState({5, 3.5, 0}, 0.0)};
-  PrioritizedProblem p;
-  p.env = &env;
-  p.robots = {r.query};
-  p.warm = {r.warm};
-  p.steps = {stepsForWarmStart(m, r.warm.size())};
-  p.keepOuts = {motionOf(m, parked, m.radius())};
-  p.order = {0};
-  const PrioritizedResult res = prioritizedOptimize(p);
-  ASSERT_TRUE(res.success) << res.status;
-  EXPECT_EQ(res.timedWarmStarts, 1);
-
-  Instance inst;
-  inst.env = env;
-  for (const auto &[start, goal] :
-       {std::pair{r.query.start, r.query.goal}, std::pair{parked.states[0], parked.states[0]}}) {
-    RobotSpec rs;
-    rs.model = makeModel("unicycle1");
-    rs.radius = m.radius();
-    rs.start = start;
-    rs.goal = goal;
-    inst.robots.push_back(rs);
-  }
-  Solution sol;
-  sol.result = {res.trajs[0], parked};
-  sol.solved = true;
-  const CheckReport rep = checkSolution(inst, sol);
-  EXPECT_TRUE(rep.valid()) << describe(rep.violations.front());
+  test::expectPlannedBesideAndChecked(env, r.query, r.warm, m, parked);
 }
 
 TEST(Prioritized, OrderMemoSharesPrefixesWithoutChangingAnswers) {

@@ -1,9 +1,14 @@
 // Test set-up shared by the optimiser-level tests: a unicycle on a straight line with the
-// warm start the guides would give it.
+// warm start the guides would give it, and one robot planned by the prioritised optimiser
+// beside another robot's fixed trajectory, the two judged by the checker.
 #pragma once
 
+#include "karc/check/checker.hpp"
 #include "karc/core/query.hpp"
+#include "karc/engine/optimize/prioritized.hpp"
 #include "karc/model/model.hpp"
+
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
@@ -30,6 +35,44 @@ inline StraightRobot straightUnicycle(double x0, double y0, double x1, double y1
   for (int k = 0; k <= n; ++k)
     r.warm.push_back(q.start + (q.goal - q.start) * (static_cast<double>(k) / n));
   return r;
+}
+
+/// Robot `q` planned by the prioritised optimiser from `warm` with the whole trajectory
+/// `other` of a robot of model `otherModel` (one state: parked for good) as its keep-out:
+/// solved, its warm start timed by the corridor search, and the plan of the two (the
+/// other's start and goal the ends of its trajectory) accepted by the checker.
+inline void expectPlannedBesideAndChecked(const Environment &env, const RobotQuery &q, const std::vector<Vec> &warm,
+                                          const Model &otherModel, const Trajectory &other) {
+  PrioritizedProblem p;
+  p.env = &env;
+  p.robots = {q};
+  p.warm = {warm};
+  p.steps = {stepsForWarmStart(*q.model, warm.size())};
+  p.keepOuts = {motionOf(otherModel, other, otherModel.radius())};
+  p.order = {0};
+  const PrioritizedResult res = prioritizedOptimize(p);
+  ASSERT_TRUE(res.success) << res.status;
+  EXPECT_EQ(res.timedWarmStarts, 1);
+
+  Instance inst;
+  inst.env = env;
+  RobotSpec own;
+  own.model = makeModel(q.model->name());
+  own.footprint = q.footprint;
+  own.radius = q.radius;
+  own.start = q.start;
+  own.goal = q.goal;
+  RobotSpec beside;
+  beside.model = makeModel(otherModel.name());
+  beside.radius = otherModel.radius();
+  beside.start = other.states.front();
+  beside.goal = other.states.back();
+  inst.robots = {own, beside};
+  Solution sol;
+  sol.result = {res.trajs[0], other};
+  sol.solved = true;
+  const CheckReport rep = checkSolution(inst, sol);
+  EXPECT_TRUE(rep.valid()) << describe(rep.violations.front());
 }
 
 } // namespace karc::test
