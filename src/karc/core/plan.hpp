@@ -2,6 +2,7 @@
 // interface itself is planner/planner.hpp.
 #pragma once
 
+#include "karc/core/guide_path.hpp"
 #include "karc/core/trajectory.hpp"
 
 #include <atomic>
@@ -71,6 +72,10 @@ struct PlanResult {
   Solution solution;
   /// Planner statistics: at least runtime, solved, cost, makespan, phases (seconds per phase).
   nlohmann::json stats;
+  /// Robot i's single-robot guide path as planGuides (engine/guide/guide.hpp) plans it with
+  /// the run's seed, one a robot, when the planner planned them (K-ARC); else empty.
+  /// planAndImprove hands them to improveSolution (ImproveOptions::guides).
+  std::vector<GuidePath> guides;
 };
 
 } // namespace karc

@@ -1,9 +1,11 @@
 // Anytime improvement: never a worse or invalid plan than the first one, a fleet's
-// makespan near free flow, the same answer at any thread count, on time.
+// makespan near free flow, the same answer at any thread count, on time, K-ARC's guides reused.
 #include "karc/check/checker.hpp"
+#include "karc/engine/guide/guide.hpp"
 #include "karc/planner/free_flow.hpp"
 #include "karc/planner/improve/improve.hpp"
 #include "karc/scenario/scenarios.hpp"
+#include "planner/plan_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -95,6 +97,38 @@ TEST(Improve, ReplansRrtDetoursFromTheirGuides) {
     replanned += st.replanned;
   }
   EXPECT_GE(replanned, 1);
+}
+
+// K-ARC hands its guide paths on (PlanResult::guides): the ones the improvement would plan
+// itself (planGuides, same seeds), so the answer is the same with them or without; and it
+// uses them as they are: made to look long, no robot counts as slow enough to plan again.
+TEST(Improve, UsesThePlannersGuides) {
+  const Instance inst = test::dbcbsInstance("gen_p10_n4_1_unicycle_sphere");
+  const PlanResult first = makePlanner("karc")->solve(inst, options(1));
+  ASSERT_TRUE(first.solution.solved);
+  const auto planned = planGuides(inst, 1, Deadline(60.0), 2);
+  ASSERT_EQ(first.guides.size(), inst.robots.size());
+  for (size_t i = 0; i < planned.size(); ++i) {
+    ASSERT_TRUE(planned[i]);
+    EXPECT_EQ(first.guides[i].states, planned[i]->states) << "robot " << i;
+  }
+  ImproveOptions io;
+  io.threads = 2;
+  io.seed = 1;
+  io.maxRounds = 2;
+  Solution alone = first.solution, handed = first.solution, stretched = first.solution;
+  const ImproveStats sa = improveSolution(inst, alone, io);
+  ASSERT_GE(sa.replanned, 1);
+  io.guides = first.guides;
+  const ImproveStats sh = improveSolution(inst, handed, io);
+  EXPECT_EQ(sh.replanned, sa.replanned);
+  for (size_t i = 0; i < alone.result.size(); ++i) {
+    EXPECT_EQ(handed.result[i].states, alone.result[i].states) << "robot " << i;
+    EXPECT_EQ(handed.result[i].durations, alone.result[i].durations) << "robot " << i;
+  }
+  for (GuidePath &g : io.guides)
+    g.length *= 100.0;
+  EXPECT_EQ(improveSolution(inst, stretched, io).replanned, 0);
 }
 
 TEST(Improve, SameAnswerWithOneAndTwoThreads) {

@@ -17,17 +17,6 @@
 
 namespace karc {
 
-std::vector<Eigen::Vector3d> GuidePath::positions() const {
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(states.size());
-  for (const auto &x : states) {
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    p.head(dim) = x.head(dim);
-    out.push_back(p);
-  }
-  return out;
-}
-
 namespace {
 
 using guide::Config;

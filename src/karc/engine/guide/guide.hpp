@@ -5,6 +5,7 @@
 // velocities filled in where the model has them), usable as optimiser warm starts.
 #pragma once
 
+#include "karc/core/guide_path.hpp"
 #include "karc/core/query.hpp"
 #include "karc/geometry/environment.hpp"
 #include "karc/util/deadline.hpp"
@@ -13,15 +14,6 @@
 #include <vector>
 
 namespace karc {
-
-struct GuidePath {
-  std::vector<Vec> states;   ///< model states, one per step, states.front() == start
-  std::vector<double> times; ///< time of each state (step dt, last step may be shorter)
-  double length = 0.0;       ///< geometric length of the footprint path
-  int dim = 2;               ///< workspace dimension (the position is states[k].head(dim))
-  /// Footprint centre along the path.
-  std::vector<Eigen::Vector3d> positions() const;
-};
 
 struct GuideOptions {
   unsigned seed = 0;

@@ -100,10 +100,15 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
   sol.updateCost();
   st.costOverTime.push_back({opts.clockOffset, sol.cost});
   const int threads = resolveThreads(opts.threads);
-  // Guide paths, for robots planned again (replan); each robot's own seed, so that they do
-  // not depend on the thread count.
+  // Guide paths, for robots planned again (replan): the planner's, or planned here with each
+  // robot's own seed (as planGuides), so that they do not depend on the thread count.
   std::vector<std::optional<GuidePath>> guides(static_cast<size_t>(n));
   std::vector<char> guided(static_cast<size_t>(n), 0);
+  if (opts.guides.size() == static_cast<size_t>(n))
+    for (size_t i = 0; i < opts.guides.size(); ++i) {
+      guides[i] = opts.guides[i];
+      guided[i] = 1;
+    }
   while (st.rounds < opts.maxRounds && !opts.deadline.expired()) {
     ++st.rounds;
     // Waits first: exact and cheap, and what they leave is what the optimiser starts from.
@@ -182,6 +187,7 @@ PlanResult planAndImprove(Planner &planner, const Instance &inst, const PlanOpti
   io.threads = opts.threads;
   io.deadline = Deadline(opts.timeLimit - 0.25 - first, opts.cancel);
   io.clockOffset = first;
+  io.guides = res.guides;
   const ImproveStats st = improveSolution(inst, res.solution, io);
   res.stats["cost_over_time"] = nlohmann::json::array();
   for (const auto &[t, c] : st.costOverTime)

@@ -23,6 +23,9 @@ struct ImproveOptions {
   int maxRounds = 8;                          ///< rounds over all robots; stops early when one changes nothing
   int threads = 0;                            ///< 0: all cores
   unsigned seed = 0;                          ///< guide paths of robots planned again
+  /// Robot i's guide path as planGuides plans it with `seed` (PlanResult::guides), one a
+  /// robot: used as they are; empty: each robot's planned here on first use (1 s each).
+  std::vector<GuidePath> guides;
   Deadline deadline = Deadline::never();
   double clockOffset = 0.0; ///< added to the times of costOverTime (time already spent planning)
 };

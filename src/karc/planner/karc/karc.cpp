@@ -224,6 +224,8 @@ public:
       }
     }
     res.solution.solved = ok;
+    if (run.segments)
+      res.guides = run.segments->guides(); // the improvement's too (planAndImprove)
     res.stats = run.stats.toJson();
     res.stats["waits_cut"] = waits.cut;
     res.stats["wait_saved"] = waits.saved;
