@@ -168,6 +168,8 @@ TEST(Experiment, PlannerOptionsCheckedByKarcPlanAtLoad) {
                               "in {sipp,rrt}"},
       {"shorten-rrt: maybe",
        "planners[0].options.shorten-rrt: `karc plan` refuses it: Could not convert: --shorten-rrt = maybe"},
+      {"segments: [1]",
+       "planners[0].options.segments: expected one value (a number, word or true/false), not a list or map"},
   };
   for (const auto &[option, message] : bad) {
     const std::filesystem::path file = dir / "exp.yaml";

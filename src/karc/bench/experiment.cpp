@@ -267,7 +267,10 @@ Experiment parseExperiment(const std::string &text, const std::string &file, con
                                                     "stats",   "o",    "verbose",    "v"};
         if (owned.count(k))
           c.fail(kv.first, f + ".options." + k, "set by the harness (see docs/bench.md)");
-        const std::string v = c.string(kv.second, f + ".options." + k);
+        if (!kv.second.IsScalar())
+          c.fail(kv.second, f + ".options." + k,
+                 "expected one value (a number, word or true/false), not a list or map");
+        const std::string v = kv.second.Scalar();
         if (const std::string why = checkOption(k, v); !why.empty())
           c.fail(kv.first, f + ".options." + k, why);
         pc.options[k] = v;
