@@ -16,7 +16,19 @@ struct Wandering {
   Solution sol;
   std::vector<GuidePath> guides;
 
-  explicit Wandering(unsigned seed) {
+  /// With `apart`, a second copy of the crossing beside the first, out of its reach.
+  explicit Wandering(unsigned seed, bool apart = false) {
+    if (apart) {
+      const double shift = inst.env.max.x() - inst.env.min.x() + 2.0;
+      const size_t n = inst.robots.size();
+      for (size_t i = 0; i < n; ++i) {
+        RobotSpec r = inst.robots[i];
+        r.start[0] += shift;
+        r.goal[0] += shift;
+        inst.robots.push_back(r);
+      }
+      inst.env.max.x() += shift;
+    }
     PlanOptions o;
     o.seed = seed;
     o.threads = 2;
@@ -43,6 +55,29 @@ TEST(ReplanSlowest, ShortensAWanderingPlanAndKeepsItValid) {
   for (size_t i = 0; i < w.sol.result.size(); ++i)
     EXPECT_LT(w.sol.result[i].duration(), 2.0 * w.guides[i].length / w.inst.robots[i].model->maxSpeed())
         << "robot " << i;
+}
+
+// A robot is planned again only after a change near what it planned: two crossings out of
+// each other's reach, so that the changes of one never make the other's robots planned again
+// (they are, with every change counted as near: a huge activeDistance); both plans stay valid
+// and no longer than before.
+TEST(ReplanSlowest, PlansAgainOnlyAfterANearbyChange) {
+  Wandering a(2, true), b(2, true);
+  ASSERT_TRUE(a.sol.solved);
+  const double before = a.sol.cost;
+  ReplanOptions ro;
+  ro.threads = 2;
+  ro.passes = 3;
+  const ReplanStats near = replanSlowest(a.inst, a.sol, a.guides, ro);
+  ro.activeDistance = 1e6;
+  const ReplanStats any = replanSlowest(b.inst, b.sol, b.guides, ro);
+  for (const Solution *s : {&a.sol, &b.sol}) {
+    const CheckReport rep = checkSolution(a.inst, *s);
+    ASSERT_TRUE(rep.valid()) << describe(rep.violations.front());
+    EXPECT_LE(s->cost, before);
+  }
+  EXPECT_LT(near.attempts, any.attempts);
+  EXPECT_GT(near.skipped, any.skipped);
 }
 
 TEST(ReplanSlowest, SameAnswerWithOneAndTwoThreads) {

@@ -34,6 +34,35 @@ std::vector<Motion> othersOf(const Instance &inst, const Solution &sol, int i) {
   return others;
 }
 
+namespace {
+
+/// How a robot's last planning went, for deciding whether another can find more.
+struct LastPlanned {
+  size_t changes = 0;           ///< plan changes (acceptances) there had been before it
+  std::optional<Motion> result; ///< what it planned (kept or not); none when it found nothing
+};
+
+/// An accepted change: robot `robot`'s trajectory before it was replaced.
+struct Change {
+  size_t robot = 0;
+  Motion before;
+};
+
+/// Whether planning robot i again can find something its last planning could not: the plan
+/// has changed since, and a robot that changed passed within `near` of what i planned then
+/// (one of its active keep-outs; a planning that found nothing counts every change).
+bool worthAnother(const std::optional<LastPlanned> &last, const std::vector<Change> &changes, size_t i, double near) {
+  if (!last)
+    return true;
+  for (size_t c = last->changes; c < changes.size(); ++c)
+    if (changes[c].robot != i &&
+        (!last->result || firstConflict(*last->result, changes[c].before, -1e300, 1e300, -near)))
+      return true;
+  return false;
+}
+
+} // namespace
+
 ReplanStats replanSlowest(const Instance &inst, Solution &sol, const std::vector<GuidePath> &guides,
                           const ReplanOptions &opts) {
   ReplanStats st;
@@ -41,11 +70,23 @@ ReplanStats replanSlowest(const Instance &inst, Solution &sol, const std::vector
   const int threads = resolveThreads(opts.threads);
   const auto batch = static_cast<size_t>(std::max(1, opts.batch));
   sol.updateCost();
+  std::vector<std::optional<LastPlanned>> last(n);
+  std::vector<Change> changes;
+  const auto motion = [&](size_t i, const Trajectory &t) {
+    return motionOf(*inst.robots[i].model, inst.robots[i].footprint, t, inst.robots[i].radius);
+  };
+  const auto planned = [&](size_t i, size_t before, const std::optional<Trajectory> &t) {
+    last[i] = LastPlanned{before, t ? std::optional<Motion>(motion(i, *t)) : std::nullopt};
+  };
   for (int pass = 0; pass < opts.passes && !opts.deadline.expired(); ++pass) {
     std::vector<size_t> slow;
     for (size_t i = 0; i < n; ++i)
-      if (sol.result[i].duration() > opts.ratio * guides[i].length / inst.robots[i].model->maxSpeed())
-        slow.push_back(i);
+      if (sol.result[i].duration() > opts.ratio * guides[i].length / inst.robots[i].model->maxSpeed()) {
+        if (worthAnother(last[i], changes, i, opts.activeDistance))
+          slow.push_back(i);
+        else
+          ++st.skipped;
+      }
     // Largest excess first; ties by index, so that the order depends on the plan alone.
     std::vector<double> ex(n);
     for (size_t i : slow)
@@ -54,6 +95,7 @@ ReplanStats replanSlowest(const Instance &inst, Solution &sol, const std::vector
     int accepted = 0;
     for (size_t b = 0; b < slow.size() && !opts.deadline.expired(); b += batch) {
       const size_t nb = std::min(batch, slow.size() - b);
+      const size_t batchStart = changes.size();
       std::vector<std::optional<Trajectory>> cand(nb);
       parallelFor(static_cast<int>(nb), threads, [&](int k) {
         const int i = static_cast<int>(slow[b + static_cast<size_t>(k)]);
@@ -62,33 +104,39 @@ ReplanStats replanSlowest(const Instance &inst, Solution &sol, const std::vector
       });
       st.attempts += static_cast<int>(nb);
       // Kept when shorter and the checker accepts the plan with it.
-      const auto keep = [&](size_t i, Trajectory &t) {
+      enum class Verdict { Kept, NotShorter, Refused };
+      const auto keep = [&](size_t i, const Trajectory &t) {
         if (t.duration() > sol.result[i].duration() - kMinGain)
-          return false;
+          return Verdict::NotShorter;
         Solution trial = sol;
-        trial.result[i] = std::move(t);
+        trial.result[i] = t;
         trial.updateCost();
         if (!checkRobotInSolution(inst, trial, static_cast<int>(i)).valid())
-          return false;
+          return Verdict::Refused;
         st.saved += sol.cost - trial.cost;
+        changes.push_back({i, motion(i, sol.result[i])});
         sol = std::move(trial);
-        return true;
+        return Verdict::Kept;
       };
-      bool changed = false; // since the batch was planned
       for (size_t k = 0; k < nb; ++k) {
         const size_t i = slow[b + k];
-        bool kept = cand[k] && keep(i, *cand[k]);
-        if (!kept && changed && !opts.deadline.expired()) {
-          // Planned around trajectories that have changed since: planned again against the
-          // plan it must fit (robots of one crossing would otherwise reject each other pass
-          // after pass).
+        planned(i, batchStart, cand[k]);
+        Verdict v = cand[k] ? keep(i, *cand[k]) : Verdict::NotShorter;
+        // Planned around trajectories that have changed since: planned again against the
+        // plan it must fit when the checker refused it or a change touched what it planned
+        // (robots of one crossing would otherwise reject each other pass after pass).
+        if (v != Verdict::Kept && changes.size() > batchStart && !opts.deadline.expired() &&
+            (v == Verdict::Refused || worthAnother(last[i], changes, i, opts.activeDistance))) {
           ++st.attempts;
-          if (auto t = replanRobot(inst, static_cast<int>(i), guides[i], othersOf(inst, sol, static_cast<int>(i)),
-                                   opts.effortWeight, opts.deadline))
-            kept = keep(i, *t);
+          const size_t before = changes.size();
+          std::optional<Trajectory> t =
+              replanRobot(inst, static_cast<int>(i), guides[i], othersOf(inst, sol, static_cast<int>(i)),
+                          opts.effortWeight, opts.deadline);
+          planned(i, before, t);
+          if (t)
+            v = keep(i, *t);
         }
-        accepted += kept;
-        changed = changed || kept;
+        accepted += v == Verdict::Kept;
       }
     }
     st.accepted += accepted;

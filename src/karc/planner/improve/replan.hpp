@@ -30,8 +30,11 @@ struct ReplanOptions {
   /// A robot is planned again when its duration exceeds `ratio` times its guide's length at
   /// top speed; >= 1.
   double ratio = 1.1;
-  /// Passes over the slow robots; a pass that shortens nobody ends them; >= 0.
+  /// Passes over the slow robots; a pass that shortens nobody ends them; >= 0. A robot
+  /// already planned is planned again only when a robot that passed within `activeDistance`
+  /// (m) of what it planned then has changed since (one of its active keep-outs); >= 0.
   int passes = 2;
+  double activeDistance = 1.0;
   /// Robots planned at a time against the same plan (in parallel on `threads`), then
   /// accepted in order; fixed, so that the answer does not depend on the thread count; >= 1.
   int batch = 4;
@@ -42,6 +45,7 @@ struct ReplanOptions {
 struct ReplanStats {
   int attempts = 0;   ///< robots planned again
   int accepted = 0;   ///< of those, kept (shorter, and the checker accepts the plan with it)
+  int skipped = 0;    ///< slow robots not planned again: nothing near what they planned changed
   double saved = 0.0; ///< seconds taken out of the plan's cost
 };
 

@@ -215,6 +215,7 @@ public:
         ro.ratio = params_.replanRatio;
         ro.passes = params_.replanPasses;
         ro.batch = params_.replanBatch;
+        ro.activeDistance = params_.replanActiveDistance;
         ro.threads = run.threads;
         ro.deadline = run.deadline;
         replans = replanSlowest(inst, res.solution, run.segments->guides(), ro);
@@ -229,8 +230,10 @@ public:
     res.stats = run.stats.toJson();
     res.stats["waits_cut"] = waits.cut;
     res.stats["wait_saved"] = waits.saved;
-    res.stats["slowest_replanned"] = {
-        {"attempts", replans.attempts}, {"accepted", replans.accepted}, {"saved", replans.saved}};
+    res.stats["slowest_replanned"] = {{"attempts", replans.attempts},
+                                      {"accepted", replans.accepted},
+                                      {"skipped", replans.skipped},
+                                      {"saved", replans.saved}};
     finalizeResult(inst, name(), run.clock.seconds(), res);
     if (!res.solution.solved)
       res.solution.result.clear();

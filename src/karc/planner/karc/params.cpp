@@ -45,6 +45,7 @@ std::vector<std::pair<std::string, std::string>> KarcParams::list() const {
       {"replan_ratio", formatDouble(replanRatio)},
       {"replan_passes", std::to_string(replanPasses)},
       {"replan_batch", std::to_string(replanBatch)},
+      {"replan_active_distance", formatDouble(replanActiveDistance)},
       {"rrt_seed_salt", std::to_string(rrtSeedSalt)},
       {"robot_seed_salt", std::to_string(robotSeedSalt)},
       {"subproblem_seed_salt", std::to_string(subproblemSeedSalt)},

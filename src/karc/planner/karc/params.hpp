@@ -98,6 +98,12 @@ struct KarcParams {
   /// Robots planned at a time against the same plan; >= 1. Fixed (not the thread count)
   /// so that the answer does not depend on --threads.
   int replanBatch = 4;
+  /// A robot already planned again is planned again in a later pass (or at once, after a
+  /// change in its batch) only when a robot that passed within this distance (m) of what it
+  /// planned has changed since; >= 0. Chosen by benchmark (docs/results.md, "The slowest
+  /// first, by need"): 0.25 m lost up to 18% makespan on the open cross 32, 1 m kept the
+  /// answers with 13% fewer replans, infinity is the step without this test.
+  double replanActiveDistance = 1.0;
 
   // --- Seeds --------------------------------------------------------------------------
   /// Robot i's RRT fallback for segment e uses seed * rrtSeedSalt + i * robotSeedSalt + e;
