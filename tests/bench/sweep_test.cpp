@@ -248,7 +248,7 @@ TEST(SweepMerge, RefusesDifferentExperimentsAndKeepsTheExistingOutput) {
 
 /// Trials over their limits: the fake planners of fake_planner.cpp, run by this binary.
 TEST(SweepLimits, TimeoutMemoryAndCrashAreRecordedAsSuch) {
-  const std::string text = R"(name: faults
+  std::string text = R"(name: faults
 time_limit: 5
 grace: 0.5
 memory_limit: 1024
@@ -266,13 +266,14 @@ planners:
     label: segv
   - planner: karc
 )";
+  // Without the address-space limit (sanitizer builds) the hog would take the machine's memory.
+  const std::string hog = "  - planner: karc\n    label: hog\n";
+  if (!kTrialMemoryLimited)
+    text.erase(text.find(hog), hog.size());
   Experiment ex = parseExperiment(text, "faults.yaml", ".", planOption);
   for (PlannerConfig &p : ex.planners)
     if (p.label != "karc")
       p.planner = p.label;
-  // Without the address-space limit (sanitizer builds) the hog would take the machine's memory.
-  if (!kTrialMemoryLimited)
-    std::erase_if(ex.planners, [](const PlannerConfig &p) { return p.label == "hog"; });
   const fs::path d = tempDir("faults");
   ::setenv("KARC_TEST_FAKE_PLAN", "1", 1);
   char self[4096] = {};
