@@ -48,8 +48,11 @@ std::vector<std::string> commandLine() {
       std::_Exit(4);
     }
   }
-  if (planner == "segv")
+  if (planner == "segv") {
+    // The default action, not a sanitizer's handler (which would report and abort instead).
+    std::signal(SIGSEGV, SIG_DFL);
     std::raise(SIGSEGV);
+  }
   args[0] = KARC_BINARY;
   std::vector<char *> argv;
   for (std::string &a : args)
