@@ -121,8 +121,10 @@ TEST(KarcHierarchy, ShortenMembersKeepsAnRrtAnswerValidAndShortensIt) {
   ASSERT_EQ(rrt.outcome, Outcome::Solved);
   std::vector<Trajectory> trajs = rrt.trajs;
   double saved = 0.0;
-  const int n = shortenMembers(sp, trajs, 5.0, saved);
+  int reached = 0;
+  const int n = shortenMembers(sp, trajs, KarcParams{}.optimizeBudget, saved, reached);
   EXPECT_GE(n, 1);
+  EXPECT_EQ(reached, 0);
   EXPECT_GT(saved, 0.0);
   double before = 0.0, after = 0.0;
   std::vector<Motion> ms;

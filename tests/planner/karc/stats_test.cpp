@@ -27,7 +27,7 @@ TEST(KarcStats, SolvedByLevelAndAdaptations) {
   EXPECT_EQ(s.toJson()["failure"], "time limit");
   for (const char *key :
        {"segments", "subgoals_moved", "threads", "conflicts_found", "subproblems_attempted", "adaptations",
-        "optimizations", "timed_warm_starts", "holds", "fixed_duration_resolves", "phases"})
+        "optimizations", "timed_warm_starts", "holds", "fixed_duration_resolves", "phases", "budgets_reached"})
     EXPECT_TRUE(j.contains(key)) << key;
 }
 

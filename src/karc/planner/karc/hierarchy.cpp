@@ -5,6 +5,7 @@
 #include "karc/engine/guide/guide.hpp"
 #include "karc/engine/kinorrt/kinorrt.hpp"
 #include "karc/engine/optimize/prioritized.hpp"
+#include "karc/planner/karc/stats.hpp"
 #include "karc/util/parallel.hpp"
 
 #include <algorithm>
@@ -72,6 +73,7 @@ public:
       gg = planGroupGuide(*sp.env, sp.robots, go);
     if (k > 1 && !gg && sp.log)
       sp.log("    no group guide: the robots' own guides as warm starts");
+    out.budgetReached = k > 1 && !gg && budgetReached(go.deadline, sp.deadline);
     for (size_t a = 0; a < k; ++a) {
       pp.warm.push_back(gg ? (*gg)[a].states : sp.guides[a]);
       pp.warm.back().front() = sp.robots[a].start;
@@ -103,10 +105,12 @@ public:
           LevelResult s = solvedWith(std::move(r.trajs));
           s.optimizations = out.optimizations;
           s.timedWarmStarts = out.timedWarmStarts;
+          s.budgetReached = out.budgetReached;
           return s;
         }
       }
     }
+    out.budgetReached = out.budgetReached || budgetReached(levelDeadline, sp.deadline);
     // A robot outside the group stands in a goal region until the window ends: no
     // solver can do better.
     if (goalTaken)
@@ -150,7 +154,9 @@ public:
       if (levelDeadline.expired())
         break;
     }
-    return {};
+    LevelResult failed;
+    failed.budgetReached = budgetReached(levelDeadline, sp.deadline);
+    return failed;
   }
 
 private:
@@ -168,10 +174,13 @@ public:
     const size_t k = sp.robots.size();
     if (k < 2)
       return {};
-    const KinoRrtResult r = planKinoRrt(
-        rrtProblem(sp, sp.robots, sp.deadline.sub(params_.compositePerRobot * sp.scale * static_cast<double>(k))));
-    if (!r.success)
-      return {};
+    const Deadline levelDeadline = sp.deadline.sub(params_.compositePerRobot * sp.scale * static_cast<double>(k));
+    const KinoRrtResult r = planKinoRrt(rrtProblem(sp, sp.robots, levelDeadline));
+    if (!r.success) {
+      LevelResult failed;
+      failed.budgetReached = budgetReached(levelDeadline, sp.deadline);
+      return failed;
+    }
     return solvedWith(r.trajs);
   }
 
@@ -195,6 +204,7 @@ HierarchyResult solveWithHierarchy(const Hierarchy &levels, const Subproblem &sp
     LevelResult r = levels[l]->solve(sp);
     out.optimizations += r.optimizations;
     out.timedWarmStarts += r.timedWarmStarts;
+    out.budgetsReached.push_back(r.budgetReached ? 1 : 0);
     if (r.outcome == LevelResult::Outcome::Solved) {
       out.level = static_cast<int>(l);
       out.trajs = std::move(r.trajs);
@@ -208,7 +218,7 @@ HierarchyResult solveWithHierarchy(const Hierarchy &levels, const Subproblem &sp
   return out;
 }
 
-int shortenMembers(const Subproblem &sp, std::vector<Trajectory> &trajs, double budget, double &saved) {
+int shortenMembers(const Subproblem &sp, std::vector<Trajectory> &trajs, double budget, double &saved, int &reached) {
   int shortened = 0;
   for (size_t a = 0; a < sp.robots.size() && !sp.deadline.expired(); ++a) {
     std::vector<Motion> keepOuts = sp.keepOuts;
@@ -217,8 +227,11 @@ int shortenMembers(const Subproblem &sp, std::vector<Trajectory> &trajs, double 
         keepOuts.push_back(motionOf(*sp.robots[b].model, sp.robots[b].footprint, trajs[b], sp.robots[b].radius, sp.t0));
     std::vector<Vec> warm = sp.guides[a];
     warm.front() = sp.robots[a].start;
-    auto t = optimizeOneAmong(*sp.env, sp.robots[a], std::move(warm), keepOuts, sp.t0, sp.effortWeight, sp.restAtEnd,
-                              sp.deadline.sub(budget));
+    const Deadline own = sp.deadline.sub(budget);
+    auto t =
+        optimizeOneAmong(*sp.env, sp.robots[a], std::move(warm), keepOuts, sp.t0, sp.effortWeight, sp.restAtEnd, own);
+    if (!t && budgetReached(own, sp.deadline))
+      ++reached;
     const double gain = t ? trajs[a].duration() - t->duration() : 0.0;
     if (gain > 1e-9) {
       trajs[a] = std::move(*t);

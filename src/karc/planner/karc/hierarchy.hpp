@@ -42,6 +42,8 @@ struct LevelResult {
   std::vector<Trajectory> trajs; ///< per member when solved
   int optimizations = 0;         ///< optimiser runs (KarcStats)
   int timedWarmStarts = 0;
+  /// The level's wall-clock budget (or one within it) passed before it ended on its own.
+  bool budgetReached = false;
 };
 
 class SubproblemSolver {
@@ -60,6 +62,7 @@ Hierarchy defaultHierarchy(const KarcParams &params);
 struct HierarchyResult {
   int level = -1; ///< the level that solved it, or -1
   bool hopeless = false;
+  std::vector<int> budgetsReached; ///< per level tried: 1 when LevelResult::budgetReached
   std::vector<Trajectory> trajs;
   int optimizations = 0, timedWarmStarts = 0;
 };
@@ -72,8 +75,8 @@ HierarchyResult solveWithHierarchy(const Hierarchy &levels, const Subproblem &sp
 /// current trajectories), warm-started from its guide by a timed corridor search, and the
 /// result replaces its trajectory where it is shorter. Each optimisation gets `budget`
 /// seconds within sp.deadline. Returns the number of members shortened; `saved` adds the
-/// seconds of trajectory duration saved.
-int shortenMembers(const Subproblem &sp, std::vector<Trajectory> &trajs, double budget, double &saved);
+/// seconds of trajectory duration saved, `reached` the members whose budget passed.
+int shortenMembers(const Subproblem &sp, std::vector<Trajectory> &trajs, double budget, double &saved, int &reached);
 
 /// Priority orders of the prioritised level for k robots: all permutations up to
 /// maxPermutedGroup robots, else rotations of the index order and of its reverse

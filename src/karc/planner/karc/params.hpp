@@ -37,13 +37,21 @@ struct KarcParams {
   double subgoalPathGap = 0.05;
 
   // --- Alg. 1 lines 14-15: one robot over a window --------------------------------------
-  /// Seconds per optimisation of one robot (also per fixed-duration re-optimisation);
-  /// > 0. A backstop: optimisations normally end at their iteration limit (300), well
-  /// before, so answers do not depend on timing. Set by hand.
-  double optimizeBudget = 5.0;
+  /// Wall-clock safety bound (s) of an optimisation of one robot: a window's first try and
+  /// its retry together, each fixed-duration re-optimisation, each shortening of an RRT
+  /// level's member; > 0. What ends an optimisation is work: at most
+  /// OptimizeProblem::maxIterations (300) IPOPT iterations per solve and a bounded number of
+  /// solves, so the answer does not depend on timing while this bound is not reached (stats
+  /// budgets_reached.optimize counts it). 30 s: the former 5 s was reached by ordinary runs
+  /// (a shortening on cluttered cross 16 seed 1, without changing that answer; a car's
+  /// 2.6 s shortening on gen_p10_n2_1_hetero on a machine twice as slow, changing it:
+  /// docs/karc.md, "Determinism").
+  double optimizeBudget = 30.0;
   /// A failed optimisation is retried once with this many times the steps; >= 1. Set by hand.
   int retryStepFactor = 2;
-  /// Seconds for the single-robot kinodynamic RRT fallback; > 0. Set by hand.
+  /// Seconds for the single-robot kinodynamic RRT fallback; > 0. The RRT ends on this clock
+  /// when it finds nothing (stats budgets_reached.single_rrt); not reached in the ordinary
+  /// runs of docs/karc.md, "Determinism". Set by hand.
   double rrtBudget = 3.0;
 
   // --- Window timing ------------------------------------------------------------------
@@ -74,7 +82,9 @@ struct KarcParams {
   double prioritizedBudget = 15.0;
   double prioritizedPerRobot = 0.5;
   /// Decoupled RRT level: decoupledPerRobot * scale * k; composite RRT level:
-  /// compositePerRobot * scale * k; > 0. Set by hand.
+  /// compositePerRobot * scale * k; > 0. Set by hand. Wall-clock budgets that decide: an
+  /// RRT that finds nothing ends on them, and ordinary runs reach them (gen_p10_n2_1_hetero,
+  /// open cross 32; docs/karc.md, "Determinism", which proposes extension counts instead).
   double decoupledPerRobot = 1.0;
   double compositePerRobot = 2.0;
   /// Budget multiplier once a subproblem spans the whole problem and fails again; > 1.

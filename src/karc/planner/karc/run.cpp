@@ -51,6 +51,8 @@ std::optional<Trajectory> planSingle(KarcRun &run, int i, double t0, const Vec &
   ++run.stats.optimizations;
   if (r.success)
     return std::move(r.traj);
+  if (budgetReached(op.deadline, run.deadline))
+    ++run.stats.optimizeBudgetsReached;
   KinoRrtProblem kp;
   kp.env = &run.inst.env;
   kp.robots = {q};
@@ -62,6 +64,8 @@ std::optional<Trajectory> planSingle(KarcRun &run, int i, double t0, const Vec &
   KinoRrtResult k = planKinoRrt(kp);
   if (k.success)
     return std::move(k.trajs.front());
+  if (budgetReached(kp.deadline, run.deadline))
+    ++run.stats.rrtBudgetsReached;
   return std::nullopt;
 }
 

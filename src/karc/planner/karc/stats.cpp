@@ -5,7 +5,8 @@
 
 namespace karc {
 
-KarcStats::KarcStats(std::vector<std::string> levels) : levelNames(std::move(levels)), solvedBy(levelNames.size(), 0) {}
+KarcStats::KarcStats(std::vector<std::string> levels)
+    : levelNames(std::move(levels)), solvedBy(levelNames.size(), 0), levelBudgetsReached(levelNames.size(), 0) {}
 
 void KarcStats::solved(int level, int adaptations) {
   ++solvedBy.at(static_cast<size_t>(level));
@@ -30,6 +31,9 @@ nlohmann::json KarcStats::toJson() const {
   s["holds"] = holds.load();
   s["rrt_trajectories_shortened"] = shortened.load();
   s["fixed_duration_resolves"] = resolves.load();
+  s["budgets_reached"] = {{"optimize", optimizeBudgetsReached.load()}, {"single_rrt", rrtBudgetsReached.load()}};
+  for (size_t l = 0; l < levelNames.size(); ++l)
+    s["budgets_reached"][levelNames[l]] = levelBudgetsReached[l];
   s["phases"] = phases;
   if (!failure.empty())
     s["failure"] = failure;

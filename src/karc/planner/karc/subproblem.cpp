@@ -132,9 +132,13 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
       HierarchyResult r = solveWithHierarchy(run.levels, sp);
       run.stats.optimizations += r.optimizations;
       run.stats.timedWarmStarts += r.timedWarmStarts;
+      for (size_t l = 0; l < r.budgetsReached.size(); ++l)
+        run.stats.levelBudgetsReached[l] += r.budgetsReached[l];
       if (r.level > 0 && run.opts.shortenRrt) {
         double saved = 0.0;
-        const int n = shortenMembers(sp, r.trajs, run.params.optimizeBudget, saved);
+        int reached = 0;
+        const int n = shortenMembers(sp, r.trajs, run.params.optimizeBudget, saved, reached);
+        run.stats.optimizeBudgetsReached += reached;
         run.stats.shortened += n;
         if (n > 0)
           run.log("    " + std::to_string(n) + " of the RRT's trajectories shortened by " + significant(saved, 3) +

@@ -36,6 +36,8 @@ bool resolveFixed(KarcRun &run, Window &w, int i, double D) {
         t = std::move(r.traj);
         return true;
       }
+      if (budgetReached(op.deadline, run.deadline))
+        ++run.stats.optimizeBudgetsReached;
     }
   run.log("could not stretch robot " + std::to_string(i) + " to the window duration");
   return false;
