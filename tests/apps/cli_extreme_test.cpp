@@ -2,6 +2,7 @@
 // that hold for any problem, no crash or hang on any file, outputs checked before work and
 // never lost, messages that name the real problem. The small cases are files in
 // tests/apps/extreme/; large ones are generated here.
+#include "build_kind.hpp"
 #include "karc_cli.hpp"
 
 #include <gtest/gtest.h>
@@ -16,9 +17,9 @@ namespace fs = std::filesystem;
 
 /// The promise under test is "--time-limit is honoured within a second"; runs are given
 /// kLimit seconds and must end within kLimit + kMargin, a margin a machine busy with
-/// parallel builds (or a sanitizer build) keeps.
+/// parallel builds keeps (ten times that in a sanitizer build, build_kind.hpp).
 constexpr double kLimit = 2.0;
-constexpr double kMargin = 4.0;
+constexpr double kMargin = 4.0 * test::kSlowdown;
 
 class CliExtreme : public ::testing::Test {
 protected:

@@ -76,11 +76,17 @@ TEST(DynobenchModels, DbcbsHeteroCarsTrailersIntegratorAndUnicycle) {
 // Corridors 0.5 m wide: narrower than the 0.56 m covering disc of the 0.5 x 0.25 m box, so
 // K-ARC found no guide path before its planners kept the box's cover discs clear.
 TEST(DynobenchModels, DbcbsAtGoalThroughACorridorNarrowerThanTheCoveringDisc) {
-  expectSolved(loadInstance((fs::path(KARC_DATA_DIR) / "instances" / "dbcbs" / "at_goal_unicycle.yaml").string()));
+  const Instance inst = test::dbcbsInstance("at_goal_unicycle");
+  const PlanResult r = test::planWith("karc", inst, test::planOptions());
+  KARC_SKIP_UNSOLVED_IF_SANITIZED(r);
+  test::expectAccepted(inst, r);
 }
 
 TEST(DynobenchModels, DbcbsAlcoveThroughACorridorNarrowerThanTheCoveringDisc) {
-  expectSolved(loadInstance((fs::path(KARC_DATA_DIR) / "instances" / "dbcbs" / "alcove_unicycle.yaml").string()));
+  const Instance inst = test::dbcbsInstance("alcove_unicycle");
+  const PlanResult r = test::planWith("karc", inst, test::planOptions());
+  KARC_SKIP_UNSOLVED_IF_SANITIZED(r);
+  test::expectAccepted(inst, r);
 }
 
 TEST(DynobenchModels, MixedTeam) {

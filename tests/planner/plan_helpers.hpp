@@ -7,6 +7,8 @@
 #include "karc/planner/planner.hpp"
 #include "karc/util/deadline.hpp"
 
+#include "build_kind.hpp"
+
 #include <gtest/gtest.h>
 
 #include <initializer_list>

@@ -32,6 +32,7 @@ TEST(Cbmpc, OpenCross2) {
 TEST(Cbmpc, OpenCross4) {
   const Instance inst = makeScenario("open-cross", 4, "unicycle1");
   const PlanResult r = plan(inst);
+  KARC_SKIP_UNSOLVED_IF_SANITIZED(r);
   test::expectCbsAnswer(inst, r);
   EXPECT_GE(r.stats["replans_clear_of_all"].get<int>(), 1);
 }
