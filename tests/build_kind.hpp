@@ -4,18 +4,15 @@
 // allow for it there; the sanitizer run is for its reports, the Release suite for speed.
 #pragma once
 
+#include "karc/util/sanitizer.hpp"
+
 #include <gtest/gtest.h>
 
 namespace karc::test {
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-inline constexpr bool kSanitized = true;
+inline constexpr bool kSanitized = kSanitizerBuild;
 /// How much longer the speed-dependent margins are.
-inline constexpr double kSlowdown = 10.0;
-#else
-inline constexpr bool kSanitized = false;
-inline constexpr double kSlowdown = 1.0;
-#endif
+inline constexpr double kSlowdown = kSanitized ? 10.0 : 1.0;
 
 } // namespace karc::test
 

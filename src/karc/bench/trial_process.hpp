@@ -5,6 +5,7 @@
 
 #include "karc/bench/database.hpp"
 #include "karc/bench/experiment.hpp"
+#include "karc/util/sanitizer.hpp"
 
 #include <filesystem>
 #include <ostream>
@@ -18,13 +19,9 @@ namespace karc::bench {
 /// The whole file ("" when it cannot be read).
 std::string readText(const std::filesystem::path &p);
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 /// ASan and TSan reserve terabytes of shadow address space when a process starts, which no
 /// address-space limit admits: sanitizer builds run trials without one (docs/hardening.md).
-inline constexpr bool kTrialMemoryLimited = false;
-#else
-inline constexpr bool kTrialMemoryLimited = true;
-#endif
+inline constexpr bool kTrialMemoryLimited = !kSanitizerBuild;
 
 /// Start `args` (args[0]: the executable) as a child in its own process group (killed as a
 /// whole), gone with the harness, stdout and stderr to `logPath`, stdin from /dev/null, its

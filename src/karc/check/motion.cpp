@@ -85,6 +85,10 @@ Motion motionOf(const Model &model, const Footprint &footprint, const Trajectory
   return motionOf(model, footprint, traj.states, times, radius);
 }
 
+Motion motionOf(const RobotSpec &r, const Trajectory &traj, double t0) {
+  return motionOf(*r.model, r.footprint, traj, r.radius, t0);
+}
+
 std::vector<Motion> discMotions(const Motion &m) { return m.cover.empty() ? std::vector<Motion>{m} : m.cover; }
 
 namespace {

@@ -4,6 +4,7 @@
 // closest approach of two linear motions on every interval between merged knots.
 #pragma once
 
+#include "karc/core/instance.hpp"
 #include "karc/core/trajectory.hpp"
 #include "karc/geometry/footprint.hpp"
 
@@ -34,6 +35,8 @@ struct Motion {
 Motion motionOf(const Model &model, const Trajectory &traj, double radius, double t0 = 0.0);
 /// The same with the cover-disc motions of `footprint` when it is not one disc.
 Motion motionOf(const Model &model, const Footprint &footprint, const Trajectory &traj, double radius, double t0 = 0.0);
+/// Robot r's motion along traj (its model, footprint and covering radius), first state at t0.
+Motion motionOf(const RobotSpec &r, const Trajectory &traj, double t0 = 0.0);
 /// The motion of states at the given times (one state: standing there from that time on).
 Motion motionOf(const Model &model, const Footprint &footprint, const std::vector<Vec> &states,
                 const std::vector<double> &times, double radius);

@@ -43,8 +43,8 @@ Trajectory PackedTrajectory::unpack() const {
 
 PlannedPtr plannedOf(const Instance &inst, int robot, const Trajectory &t) {
   const RobotSpec &spec = inst.robots[static_cast<size_t>(robot)];
-  return std::make_shared<const Planned>(Planned{
-      PackedTrajectory(t), motionOf(*spec.model, spec.footprint, t, spec.radius), spec.model.get(), spec.shape()});
+  return std::make_shared<const Planned>(
+      Planned{PackedTrajectory(t), motionOf(spec, t), spec.model.get(), spec.shape()});
 }
 
 std::vector<Conflict> pairConflicts(const std::vector<PlannedPtr> &paths, const std::vector<char> &changed,

@@ -30,7 +30,7 @@ std::vector<Motion> othersOf(const Instance &inst, const Solution &sol, int i) {
   std::vector<Motion> others;
   for (size_t j = 0; j < inst.robots.size(); ++j)
     if (static_cast<int>(j) != i)
-      others.push_back(motionOf(*inst.robots[j].model, inst.robots[j].footprint, sol.result[j], inst.robots[j].radius));
+      others.push_back(motionOf(inst.robots[j], sol.result[j]));
   return others;
 }
 
@@ -72,11 +72,8 @@ ReplanStats replanSlowest(const Instance &inst, Solution &sol, const std::vector
   sol.updateCost();
   std::vector<std::optional<LastPlanned>> last(n);
   std::vector<Change> changes;
-  const auto motion = [&](size_t i, const Trajectory &t) {
-    return motionOf(*inst.robots[i].model, inst.robots[i].footprint, t, inst.robots[i].radius);
-  };
   const auto planned = [&](size_t i, size_t before, const std::optional<Trajectory> &t) {
-    last[i] = LastPlanned{before, t ? std::optional<Motion>(motion(i, *t)) : std::nullopt};
+    last[i] = LastPlanned{before, t ? std::optional<Motion>(motionOf(inst.robots[i], *t)) : std::nullopt};
   };
   for (int pass = 0; pass < opts.passes && !opts.deadline.expired(); ++pass) {
     std::vector<size_t> slow;
@@ -114,7 +111,7 @@ ReplanStats replanSlowest(const Instance &inst, Solution &sol, const std::vector
         if (!checkRobotInSolution(inst, trial, static_cast<int>(i)).valid())
           return Verdict::Refused;
         st.saved += sol.cost - trial.cost;
-        changes.push_back({i, motion(i, sol.result[i])});
+        changes.push_back({i, motionOf(inst.robots[i], sol.result[i])});
         sol = std::move(trial);
         return Verdict::Kept;
       };

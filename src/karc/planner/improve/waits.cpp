@@ -45,7 +45,7 @@ WaitStats cutWaits(const Instance &inst, Solution &sol, int maxRounds, const Dea
   const size_t n = inst.robots.size();
   std::vector<Motion> motions;
   for (size_t i = 0; i < n; ++i)
-    motions.push_back(motionOf(*inst.robots[i].model, inst.robots[i].footprint, sol.result[i], inst.robots[i].radius));
+    motions.push_back(motionOf(inst.robots[i], sol.result[i]));
   for (int round = 0; round < maxRounds; ++round) {
     const int before = st.cut;
     for (size_t i = 0; i < n && !deadline.expired(); ++i) {
@@ -60,7 +60,7 @@ WaitStats cutWaits(const Instance &inst, Solution &sol, int maxRounds, const Dea
           if (c == 0)
             continue;
           Trajectory cand = without(t, a, c);
-          Motion m = motionOf(*inst.robots[i].model, inst.robots[i].footprint, cand, inst.robots[i].radius);
+          Motion m = motionOf(inst.robots[i], cand);
           if (!clearOfOthers(m, motions, i))
             continue;
           for (size_t k = a; k < a + c; ++k)

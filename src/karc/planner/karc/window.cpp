@@ -14,7 +14,7 @@ double Window::duration() const {
 std::vector<Motion> Window::motions(const Instance &inst) const {
   std::vector<Motion> ms;
   for (size_t i = 0; i < traj.size(); ++i)
-    ms.push_back(motionOf(*inst.robots[i].model, inst.robots[i].footprint, traj[i], inst.robots[i].radius, t0));
+    ms.push_back(motionOf(inst.robots[i], traj[i], t0));
   return ms;
 }
 

@@ -57,9 +57,7 @@ public:
           break;
         }
         trajs[static_cast<size_t>(i)] = r.trajs.front();
-        keepOuts.push_back(motionOf(*inst.robots[static_cast<size_t>(i)].model,
-                                    inst.robots[static_cast<size_t>(i)].footprint, trajs[static_cast<size_t>(i)],
-                                    inst.robots[static_cast<size_t>(i)].radius));
+        keepOuts.push_back(motionOf(inst.robots[static_cast<size_t>(i)], trajs[static_cast<size_t>(i)]));
       }
       ++attempts;
       const std::string line = name() + ": attempt " + std::to_string(attempts) +
