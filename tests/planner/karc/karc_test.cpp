@@ -39,6 +39,19 @@ TEST(Karc, OpenCross16) {
   const PlanResult r = plan(inst);
   expectSolved(inst, r);
   EXPECT_GE(r.stats["solved_by"]["prioritized-opt"].get<int>(), 1);
+  // The first solution is construction's; step 8 only ever lowers the cost after it.
+  const double first = r.stats["first_solution_time"].get<double>();
+  EXPECT_GT(first, 0.0);
+  EXPECT_LE(first, r.stats["runtime"].get<double>());
+  const auto &curve = r.stats["cost_over_time"];
+  ASSERT_GE(curve.size(), 1u);
+  EXPECT_DOUBLE_EQ(curve[0]["t"].get<double>(), first);
+  EXPECT_DOUBLE_EQ(curve[0]["cost"].get<double>(), r.stats["first_solution"]["cost"].get<double>());
+  for (size_t k = 1; k < curve.size(); ++k) {
+    EXPECT_GE(curve[k]["t"].get<double>(), curve[k - 1]["t"].get<double>());
+    EXPECT_LT(curve[k]["cost"].get<double>(), curve[k - 1]["cost"].get<double>());
+  }
+  EXPECT_NEAR(curve.back()["cost"].get<double>(), r.solution.cost, 1e-6);
 }
 
 TEST(Karc, OpenCross4SecondOrderUnicycle) {

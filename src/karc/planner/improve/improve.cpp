@@ -177,9 +177,12 @@ PlanResult planAndImprove(Planner &planner, const Instance &inst, const PlanOpti
   if (!res.solution.solved || opts.improveRounds <= 0)
     return res;
   const double first = clock.seconds();
-  res.stats["first_solution_time"] = res.stats["runtime"]; // the benchmark harness's key (docs/bench.md)
-  res.stats["first_solution"] = {
-      {"runtime", res.stats["runtime"]}, {"cost", res.solution.cost}, {"makespan", res.solution.makespan}};
+  // A planner that improves on its own (K-ARC's step 8) has recorded its first solution.
+  if (!res.stats.contains("first_solution_time")) {
+    res.stats["first_solution_time"] = res.stats["runtime"]; // the benchmark harness's key (docs/bench.md)
+    res.stats["first_solution"] = {
+        {"runtime", res.stats["runtime"]}, {"cost", res.solution.cost}, {"makespan", res.solution.makespan}};
+  }
   ImproveOptions io;
   io.effortWeight = opts.effortWeight;
   io.maxRounds = opts.improveRounds;
@@ -189,9 +192,12 @@ PlanResult planAndImprove(Planner &planner, const Instance &inst, const PlanOpti
   io.clockOffset = first;
   io.guides = res.guides;
   const ImproveStats st = improveSolution(inst, res.solution, io);
-  res.stats["cost_over_time"] = nlohmann::json::array();
+  if (!res.stats.contains("cost_over_time"))
+    res.stats["cost_over_time"] = nlohmann::json::array();
+  auto &curve = res.stats["cost_over_time"];
   for (const auto &[t, c] : st.costOverTime)
-    res.stats["cost_over_time"].push_back({{"t", t}, {"cost", c}});
+    if (curve.empty() || c < curve.back()["cost"].get<double>()) // a point where the cost fell
+      curve.push_back({{"t", t}, {"cost", c}});
   res.stats["improve"] = {{"rounds", st.rounds},      {"attempts", st.attempts},
                           {"accepted", st.accepted},  {"replanned", st.replanned},
                           {"waits_cut", st.waitsCut}, {"runtime", clock.seconds() - first}};

@@ -66,6 +66,7 @@ bool worthAnother(const std::optional<LastPlanned> &last, const std::vector<Chan
 ReplanStats replanSlowest(const Instance &inst, Solution &sol, const std::vector<GuidePath> &guides,
                           const ReplanOptions &opts) {
   ReplanStats st;
+  const Stopwatch clock;
   const size_t n = inst.robots.size();
   const int threads = resolveThreads(opts.threads);
   const auto batch = static_cast<size_t>(std::max(1, opts.batch));
@@ -93,6 +94,7 @@ ReplanStats replanSlowest(const Instance &inst, Solution &sol, const std::vector
     for (size_t b = 0; b < slow.size() && !opts.deadline.expired(); b += batch) {
       const size_t nb = std::min(batch, slow.size() - b);
       const size_t batchStart = changes.size();
+      const int acceptedBefore = accepted;
       std::vector<std::optional<Trajectory>> cand(nb);
       parallelFor(static_cast<int>(nb), threads, [&](int k) {
         const int i = static_cast<int>(slow[b + static_cast<size_t>(k)]);
@@ -135,6 +137,8 @@ ReplanStats replanSlowest(const Instance &inst, Solution &sol, const std::vector
         }
         accepted += v == Verdict::Kept;
       }
+      if (accepted > acceptedBefore)
+        st.costOverTime.emplace_back(opts.clockOffset + clock.seconds(), sol.cost);
     }
     st.accepted += accepted;
     if (accepted == 0)

@@ -13,6 +13,7 @@
 #include "karc/util/deadline.hpp"
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace karc {
@@ -40,6 +41,7 @@ struct ReplanOptions {
   int batch = 4;
   int threads = 0; ///< 0: all cores
   Deadline deadline = Deadline::never();
+  double clockOffset = 0.0; ///< added to the times of costOverTime (time already spent planning)
 };
 
 struct ReplanStats {
@@ -47,6 +49,8 @@ struct ReplanStats {
   int accepted = 0;   ///< of those, kept (shorter, and the checker accepts the plan with it)
   int skipped = 0;    ///< slow robots not planned again: nothing near what they planned changed
   double saved = 0.0; ///< seconds taken out of the plan's cost
+  /// (seconds since the start, cost) after each batch that kept a change.
+  std::vector<std::pair<double, double>> costOverTime;
 };
 
 /// Plans the slow robots of `sol` (valid for `inst`) again, largest excess over

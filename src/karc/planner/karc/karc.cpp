@@ -13,6 +13,7 @@
 // whole. docs/karc.md describes the whole as built.
 #include "karc/planner/karc/karc.hpp"
 
+#include "karc/check/checker.hpp"
 #include "karc/check/footprint_check.hpp"
 #include "karc/engine/guide/guide.hpp"
 #include "karc/planner/improve/replan.hpp"
@@ -181,6 +182,30 @@ bool construct(KarcRun &run) {
   }
 }
 
+/// The plan as construction left it (Alg. 1 done, waits cut), before step 8 improves it.
+struct FirstSolution {
+  double time;
+  Solution solution;
+};
+
+/// The paper's metric is time to first solution: K-ARC has one at the end of construction,
+/// when it is valid (checked here, after the run's clock stopped, unless step 8 kept nothing
+/// and it is the final answer the checker has just accepted). Stats: `first_solution_time`,
+/// `first_solution` and `cost_over_time` ([{t, cost}], docs/karc.md "Statistics").
+void recordFirstSolution(const Instance &inst, const FirstSolution &first, const ReplanStats &replans,
+                         PlanResult &res) {
+  if (replans.accepted > 0 && !checkSolution(inst, first.solution).valid()) {
+    logLine(LogLevel::Warn, "[karc] the plan before step 8 is not valid: its first solution is the final one");
+    return;
+  }
+  res.stats["first_solution_time"] = first.time;
+  res.stats["first_solution"] = {
+      {"runtime", first.time}, {"cost", first.solution.cost}, {"makespan", first.solution.makespan}};
+  res.stats["cost_over_time"] = nlohmann::json::array({{{"t", first.time}, {"cost", first.solution.cost}}});
+  for (const auto &[t, c] : replans.costOverTime)
+    res.stats["cost_over_time"].push_back({{"t", t}, {"cost", c}});
+}
+
 class KarcPlanner final : public Planner {
 public:
   explicit KarcPlanner(const KarcParams &params) : params_(params) {}
@@ -199,6 +224,7 @@ public:
     const bool ok = segmentGuides(run) && construct(run);
     WaitStats waits;
     ReplanStats replans;
+    std::optional<FirstSolution> first;
     if (ok) {
       for (int i = 0; i < run.n; ++i)
         for (const auto &w : run.done)
@@ -207,6 +233,8 @@ public:
       const Stopwatch sw;
       waits = cutWaits(inst, res.solution, 4, run.deadline);
       run.stats.phases["timing"] += sw.seconds();
+      res.solution.updateCost();
+      first = FirstSolution{run.clock.seconds(), res.solution};
       if (opts.replanSlowest) {
         // What sets the makespan, planned again against the whole plan (docs/karc.md, step 8).
         const Stopwatch rw;
@@ -218,6 +246,7 @@ public:
         ro.activeDistance = params_.replanActiveDistance;
         ro.threads = run.threads;
         ro.deadline = run.deadline;
+        ro.clockOffset = run.clock.seconds();
         replans = replanSlowest(inst, res.solution, run.segments->guides(), ro);
         run.stats.phases["replan"] += rw.seconds();
         run.log("slowest robots planned again: " + std::to_string(replans.accepted) + " of " +
@@ -235,6 +264,8 @@ public:
                                       {"skipped", replans.skipped},
                                       {"saved", replans.saved}};
     finalizeResult(inst, name(), run.clock.seconds(), res);
+    if (res.solution.solved && first)
+      recordFirstSolution(inst, *first, replans, res);
     if (!res.solution.solved)
       res.solution.result.clear();
     return res;
