@@ -1,6 +1,7 @@
 #include "karc/check/checker.hpp"
 #include "karc/engine/kinorrt/kinorrt.hpp"
 #include "karc/io/instance.hpp"
+#include "karc/scenario/scenarios.hpp"
 
 #include "worlds.hpp"
 
@@ -231,6 +232,43 @@ TEST(KinoRrtTree, GrowsAndHandsOutReplayableEdges) {
   const auto eb = b.takeNewEdges();
   ASSERT_EQ(eb.size() + 1, a.size());
   EXPECT_EQ(eb.back().motion.states.back(), a.state(static_cast<int>(a.size()) - 1));
+}
+
+// The quadrotor's goal region asks for near-hover attitude and rates: the feedback candidate
+// of the steering reaches it (uniform constant controls alone did not in 127,747 iterations).
+TEST(KinoRrt, QuadrotorReachesItsHoverGoal) {
+  const Instance inst = makeScenario("quadrotor-cross", 2, "");
+  KinoRrtProblem p;
+  p.env = &inst.env;
+  p.robots = {queryOf(inst, 0)};
+  p.seed = 1;
+  p.maxIterations = 20000;
+  p.deadline = Deadline(60);
+  const KinoRrtResult r = planKinoRrt(p);
+  expectValid(p, r);
+  EXPECT_LE(p.robots[0].model->distance(r.trajs[0].states.back(), p.robots[0].goal), p.robots[0].goalTolerance);
+}
+
+// A quadrotor's tree edges hold the feedback's control at every step (not one constant
+// control): they still replay bit for bit, and the tree reaches the goal region.
+TEST(KinoRrtTree, QuadrotorFeedbackEdgesReplay) {
+  const Instance inst = makeScenario("quadrotor-cross", 2, "");
+  KinoRrtProblem p;
+  p.env = &inst.env;
+  p.robots = {queryOf(inst, 1)};
+  p.seed = 2;
+  KinoRrtTree tree(p);
+  const Model &m = *p.robots[0].model;
+  EXPECT_GT(tree.grow(4000, Deadline(60.0)), 0);
+  int varying = 0;
+  for (const auto &e : tree.takeNewEdges()) {
+    EXPECT_EQ(e.motion.states.front(), tree.state(e.parent));
+    for (size_t k = 0; k < e.motion.steps(); ++k)
+      EXPECT_EQ(m.step(e.motion.states[k], e.motion.actions[k], e.motion.durations[k]), e.motion.states[k + 1]);
+    EXPECT_EQ(e.motion.states.back(), tree.state(e.node));
+    varying += e.motion.steps() > 1 && e.motion.actions.front() != e.motion.actions.back();
+  }
+  EXPECT_GT(varying, 0);
 }
 
 } // namespace

@@ -90,6 +90,25 @@ TEST(KcbsRrt, Swap2UnicycleSphere) {
   test::expectCbsAnswer(inst, plan(inst, "rrt"));
 }
 
+// The quadrotor's goal region (0.5 in the 12-D state: near hover) is reached by the
+// kinodynamic RRT's feedback steering (engine/kinorrt/feedback.hpp).
+TEST(Kcbs, QuadrotorCross2) {
+  const Instance inst = makeScenario("quadrotor-cross", 2, "quadrotor");
+  test::expectCbsAnswer(inst, plan(inst));
+}
+
+TEST(KcbsRrt, QuadrotorCross2) {
+  const Instance inst = makeScenario("quadrotor-cross", 2, "quadrotor");
+  test::expectCbsAnswer(inst, plan(inst, "rrt"));
+}
+
+TEST(Kcbs, QuadrotorCross4SameAnswerAtAnyThreadCount) {
+  const Instance inst = makeScenario("quadrotor-cross", 4, "quadrotor");
+  const PlanResult a = plan(inst, "sipp", 1, 2), b = plan(inst, "sipp", 2, 2);
+  test::expectCbsAnswer(inst, a);
+  test::expectSameAnswer(a, b);
+}
+
 // With a merge bound of 1 the first conflict of a pair merges it: the pair is planned by
 // the composite RRT, and the answer is still checked.
 TEST(KcbsRrt, MergeBoundMergesThePair) {

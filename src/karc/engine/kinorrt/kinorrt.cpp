@@ -1,6 +1,7 @@
 // Kinodynamic RRT (LaValle & Kuffner 2001) on OMPL's control module (control::RRT with its
 // own seeded RNGs). The state is every robot's model state plus the absolute time; a tree
-// edge holds one control for 1..10 Euler steps of exactly 0.1 s, and every step is checked
+// edge holds one control (or, for a quadrotor, a feedback law: feedback.hpp) for 1..10
+// Euler steps of exactly 0.1 s, and every step is checked
 // exactly as the solution checker will see it: the footprint moves straight during a step
 // (obstacles via segment distance, or for a box footprint the checker's own swept-footprint
 // test; keep-outs and the other robots via the closed-form closest approach of linear
@@ -82,7 +83,7 @@ std::vector<Trajectory> replay(const Layout &l, oc::PathControl &path) {
     const double *uv = controls[c]->as<oc::RealVectorControlSpace::ControlType>()->values;
     for (long n = std::lround(durations[c] / kDt); n > 0; --n)
       for (size_t i = 0; i < l.size(); ++i)
-        trajs[i].push(l.model(i), l.control(uv, i), kDt);
+        trajs[i].push(l.model(i), l.control(uv, i, trajs[i].states.back()), kDt);
   }
   return trajs;
 }
@@ -125,6 +126,11 @@ struct RrtSetup {
       for (int k = 0; k < m.controlDim(); ++k) {
         ub.setLow(layout.uOff[i] + k, m.controlLower()[k]);
         ub.setHigh(layout.uOff[i] + k, m.controlUpper()[k]);
+      }
+      // The feedback flag and rest state (never sampled: the directed sampler sets them).
+      for (int k = m.controlDim(); k < layout.controlBlock(i); ++k) {
+        ub.setLow(layout.uOff[i] + k, -1.0);
+        ub.setHigh(layout.uOff[i] + k, 1.0);
       }
     }
     cspace->setBounds(ub);
@@ -268,9 +274,8 @@ std::vector<KinoRrtTree::Edge> KinoRrtTree::takeNewEdges() {
     e.parent = m.index.at(parent);
     e.node = static_cast<int>(m.states.size());
     e.motion.states = {m.states[static_cast<size_t>(e.parent)]};
-    const Vec u = l.control(control, 0);
     for (unsigned n = 0; n < steps; ++n)
-      e.motion.push(model, u, kDt);
+      e.motion.push(model, l.control(control, 0, e.motion.states.back()), kDt);
     m.index[motion] = e.node;
     m.states.push_back(e.motion.states.back());
     out.push_back(std::move(e));

@@ -60,8 +60,9 @@ KinoRrtResult planKinoRrt(const KinoRrtProblem &problem);
 /// part). Growth counts extensions, not seconds: the same calls give the same tree.
 class KinoRrtTree {
 public:
-  /// An edge of the tree: `node`'s control replayed from its parent's state with Model::step,
-  /// so motion.states.front() is the parent's state and motion.states.back() `node`'s, bit for bit.
+  /// An edge of the tree: `node`'s control (a feedback edge's evaluated at every step)
+  /// replayed from its parent's state with Model::step, so motion.states.front() is the
+  /// parent's state and motion.states.back() `node`'s, bit for bit.
   struct Edge {
     int parent = -1, node = -1; ///< node indices; node 0 is the start
     Trajectory motion;

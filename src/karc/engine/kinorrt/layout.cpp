@@ -24,7 +24,8 @@ Layout::Layout(const KinoRrtProblem &p) : pb(&p) {
     for (int k : q.model->angleIndices())
       angle[static_cast<size_t>(xDim + k)] = 1;
     xDim += q.model->stateDim();
-    uDim += q.model->controlDim();
+    feedback.push_back(steersByFeedback(*q.model) ? std::make_shared<const RestFeedback>(*q.model, kDt) : nullptr);
+    uDim += controlBlock(feedback.size() - 1);
     const bool disc = q.footprint.isDiscOfRadius();
     cover.push_back(disc ? std::vector<FootprintPart>{} : q.footprint.cover().parts);
     shape.push_back(q.shape());
@@ -33,6 +34,27 @@ Layout::Layout(const KinoRrtProblem &p) : pb(&p) {
   brakes = p.restAtEnd;
   for (const auto &q : p.robots)
     brakes = brakes && q.model->brakeControl(q.model->restState(Eigen::Vector3d::Zero(), 0.0), kDt).has_value();
+}
+
+Vec Layout::blockControl(const double *b, size_t i, const Vec &x) const {
+  const int c = model(i).controlDim();
+  if (feedback[i] && b[c] > 0.5)
+    return feedback[i]->control(x, Eigen::Map<const Vec>(b + c + 1, model(i).stateDim()));
+  return Eigen::Map<const Vec>(b, c);
+}
+
+Vec Layout::constantBlock(size_t i, const Vec &c) const {
+  Vec b = Vec::Zero(controlBlock(i));
+  b.head(c.size()) = c;
+  return b;
+}
+
+Vec Layout::feedbackBlock(size_t i, const Vec &ref) const {
+  const int c = model(i).controlDim();
+  Vec b = Vec::Zero(controlBlock(i));
+  b[c] = 1.0;
+  b.tail(ref.size()) = ref;
+  return b;
 }
 
 Motion Layout::motion(size_t i, const std::vector<Vec> &xs, const std::vector<double> &ts) const {

@@ -7,10 +7,12 @@
 // covering discs, and for a box the checker's exact footprint test).
 #pragma once
 
+#include "karc/engine/kinorrt/feedback.hpp"
 #include "karc/engine/kinorrt/kinorrt.hpp"
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -38,6 +40,10 @@ struct Layout {
   std::vector<Footprint> shape;
   /// Robots end at rest: restAtEnd, and every model has a braking law (Model::brakeControl).
   bool brakes = false;
+  /// Per robot: its rest feedback where it is steered by feedback too (steersByFeedback),
+  /// else null. Such a robot's block of the joint control vector is its control, a flag and
+  /// a rest state: flag 1 means "the feedback towards that rest state, at every step".
+  std::vector<std::shared_ptr<const RestFeedback>> feedback;
 
   explicit Layout(const KinoRrtProblem &p);
   size_t size() const { return pb->robots.size(); }
@@ -45,7 +51,15 @@ struct Layout {
   const Model &model(size_t i) const { return *pb->robots[i].model; }
 
   Vec state(const double *v, size_t i) const { return Eigen::Map<const Vec>(v + xOff[i], model(i).stateDim()); }
-  Vec control(const double *u, size_t i) const { return Eigen::Map<const Vec>(u + uOff[i], model(i).controlDim()); }
+  /// Size of robot i's block of the joint control vector.
+  int controlBlock(size_t i) const { return model(i).controlDim() + (feedback[i] ? 1 + model(i).stateDim() : 0); }
+  /// The control robot i applies at state x under its block of a joint control.
+  Vec blockControl(const double *block, size_t i, const Vec &x) const;
+  /// The control robot i applies at state x under the joint control u.
+  Vec control(const double *u, size_t i, const Vec &x) const { return blockControl(u + uOff[i], i, x); }
+  /// Robot i's block for the constant control c, and for the feedback towards rest state ref.
+  Vec constantBlock(size_t i, const Vec &c) const;
+  Vec feedbackBlock(size_t i, const Vec &ref) const;
 
   /// Whether bounded keep-out k applies to robot i.
   bool applies(const BoundedKeepOut &k, size_t i) const { return k.robot < 0 || static_cast<size_t>(k.robot) == i; }

@@ -18,7 +18,7 @@ void EulerPropagator::propagate(const ob::State *from, const oc::Control *u, dou
   bool ok = !std::isnan(t);
   for (long n = std::max(1L, std::lround(duration / kDt)); n > 0 && ok; --n) {
     for (size_t i = 0; i < l_.size(); ++i)
-      y[i] = l_.model(i).step(x[i], l_.control(uv, i), kDt);
+      y[i] = l_.model(i).step(x[i], l_.control(uv, i, x[i]), kDt);
     ok = l_.validStep(x, y, t);
     t += kDt;
     x.swap(y);

@@ -43,26 +43,30 @@ unsigned int PerRobotDirectedSampler::sampleTo(oc::Control *c, const ob::State *
   for (size_t i = 0; i < l_.size(); ++i) {
     const Model &m = l_.model(i);
     const Vec x0 = l_.state(sv, i), target = l_.state(dv, i);
-    auto tryControl = [&](const Vec &u) {
+    // A candidate is a block of the joint control (Layout::controlBlock), applied step by step.
+    auto tryControl = [&](const Vec &block) {
       Vec x = x0;
       for (int d = 1; d <= hi; ++d) {
-        x = m.step(x, u, kDt);
+        x = m.step(x, l_.blockControl(block.data(), i, x), kDt);
         // The first candidate is always kept, so that every d has a control.
         if (const double e = m.difference(x, target).squaredNorm();
             d >= lo && (e < best[i][d] || bestU[i][d].size() == 0)) {
           best[i][d] = e;
-          bestU[i][d] = u;
+          bestU[i][d] = block;
         }
       }
     };
     if (auto hold = m.holdControl(x0))
-      tryControl(*hold);
+      tryControl(l_.constantBlock(i, *hold));
     Vec u(m.controlDim());
     for (int n = 0; n < kCandidates; ++n) {
       for (Eigen::Index k = 0; k < u.size(); ++k)
         u[k] = rng_.uniformReal(m.controlLower()[k], m.controlUpper()[k]);
-      tryControl(u);
+      tryControl(l_.constantBlock(i, u));
     }
+    // The feedback towards the rest at the target's position and heading (feedback.hpp).
+    if (l_.feedback[i])
+      tryControl(l_.feedbackBlock(i, m.restState(m.position(target), m.heading(target))));
   }
   int steps = lo;
   double bestSum = kInf;
@@ -76,7 +80,7 @@ unsigned int PerRobotDirectedSampler::sampleTo(oc::Control *c, const ob::State *
     }
   }
   for (size_t i = 0; i < l_.size(); ++i)
-    Eigen::Map<Vec>(uv + l_.uOff[i], l_.model(i).controlDim()) = bestU[i][static_cast<size_t>(steps)];
+    Eigen::Map<Vec>(uv + l_.uOff[i], l_.controlBlock(i)) = bestU[i][static_cast<size_t>(steps)];
   return si_->propagateWhileValid(source, c, steps, dest);
 }
 

@@ -35,9 +35,10 @@ private:
   const Layout &l_;
 };
 
-/// Per robot, the best of kCandidates uniform controls and the hold control towards the
-/// target, for the number of steps (1..10) at which the robots together come closest;
-/// then propagated while valid, as OMPL's SimpleDirectedControlSampler does. The robots'
+/// Per robot, the best of kCandidates uniform controls, the hold control and, for a robot
+/// steered by feedback (feedback.hpp), the feedback towards the rest at the target's
+/// position and heading, for the number of steps (1..10) at which the robots together come
+/// closest; then propagated while valid, as OMPL's SimpleDirectedControlSampler does. The robots'
 /// dynamics are independent, so the per-robot choices combine.
 class PerRobotDirectedSampler : public oc::DirectedControlSampler {
 public:
