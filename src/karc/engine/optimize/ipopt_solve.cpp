@@ -154,7 +154,7 @@ SolveOutcome solveNlp(NlpSetup setup, const OptimizeProblem &p, LinearSolver sol
 bool kktSolverBuilt() { return true; }
 FactorisationCounts factorisationCounts() {
   const kkt::Counts c = kkt::counts();
-  return {c.kktFactorisations, c.mumpsFactorisations};
+  return {c.kktFactorisations, c.mumpsFactorisations, c.refusals, c.accuracyRequests};
 }
 #else
 bool kktSolverBuilt() { return false; }

@@ -183,8 +183,10 @@ enum class LinearSolver {
 bool kktSolverBuilt();
 /// KKT factorisations through the MA57 seam since the start of the program (zero without it).
 struct FactorisationCounts {
-  long kkt = 0;   ///< by KktSolver
-  long mumps = 0; ///< by MUMPS behind the seam (KktSolver refused, or accuracy was asked for)
+  long kkt = 0;              ///< by KktSolver
+  long mumps = 0;            ///< by MUMPS behind the seam (KktSolver refused, or accuracy was asked for)
+  long refusals = 0;         ///< matrices KktSolver refused (each then factorised by MUMPS)
+  long accuracyRequests = 0; ///< solves moved to MUMPS for good by IPOPT's raised pivot tolerance
 };
 FactorisationCounts factorisationCounts();
 

@@ -16,6 +16,7 @@
 #include "karc/check/checker.hpp"
 #include "karc/check/footprint_check.hpp"
 #include "karc/engine/guide/guide.hpp"
+#include "karc/engine/optimize/trajectory_nlp.hpp"
 #include "karc/planner/improve/replan.hpp"
 #include "karc/planner/improve/waits.hpp"
 #include "karc/planner/karc/run.hpp"
@@ -212,6 +213,7 @@ public:
   std::string name() const override { return "karc"; }
 
   PlanResult solve(const Instance &inst, const PlanOptions &opts) override {
+    const detail::FactorisationCounts factorisedBefore = detail::factorisationCounts();
     KarcRun run(inst, opts, params_);
     if (logEnabled(LogLevel::Info)) {
       std::string line = "parameters:";
@@ -259,6 +261,12 @@ public:
     res.stats = run.stats.toJson();
     res.stats["waits_cut"] = waits.cut;
     res.stats["wait_saved"] = waits.saved;
+    const detail::FactorisationCounts factorised = detail::factorisationCounts();
+    res.stats["factorisations"] = {
+        {"kkt", factorised.kkt - factorisedBefore.kkt},
+        {"mumps", factorised.mumps - factorisedBefore.mumps},
+        {"refusals", factorised.refusals - factorisedBefore.refusals},
+        {"accuracy_requests", factorised.accuracyRequests - factorisedBefore.accuracyRequests}};
     res.stats["slowest_replanned"] = {{"attempts", replans.attempts},
                                       {"accepted", replans.accepted},
                                       {"skipped", replans.skipped},

@@ -94,7 +94,9 @@ TEST(Ma57Seam, FactorisesAndSolvesThroughIpoptsLoader) {
   EXPECT_FALSE(scope.deadlineHit());
 }
 
-TEST(Ma57Seam, SingularMatrixGoesToMumpsWhichReportsIt) {
+// A matrix KktSolver refuses is reported singular (IPOPT then regularises it) four times in
+// a row; the fifth goes to MUMPS, which finds this one singular too.
+TEST(Ma57Seam, RefusedMatrixIsReportedSingularThenGoesToMumps) {
   const Kkt k = makeKkt(6, 3, 1.0);
   const int nx = 3 * 6 + 6 + 1, nd = 6;
   // The multipliers' diagonal is in the structure (zero here), as where IPOPT puts delta_c.
@@ -106,7 +108,11 @@ TEST(Ma57Seam, SingularMatrixGoesToMumpsWhichReportsIt) {
   FakeIpopt ipopt(s);
   ASSERT_EQ(ipopt.analyse(), 0);
   const Counts before = counts();
-  EXPECT_EQ(ipopt.factorise(s.a), 4); // MA57's "singular": IPOPT perturbs the matrix
+  for (int attempt = 0; attempt < 4; ++attempt)
+    EXPECT_EQ(ipopt.factorise(s.a), 4); // MA57's "singular": IPOPT perturbs the matrix
+  EXPECT_EQ(counts().mumpsFactorisations, before.mumpsFactorisations);
+  EXPECT_EQ(counts().refusals, before.refusals + 4);
+  EXPECT_EQ(ipopt.factorise(s.a), 4);
   EXPECT_EQ(counts().mumpsFactorisations, before.mumpsFactorisations + 1);
   // The perturbed matrix, of the same structure, is KktSolver's again.
   Kkt perturbed = s;
@@ -144,6 +150,9 @@ TEST(Ma57Seam, SolverObjectsKeepTheirOwnFactors) {
   ASSERT_EQ(first.analyse(), 0);
   ASSERT_EQ(second.analyse(), 0);
   ASSERT_EQ(first.factorise(a.a), 0);
+  // KktSolver refuses the badly scaled one: reported singular four times, then MUMPS's.
+  for (int attempt = 0; attempt < 4; ++attempt)
+    ASSERT_EQ(second.factorise(b.a), 4);
   ASSERT_EQ(second.factorise(b.a), 0);
   EXPECT_LT(solveResidual(first, a), 1e-10);
   EXPECT_LT(solveResidual(second, b), 1e-10);

@@ -32,13 +32,19 @@ constexpr int kMemPercent = 5, kMemRetries = 20;
 // 1500 rows are about 1e9 flops, well under a second; larger, the factorisation fails
 // (IPOPT ends that solve with an error) instead of outlasting the time limit.
 constexpr int kMaxRetryFront = 1500;
+
+// Matrices KktSolver refuses in a row that are reported singular, so that IPOPT regularises
+// them (its constraint perturbation delta_c and growing Hessian perturbations delta_w,
+// first_hessian_perturbation 1e-4 times 100, then times 8) before MUMPS factorises one
+// with dynamic pivoting (docs/optimizer.md).
+constexpr int kSingularReports = 4;
 // A MUMPS factorisation is not interruptible either: it starts only when its operation count,
 // as MUMPS's analysis estimates it (RINFOG(1)), fits in the time left at this rate (flop/s),
 // about a seventh of what Debian's reference BLAS did on that front (some 3.8e10 flops in 26 s
 // on a loaded machine), so that a factorisation started before the deadline ends near it.
 constexpr double kMumpsFlopRate = 2e8;
 
-std::atomic<long> kktCount{0}, mumpsCount{0};
+std::atomic<long> kktCount{0}, mumpsCount{0}, refusalCount{0}, accuracyCount{0};
 thread_local Scope *current = nullptr;
 
 /// One MUMPS instance, every call under mumpsMutex().
@@ -134,6 +140,7 @@ struct Scope::Instance {
   bool kktUsable = false; ///< analysed by KktSolver and no accuracy request since
   double pivtol = 0.0;    ///< the pivot tolerance of the first factorisation
   bool lastByKkt = false; ///< the current factorisation is KktSolver's
+  int refusedInARow = 0;  ///< matrices KktSolver refused since its or MUMPS's last factorisation
   std::unique_ptr<Mumps> mumps;
 };
 
@@ -221,12 +228,15 @@ void ma57bd(int *, int *, double *a, double *fact, int *, int *, int *, int *, i
   in->lastByKkt = false;
   // A pivot tolerance above the first one: IPOPT asks for more accuracy than KktSolver's
   // static pivot order promises, so this solver object stays with MUMPS from now on.
-  if (in->kktUsable && in->pivtol != 0.0 && cntl[0] != in->pivtol)
+  if (in->kktUsable && in->pivtol != 0.0 && cntl[0] != in->pivtol) {
     in->kktUsable = false;
+    accuracyCount.fetch_add(1, std::memory_order_relaxed);
+  }
   if (in->pivtol == 0.0)
     in->pivtol = cntl[0];
   if (in->kktUsable) {
     if (in->kkt.factor(a, Access::deadline())) {
+      in->refusedInARow = 0;
       in->lastByKkt = true;
       info[23] = in->kkt.negativeEigenvalues();
       kktCount.fetch_add(1, std::memory_order_relaxed);
@@ -236,11 +246,20 @@ void ma57bd(int *, int *, double *a, double *fact, int *, int *, int *, int *, i
       info[0] = kError;
       return;
     }
+    refusalCount.fetch_add(1, std::memory_order_relaxed);
+    // Reported as singular: IPOPT regularises the system (delta_c, then a growing delta_w)
+    // and KktSolver factorises the regularised one, cheaper than MUMPS by ten and not
+    // serialised; MUMPS only when that many regularisations in a row did not help.
+    if (++in->refusedInARow <= kSingularReports) {
+      info[0] = kSingular;
+      return;
+    }
   }
   if (!in->mumps)
     in->mumps = std::make_unique<Mumps>(in->n, in->irn, in->jcn);
   int negative = 0;
   info[0] = in->mumps->factorise(a, cntl[0], negative, [](double flops) { return Access::lateFor(flops); });
+  in->refusedInARow = 0;
   info[23] = negative;
   mumpsCount.fetch_add(1, std::memory_order_relaxed);
 }
@@ -286,6 +305,6 @@ Scope::Scope(int multipliers, const Deadline &deadline)
 
 Scope::~Scope() { current = previous_; }
 
-Counts counts() { return {kktCount.load(), mumpsCount.load()}; }
+Counts counts() { return {kktCount.load(), mumpsCount.load(), refusalCount.load(), accuracyCount.load()}; }
 
 } // namespace karc::kkt

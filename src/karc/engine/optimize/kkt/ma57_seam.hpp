@@ -56,6 +56,8 @@ private:
 struct Counts {
   long kktFactorisations = 0;   ///< done by KktSolver
   long mumpsFactorisations = 0; ///< done by MUMPS (KktSolver refused, or accuracy was asked for)
+  long refusals = 0;            ///< matrices KktSolver refused (cancellation or growth)
+  long accuracyRequests = 0;    ///< solver objects moved to MUMPS because IPOPT raised the pivot tolerance
 };
 Counts counts();
 
