@@ -112,7 +112,7 @@ if(KARC_BUILD_TESTS)
   # ctest labels (ctest -L LABEL), one per test, by test suite: unit (in-process, seconds in
   # all), cli (runs the karc executable), planner (plans real multi-robot problems) and browser
   # (the viewer in headless Chromium) -- the slow ones. A suite not listed here is unit.
-  set(KARC_SUITES_planner Karc PrioritizedOpt DecoupledRrt CompositeRrt NaiveRrt Kcbs KcbsRrt Cbmpc DynobenchModels
+  set(KARC_SUITES_planner Karc GiveWay PrioritizedOpt DecoupledRrt CompositeRrt NaiveRrt Kcbs KcbsRrt Cbmpc DynobenchModels
       PlannerProgress Improve FreeFlow)
   set(KARC_SUITES_cli CliCheck CliScenarioRender TinySweep SweepLimits SweepCli)
   set(KARC_SUITES_browser Browser Report)

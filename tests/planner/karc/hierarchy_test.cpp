@@ -91,12 +91,17 @@ TEST(KarcHierarchy, AllLevelsFail) {
 
 TEST(KarcHierarchy, DefaultLevels) {
   const Hierarchy h = defaultHierarchy(KarcParams{});
-  ASSERT_EQ(h.size(), 3u);
+  ASSERT_EQ(h.size(), 4u);
   EXPECT_EQ(h[0]->name(), "prioritized-opt");
-  EXPECT_EQ(h[1]->name(), "decoupled-rrt");
-  EXPECT_EQ(h[2]->name(), "composite-rrt");
-  // The composite level is for groups: a single robot is left to the others.
-  EXPECT_EQ(h[2]->solve(Subproblem{}).outcome, Outcome::Failed);
+  EXPECT_EQ(h[1]->name(), "give-way");
+  EXPECT_EQ(h[2]->name(), "decoupled-rrt");
+  EXPECT_EQ(h[3]->name(), "composite-rrt");
+  // Only the sampling levels' answers are shortened before splicing.
+  EXPECT_FALSE(h[0]->wanders() || h[1]->wanders());
+  EXPECT_TRUE(h[2]->wanders() && h[3]->wanders());
+  // The give-way and composite levels are for groups: a single robot is left to the others.
+  EXPECT_EQ(h[1]->solve(Subproblem{}).outcome, Outcome::Failed);
+  EXPECT_EQ(h[3]->solve(Subproblem{}).outcome, Outcome::Failed);
 }
 
 /// Two unicycles crossing an empty 6 x 6 field, each with a straight guide at cruise speed.
@@ -117,7 +122,7 @@ TEST(KarcHierarchy, ShortenMembersKeepsAnRrtAnswerValidAndShortensIt) {
   env.max = {6, 6, 0};
   const Subproblem sp = crossing(env);
   const Hierarchy h = defaultHierarchy(KarcParams{});
-  LevelResult rrt = h[1]->solve(sp); // decoupled RRT
+  LevelResult rrt = h[2]->solve(sp); // decoupled RRT
   ASSERT_EQ(rrt.outcome, Outcome::Solved);
   std::vector<Trajectory> trajs = rrt.trajs;
   double saved = 0.0;

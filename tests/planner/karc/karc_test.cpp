@@ -59,6 +59,18 @@ TEST(Karc, OpenCross4SecondOrderUnicycle) {
   expectSolved(inst, plan(inst));
 }
 
+// Pocket 4 (docs/scenarios.md): two queues of two meet head-on in a 1 m corridor with two
+// side pockets. The first conflict's two robots cannot be solved among the other two (one
+// of them would have to let its own queue's robot pass); the group grows to all four once
+// the window spans the whole problem, and the give-way level parks one queue in the
+// pockets while the other passes.
+TEST(Karc, Pocket4ByGivingWay) {
+  const Instance inst = makeScenario("pocket", 4, "unicycle1");
+  const PlanResult r = plan(inst);
+  expectSolved(inst, r);
+  EXPECT_GE(r.stats["solved_by"]["give-way"].get<int>(), 1);
+}
+
 TEST(Karc, ClutteredCross4) {
   const Instance inst = makeScenario("cluttered-cross", 4, "unicycle1");
   expectSolved(inst, plan(inst));

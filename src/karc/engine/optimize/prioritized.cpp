@@ -196,9 +196,9 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p, OrderMemo *me
   return res;
 }
 
-std::optional<Trajectory> optimizeOneAmong(const Environment &env, const RobotQuery &q, std::vector<Vec> warm,
-                                           const std::vector<Motion> &keepOuts, double t0, double beta, bool restAtEnd,
-                                           const Deadline &deadline) {
+PrioritizedResult optimizeOne(const Environment &env, const RobotQuery &q, std::vector<Vec> warm,
+                              const std::vector<Motion> &keepOuts, double t0, double beta, bool restAtEnd,
+                              const Deadline &deadline) {
   PrioritizedProblem p;
   p.env = &env;
   p.robots = {q};
@@ -210,7 +210,13 @@ std::optional<Trajectory> optimizeOneAmong(const Environment &env, const RobotQu
   p.beta = beta;
   p.restAtEnd = restAtEnd;
   p.deadline = deadline;
-  PrioritizedResult r = prioritizedOptimize(p);
+  return prioritizedOptimize(p);
+}
+
+std::optional<Trajectory> optimizeOneAmong(const Environment &env, const RobotQuery &q, std::vector<Vec> warm,
+                                           const std::vector<Motion> &keepOuts, double t0, double beta, bool restAtEnd,
+                                           const Deadline &deadline) {
+  PrioritizedResult r = optimizeOne(env, q, std::move(warm), keepOuts, t0, beta, restAtEnd, deadline);
   if (!r.success)
     return std::nullopt;
   return std::move(r.trajs.front());

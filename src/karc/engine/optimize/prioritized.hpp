@@ -85,8 +85,13 @@ private:
 PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p, OrderMemo *memo = nullptr);
 
 /// One robot among `keepOuts` from t0, warm-started from `warm` (its guide states, the first
-/// its start), as robot 0 of a one-robot prioritizedOptimize with effort weight `beta`;
-/// nullopt when that finds nothing.
+/// its start), as robot 0 of a one-robot prioritizedOptimize with effort weight `beta`:
+/// its whole result (why it failed, the optimiser runs).
+PrioritizedResult optimizeOne(const Environment &env, const RobotQuery &q, std::vector<Vec> warm,
+                              const std::vector<Motion> &keepOuts, double t0, double beta, bool restAtEnd,
+                              const Deadline &deadline);
+
+/// optimizeOne's trajectory; nullopt when it finds nothing.
 std::optional<Trajectory> optimizeOneAmong(const Environment &env, const RobotQuery &q, std::vector<Vec> warm,
                                            const std::vector<Motion> &keepOuts, double t0, double beta, bool restAtEnd,
                                            const Deadline &deadline);

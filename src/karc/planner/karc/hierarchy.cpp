@@ -5,6 +5,7 @@
 #include "karc/engine/guide/guide.hpp"
 #include "karc/engine/kinorrt/kinorrt.hpp"
 #include "karc/engine/optimize/prioritized.hpp"
+#include "karc/planner/karc/give_way.hpp"
 #include "karc/planner/karc/stats.hpp"
 #include "karc/util/parallel.hpp"
 
@@ -128,6 +129,7 @@ class DecoupledRrtLevel final : public SubproblemSolver {
 public:
   explicit DecoupledRrtLevel(const KarcParams &params) : params_(params) {}
   std::string name() const override { return "decoupled-rrt"; }
+  bool wanders() const override { return true; }
 
   LevelResult solve(const Subproblem &sp) override {
     const size_t k = sp.robots.size();
@@ -169,6 +171,7 @@ class CompositeRrtLevel final : public SubproblemSolver {
 public:
   explicit CompositeRrtLevel(const KarcParams &params) : params_(params) {}
   std::string name() const override { return "composite-rrt"; }
+  bool wanders() const override { return true; }
 
   LevelResult solve(const Subproblem &sp) override {
     const size_t k = sp.robots.size();
@@ -193,6 +196,7 @@ private:
 Hierarchy defaultHierarchy(const KarcParams &params) {
   Hierarchy h;
   h.push_back(std::make_unique<PrioritizedLevel>(params));
+  h.push_back(makeGiveWayLevel(params));
   h.push_back(std::make_unique<DecoupledRrtLevel>(params));
   h.push_back(std::make_unique<CompositeRrtLevel>(params));
   return h;

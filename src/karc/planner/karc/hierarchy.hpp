@@ -51,12 +51,15 @@ public:
   virtual ~SubproblemSolver() = default;
   /// Name in the stats' solved_by.
   virtual std::string name() const = 0;
+  /// Its answers wander (a sampling level): shortened before splicing (shortenMembers).
+  virtual bool wanders() const { return false; }
   virtual LevelResult solve(const Subproblem &sp) = 0;
 };
 
 using Hierarchy = std::vector<std::unique_ptr<SubproblemSolver>>;
 
-/// K-ARC's three levels: prioritized-opt, decoupled-rrt, composite-rrt (hierarchy.cpp).
+/// K-ARC's four levels: prioritized-opt, give-way (give_way.hpp), decoupled-rrt,
+/// composite-rrt (hierarchy.cpp).
 Hierarchy defaultHierarchy(const KarcParams &params);
 
 struct HierarchyResult {

@@ -70,6 +70,11 @@ struct KarcParams {
   /// cross widened its first subproblem to the whole problem at once.
   int maxGroupWithBlockers = 8;
   int maxBlockerRounds = 3;
+  /// Once a failed subproblem spans the whole problem, the robots its members run into join
+  /// it (before the budgets grow), up to this group size; >= 2. Set by hand: pocket 4's
+  /// first conflict (two robots) can be solved only by the whole team of 4, pocket 10's
+  /// only by the whole team of 10 (8 left it unsolved).
+  int maxGrownGroup = 16;
 
   // --- Alg. 2: the solver hierarchy's budgets (s; `scale` doubles once the window spans
   // the whole problem) ------------------------------------------------------------------
@@ -98,6 +103,12 @@ struct KarcParams {
   /// rotations (half of the index order, half of its reverse); >= 1 and >= 2. Set by hand.
   int maxPermutedGroup = 3;
   int maxOrders = 8;
+
+  // --- Alg. 2: the give-way level (give_way.hpp, docs/karc.md "Giving way") -----------------
+  /// Groups of up to this many robots try every set of yielders (2^k - 2 sets) after the
+  /// two opposed sides; larger groups only the sides; >= 2. Set by hand (pocket 4's group
+  /// is the whole team of 4; 2^6 - 2 = 62 sets already take tens of seconds).
+  int maxGiveWayGroup = 4;
 
   // --- After assembly: the slowest robots planned again (PlanOptions::replanSlowest) ------
   /// A robot is planned again when its duration exceeds replanRatio times its guide at top

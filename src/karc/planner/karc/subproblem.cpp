@@ -71,6 +71,35 @@ bool adapt(KarcRun &run, Window &w, std::set<int> &group) {
   return changed;
 }
 
+/// ARC's growth of a subproblem by robots (ARC adjusts "the number of robots involved", the
+/// K-ARC paper, Sec. I; karc's own in K-ARC, whose Alg. 2 only widens): once the window
+/// spans the whole problem, the robots outside the group that a member's trajectory runs
+/// into join it, earliest conflict first, up to maxGrownGroup robots. Returns how many joined.
+int grow(KarcRun &run, const Window &w, std::set<int> &group) {
+  const auto ms = w.motions(run.inst);
+  const double to = run.segments->isLast(w.e) ? 1e300 : w.t0 + w.duration();
+  std::vector<std::pair<double, int>> hits;
+  for (int c = 0; c < run.n; ++c) {
+    if (group.count(c))
+      continue;
+    double first = 1e300;
+    for (int a : group)
+      if (const auto k = firstConflict(ms[static_cast<size_t>(a)], ms[static_cast<size_t>(c)], w.t0, to))
+        first = std::min(first, k->time);
+    if (first < 1e300)
+      hits.emplace_back(first, c);
+  }
+  std::sort(hits.begin(), hits.end());
+  int joined = 0;
+  for (const auto &[t, c] : hits) {
+    if (group.size() >= static_cast<size_t>(run.params.maxGrownGroup))
+      break;
+    group.insert(c);
+    ++joined;
+  }
+  return joined;
+}
+
 } // namespace
 
 std::set<int> goalBlockers(const KarcRun &run, const Window &w, const std::set<int> &group, double extra) {
@@ -134,7 +163,7 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
       run.stats.timedWarmStarts += r.timedWarmStarts;
       for (size_t l = 0; l < r.budgetsReached.size(); ++l)
         run.stats.levelBudgetsReached[l] += r.budgetsReached[l];
-      if (r.level > 0 && run.opts.shortenRrt) {
+      if (r.level >= 0 && run.levels[static_cast<size_t>(r.level)]->wanders() && run.opts.shortenRrt) {
         double saved = 0.0;
         int reached = 0;
         const int n = shortenMembers(sp, r.trajs, run.params.optimizeBudget, saved, reached);
@@ -157,10 +186,14 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
       if (r.hopeless)
         run.log("    a goal region stays occupied: adapting at once");
     }
-    // Alg. 2 line 10: widen the subproblem; when it spans the whole problem, retry
-    // with larger budgets until the time limit.
-    if (!adapt(run, w, group))
-      scale *= run.params.scaleGrowth;
+    // Alg. 2 line 10: widen the subproblem; when it spans the whole problem, grow it by
+    // the robots its members run into, else retry with larger budgets until the time limit.
+    if (!adapt(run, w, group)) {
+      if (const int joined = grow(run, w, group); joined > 0)
+        run.log("  robots the group runs into join it: " + std::to_string(joined));
+      else
+        scale *= run.params.scaleGrowth;
+    }
     ++adaptations;
     ++run.stats.adaptations;
     run.log("  adapted to segments " + std::to_string(w.s) + "-" + std::to_string(w.e) + ", " +
