@@ -234,14 +234,18 @@ TEST(KinoRrtTree, GrowsAndHandsOutReplayableEdges) {
   EXPECT_EQ(eb.back().motion.states.back(), a.state(static_cast<int>(a.size()) - 1));
 }
 
+/// One robot of a quadrotor scenario alone (inst outlives the problem).
+KinoRrtProblem quadrotorAlone(const Instance &inst, int robot, unsigned seed) {
+  KinoRrtProblem p = problemIn(inst.env, {queryOf(inst, robot)});
+  p.seed = seed;
+  return p;
+}
+
 // The quadrotor's goal region asks for near-hover attitude and rates: the feedback candidate
 // of the steering reaches it (uniform constant controls alone did not in 127,747 iterations).
 TEST(KinoRrt, QuadrotorReachesItsHoverGoal) {
   const Instance inst = makeScenario("quadrotor-cross", 2, "");
-  KinoRrtProblem p;
-  p.env = &inst.env;
-  p.robots = {queryOf(inst, 0)};
-  p.seed = 1;
+  KinoRrtProblem p = quadrotorAlone(inst, 0, 1);
   p.maxIterations = 20000;
   p.deadline = Deadline(60);
   const KinoRrtResult r = planKinoRrt(p);
@@ -253,12 +257,8 @@ TEST(KinoRrt, QuadrotorReachesItsHoverGoal) {
 // control): they still replay bit for bit, and the tree reaches the goal region.
 TEST(KinoRrtTree, QuadrotorFeedbackEdgesReplay) {
   const Instance inst = makeScenario("quadrotor-cross", 2, "");
-  KinoRrtProblem p;
-  p.env = &inst.env;
-  p.robots = {queryOf(inst, 1)};
-  p.seed = 2;
-  KinoRrtTree tree(p);
-  const Model &m = *p.robots[0].model;
+  KinoRrtTree tree(quadrotorAlone(inst, 1, 2));
+  const Model &m = *inst.robots[1].model;
   EXPECT_GT(tree.grow(4000, Deadline(60.0)), 0);
   int varying = 0;
   for (const auto &e : tree.takeNewEdges()) {
@@ -269,6 +269,15 @@ TEST(KinoRrtTree, QuadrotorFeedbackEdgesReplay) {
     varying += e.motion.steps() > 1 && e.motion.actions.front() != e.motion.actions.back();
   }
   EXPECT_GT(varying, 0);
+}
+
+// The quadrotor inlet leaves the centre 0.3 m of play in the corridor: samples inside the
+// walls drew robot 0's tree (seed 1) into them (no goal node in 30,000 extensions); its
+// samples are drawn in free space, and the tree reaches the corridor's far end.
+TEST(KinoRrtTree, QuadrotorInletTreeReachesTheFarEnd) {
+  const Instance inst = makeScenario("quadrotor-inlet", 2, "");
+  KinoRrtTree tree(quadrotorAlone(inst, 0, 1));
+  EXPECT_GT(tree.grow(3000, Deadline(60.0)), 0);
 }
 
 } // namespace

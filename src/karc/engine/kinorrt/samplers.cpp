@@ -11,8 +11,23 @@ constexpr int kCandidates = 8;         ///< random controls tried per robot and 
 constexpr double kRobotGoalBias = 0.2; ///< one robot's goal, independently per robot
 constexpr double kNearGoalMode = 0.2;  ///< every robot at or near its goal
 constexpr double kNearGoal = 0.5;      ///< half width of "near" in every state component
+constexpr int kFreeTries = 100;        ///< position draws for a sample in free space
 
 } // namespace
+
+void GoalBiasedSampler::sampleFreePosition(double *v, size_t i, const ob::RealVectorBounds &b) {
+  const RobotQuery &q = l_.pb->robots[i];
+  const size_t at = static_cast<size_t>(l_.xOff[i]), w = static_cast<size_t>(q.model->workspaceDim());
+  const auto free = [&] {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < w; ++k)
+      p[static_cast<Eigen::Index>(k)] = v[at + k];
+    return l_.pb->env->inside(p) && l_.pb->env->collidingObstacle(p, q.radius) < 0;
+  };
+  for (int n = 0; n < kFreeTries && !free(); ++n)
+    for (size_t j = at; j < at + w; ++j)
+      v[j] = rng_.uniformReal(b.low[j], b.high[j]);
+}
 
 void GoalBiasedSampler::sampleUniform(ob::State *state) {
   ob::RealVectorStateSampler::sampleUniform(state);
@@ -21,8 +36,11 @@ void GoalBiasedSampler::sampleUniform(ob::State *state) {
   const bool nearMode = rng_.uniform01() < kNearGoalMode;
   for (size_t i = 0; i < l_.size(); ++i) {
     const bool goal = rng_.uniform01() < (nearMode ? 0.5 : kRobotGoalBias);
-    if (!goal && !nearMode)
+    if (!goal && !nearMode) {
+      if (l_.feedback[i])
+        sampleFreePosition(v, i, b);
       continue;
+    }
     const Vec &g = l_.pb->robots[i].goal;
     for (int k = 0; k < l_.model(i).stateDim(); ++k) {
       const size_t j = static_cast<size_t>(l_.xOff[i] + k);

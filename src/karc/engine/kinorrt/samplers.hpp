@@ -32,6 +32,10 @@ public:
   void sampleUniform(ob::State *state) override;
 
 private:
+  /// Robot i's position part of v, when its footprint's disc there is not free, drawn again
+  /// until it is (at most kFreeTries draws): for a robot steered by feedback, which flies
+  /// towards the sampled position (into a wall, were it inside one).
+  void sampleFreePosition(double *v, size_t i, const ob::RealVectorBounds &b);
   const Layout &l_;
 };
 
