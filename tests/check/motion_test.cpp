@@ -1,5 +1,6 @@
 #include "karc/check/motion.hpp"
 
+#include "karc/check/footprint_check.hpp"
 #include "karc/model/model.hpp"
 
 #include <gtest/gtest.h>
@@ -172,6 +173,71 @@ TEST(Motion, TurningCoverDiscsGrowByTheirSagitta) {
   const double offset = std::abs(f.cover().parts[0].offset.x());
   EXPECT_NEAR(a.cover[0].radius, f.coverRadius() + offset * (1 - std::cos(0.5 * turn)), 1e-12);
   EXPECT_NEAR(a.cover[1].radius, f.coverRadius(), 1e-12); // the middle disc does not move
+}
+
+/// Two 0.5 x 0.25 m boxes nose to tail, 0.056 m apart (db-CBS gen_p10_n16_0, robots 4 and
+/// 15 at their starts): the end cover discs reach 0.067 m beyond each box, so the cover discs
+/// overlap though the boxes do not. firstFootprintConflict lets the exact footprints decide
+/// there: no conflict while they stand or part, the contact when one drives into the other.
+TEST(Motion, NoseToTailBoxesAreJudgedByTheirFootprintsWhereTheirCoverDiscsMeet) {
+  const Model &m = *makeModel("unicycle_first_order_0");
+  const Footprint &f = m.footprint();
+  const Motion rear = motionOf(m, f, path({pose(0, 0, 0)}, 0.1), m.radius());
+  const Motion front = motionOf(m, f, path({pose(0.556, 0, 0)}, 0.1), m.radius());
+  ASSERT_TRUE(rear.body && front.body);
+  EXPECT_TRUE(firstConflict(rear, front).has_value());
+  EXPECT_FALSE(firstFootprintConflict(rear, front).has_value());
+  const Motion leaving = motionOf(m, f, path({pose(0.556, 0, 0), pose(1.556, 0, 0)}, 2.0), m.radius());
+  EXPECT_FALSE(firstFootprintConflict(rear, leaving).has_value());
+  // Backing into the rear box at 0.156 m/s: the boxes touch at t = 0.056 / 0.156.
+  const Motion backing = motionOf(m, f, path({pose(0.556, 0, 0), pose(0.4, 0, 0)}, 1.0), m.radius());
+  const auto c = firstFootprintConflict(rear, backing);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_NEAR(c->time, 0.056 / 0.156, 1e-4);
+  // Discs without a cover keep the closed form on their radii.
+  const Motion a = line({0, 0, 0}, {0, 0, 0}, 0, 1, 0.3), b = line({0.5, 0, 0}, {0.5, 0, 0}, 0, 1, 0.3);
+  EXPECT_TRUE(firstFootprintConflict(a, b).has_value());
+}
+
+/// keepOutDiscs shrinks a box keep-out's discs to what the robot's own discs at rest allow
+/// (here its start, beside the keep-out nose to tail), keeps the others, and leaves a disc
+/// robot's keep-outs alone.
+TEST(Motion, KeepOutDiscsShrinkWhereTheyOverlapTheRobotAtRest) {
+  const Model &m = *makeModel("unicycle_first_order_0");
+  const Footprint &f = m.footprint();
+  const Motion front = motionOf(m, f, path({pose(0.556, 0, 0)}, 0.1), m.radius());
+  const Motion far = motionOf(m, f, path({pose(3, 3, 0)}, 0.1), m.radius());
+  RestDiscs rest;
+  rest.disc = false;
+  rest.start = placedDiscs(m, f, m.radius(), pose(0, 0, 0));
+  rest.goal = placedDiscs(m, f, m.radius(), pose(2, 2, 0));
+  ASSERT_EQ(rest.start.size(), 3u);
+  const double margin = 0.02, pad = 0.5 * (0.5 + 0.0) * 0.1;
+  const std::vector<Motion> discs = keepOutDiscs({front, far}, 0.0, rest, margin, 0.5, 0.1);
+  ASSERT_EQ(discs.size(), 6u);
+  EXPECT_LT(discs[0].radius, f.coverRadius()); // the rear disc of the front box
+  for (size_t d = 0; d < 3; ++d)
+    for (const PlacedDisc &own : rest.start) {
+      const double need = own.radius + discs[d].radius + margin, dist = (discs[d].pos[0] - own.centre).norm();
+      EXPECT_LE(need * need + pad * pad, dist * dist + 1e-12);
+    }
+  for (size_t d = 3; d < 6; ++d)
+    EXPECT_EQ(discs[d].radius, far.cover[d - 3].radius);
+  // A disc robot closer to a disc and to a box than their radii and margin: as they are.
+  RestDiscs disc;
+  disc.start = {{Eigen::Vector3d::Zero(), 0.3}};
+  const Motion box = motionOf(m, f, path({pose(-0.4, 0, 0)}, 0.1), m.radius());
+  const std::vector<Motion> same =
+      keepOutDiscs({line({0.61, 0, 0}, {0.61, 0, 0}, 0, 1, 0.3), box}, 0.0, disc, margin, 0.5, 0.1);
+  ASSERT_EQ(same.size(), 4u);
+  EXPECT_EQ(same[0].radius, 0.3);
+  for (size_t d = 1; d < 4; ++d)
+    EXPECT_EQ(same[d].radius, box.cover[d - 1].radius);
+  // A box robot beside a disc robot: the disc is its exact footprint, as it is.
+  const std::vector<Motion> exact =
+      keepOutDiscs({line({0.3, 0, 0}, {0.3, 0, 0}, 0, 1, 0.1)}, 0.0, rest, margin, 0.5, 0.1);
+  ASSERT_EQ(exact.size(), 1u);
+  EXPECT_EQ(exact[0].radius, 0.1);
 }
 
 } // namespace

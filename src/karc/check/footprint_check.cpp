@@ -113,4 +113,11 @@ std::optional<Conflict> firstContact(const BodyMotion &a, const BodyMotion &b, d
   return std::nullopt;
 }
 
+std::optional<Conflict> firstFootprintConflict(const Motion &a, const Motion &b, double from, double to) {
+  std::optional<Conflict> c = firstConflict(a, b, from, to);
+  if (!c || (a.cover.empty() && b.cover.empty()) || !a.body || !b.body)
+    return c;
+  return firstContact(a.body->motion, b.body->motion, std::max(from, c->time), to);
+}
+
 } // namespace karc

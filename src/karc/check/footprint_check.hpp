@@ -19,17 +19,17 @@ namespace karc {
 /// Index of the first obstacle the footprint overlaps while moving from state x0 to x1, or -1.
 int sweptObstacle(const Environment &env, const Footprint &f, const Model &m, const Vec &x0, const Vec &x1);
 
-/// A robot's footprint over time: its states at the knot times.
-struct BodyMotion {
-  const Model *model = nullptr;
-  const Footprint *footprint = nullptr;
-  std::vector<Vec> states;
-  std::vector<double> times;
-};
 BodyMotion bodyMotionOf(const Model &model, const Footprint &f, const Trajectory &traj, double t0 = 0.0);
 
 /// First instant in [from, to] at which the two footprints may overlap (see the file
 /// comment), if any; distance is the separation found there (negative: overlap proven).
 std::optional<Conflict> firstContact(const BodyMotion &a, const BodyMotion &b, double from, double to);
+
+/// firstConflict(a, b, from, to) on the cover discs, except where both carry their bodies
+/// (Motion::body: footprints that are not one disc): from the first instant their discs
+/// meet, the exact test (firstContact) decides. Sound as the checker is (a conflict
+/// is reported whenever the footprints touch), and no stricter than the cover discs.
+std::optional<Conflict> firstFootprintConflict(const Motion &a, const Motion &b, double from = -1e300,
+                                               double to = 1e300);
 
 } // namespace karc

@@ -3,9 +3,13 @@
 #include "karc/geometry/environment.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace karc {
+
+MotionBody::MotionBody(const Model &model, Footprint f, std::vector<Vec> states, std::vector<double> times)
+    : footprint(std::move(f)), motion{&model, &footprint, std::move(states), std::move(times)} {}
 
 Eigen::Vector3d Motion::at(double t) const {
   if (!(t > times.front())) // also NaN
@@ -45,7 +49,9 @@ Motion motionOf(const Model &model, const Footprint &footprint, const std::vecto
                 const std::vector<double> &times, double radius) {
   if (footprint.isDiscOfRadius())
     return motionOf(model, std::vector<FootprintPart>{}, states, times, radius);
-  return motionOf(model, footprint.cover().parts, states, times, radius);
+  Motion m = motionOf(model, footprint.cover().parts, states, times, radius);
+  m.body = std::make_shared<const MotionBody>(model, footprint, states, times);
+  return m;
 }
 
 Motion motionOf(const Model &model, const std::vector<FootprintPart> &cover, const std::vector<Vec> &states,
@@ -90,6 +96,42 @@ Motion motionOf(const RobotSpec &r, const Trajectory &traj, double t0) {
 }
 
 std::vector<Motion> discMotions(const Motion &m) { return m.cover.empty() ? std::vector<Motion>{m} : m.cover; }
+
+std::vector<PlacedDisc> placedDiscs(const Model &model, const Footprint &footprint, double radius, const Vec &x) {
+  const Eigen::Vector3d p = model.position(x);
+  if (footprint.isDiscOfRadius())
+    return {{p, radius}};
+  std::vector<PlacedDisc> out;
+  for (const FootprintPart &d : footprint.cover().parts)
+    out.push_back({partPose(d, p, d.angle >= 0 ? x[d.angle] : 0.0).centre, d.radius});
+  return out;
+}
+
+std::vector<Motion> keepOutDiscs(const std::vector<Motion> &keepOuts, double t0, const RestDiscs &rest, double margin,
+                                 double ownSpeed, double dt) {
+  std::vector<Motion> out;
+  for (const Motion &k : keepOuts)
+    for (Motion &d : discMotions(k)) {
+      if (!rest.disc && !k.cover.empty()) {
+        double top = 0.0;
+        for (size_t i = 1; i < d.pos.size(); ++i)
+          if (d.times[i] > d.times[i - 1])
+            top = std::max(top, (d.pos[i] - d.pos[i - 1]).norm() / (d.times[i] - d.times[i - 1]));
+        const double pad = 0.5 * (ownSpeed + top) * dt;
+        const auto fit = [&](const PlacedDisc &own, const Eigen::Vector3d &at) {
+          const double dist = (at - own.centre).norm(), base = own.radius + d.radius + margin;
+          if (base * base + pad * pad > dist * dist)
+            d.radius = std::max(0.0, std::sqrt(std::max(0.0, dist * dist - pad * pad)) - own.radius - margin);
+        };
+        for (const PlacedDisc &own : rest.start)
+          fit(own, d.at(t0));
+        for (const PlacedDisc &own : rest.goal)
+          fit(own, d.pos.back());
+      }
+      out.push_back(std::move(d));
+    }
+  return out;
+}
 
 namespace {
 

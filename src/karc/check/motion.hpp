@@ -8,10 +8,29 @@
 #include "karc/core/trajectory.hpp"
 #include "karc/geometry/footprint.hpp"
 
+#include <memory>
 #include <optional>
 #include <vector>
 
 namespace karc {
+
+/// A robot's footprint over time: its states at the knot times (the exact footprint tests,
+/// check/footprint_check.hpp).
+struct BodyMotion {
+  const Model *model = nullptr;
+  const Footprint *footprint = nullptr;
+  std::vector<Vec> states;
+  std::vector<double> times;
+};
+
+/// A BodyMotion with its own copy of the footprint, shared by the copies of a Motion.
+struct MotionBody {
+  MotionBody(const Model &model, Footprint f, std::vector<Vec> states, std::vector<double> times);
+  MotionBody(const MotionBody &) = delete;
+  MotionBody &operator=(const MotionBody &) = delete;
+  Footprint footprint;
+  BodyMotion motion; ///< motion.footprint is &footprint
+};
 
 struct Motion {
   std::vector<Eigen::Vector3d> pos; ///< footprint centre at each knot
@@ -22,6 +41,10 @@ struct Motion {
   /// checker turns the angles uniformly inside a step, these centres move straight), so
   /// that the discs contain the footprint at every instant. Empty for a disc footprint.
   std::vector<Motion> cover;
+  /// The exact footprint along the same knots, for the exact test where cover discs meet
+  /// (firstFootprintConflict, check/footprint_check.hpp): set by the motionOf overloads
+  /// given a Footprint that is not one disc, for the whole motion; null otherwise.
+  std::shared_ptr<const MotionBody> body;
 
   double start() const { return times.front(); }
   double end() const { return times.back(); }
@@ -46,6 +69,34 @@ Motion motionOf(const Model &model, const std::vector<FootprintPart> &cover, con
                 const std::vector<double> &times, double radius);
 /// The disc motions a motion is tested by: its cover, or itself when it has none.
 std::vector<Motion> discMotions(const Motion &m);
+
+/// One of a robot's discs (a cover disc, or the disc of its radius) where it stands.
+struct PlacedDisc {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+/// The discs the solvers test a robot by at state x: its footprint's cover discs, or the
+/// disc of `radius` when the footprint is one disc (Footprint::isDiscOfRadius).
+std::vector<PlacedDisc> placedDiscs(const Model &model, const Footprint &footprint, double radius, const Vec &x);
+
+/// Where a robot rests beside keep-outs: its discs at its start (at t0) and at its goal.
+struct RestDiscs {
+  std::vector<PlacedDisc> start, goal;
+  bool disc = true; ///< the robot's footprint is one disc
+};
+
+/// discMotions of every keep-out, in order, with the discs shrunk where the robot's own
+/// discs already overlap them at rest (docs/formats.md, Footprints: cover discs at starts
+/// and goals): a disc of keep-out k is given at most the radius r' with
+/// sqrt((r_own + r' + margin)^2 + pad^2) <= d for each own disc of `rest.start` at distance
+/// d from it at t0 and each own disc of `rest.goal` from its last position, pad =
+/// (ownSpeed + the disc's top speed) dt / 2 (the optimiser's clearance rows), never below 0.
+/// Cover discs overlap where the footprints may not (two boxes nose to tail 0.056 m apart:
+/// the end discs reach 0.067 m beyond each box), so every test on them would fail at the
+/// start or goal itself; the exact footprint test (firstFootprintConflict) decides there.
+/// Only box keep-outs of a box robot are shrunk (disc motions carry no body for that test).
+std::vector<Motion> keepOutDiscs(const std::vector<Motion> &keepOuts, double t0, const RestDiscs &rest, double margin,
+                                 double ownSpeed, double dt);
 
 struct Conflict {
   int a = -1, b = -1;    ///< robot indices, a < b

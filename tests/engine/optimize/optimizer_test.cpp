@@ -282,6 +282,29 @@ TEST(Optimizer, ExpiredDeadlineFailsCleanly) {
 /// A corridor 0.4 m wide: narrower than the 0.56 m covering disc of the 0.5 x 0.25 m box, wide
 /// enough for the box lengthwise. The optimiser keeps the box's cover discs clear and the
 /// checker, testing the box itself, accepts the answer.
+/// The plan of p's box unicycle (r) and a box parked for good is accepted by the checker.
+void expectAcceptedBesideParkedBox(const OptimizeProblem &p, const OptimizeResult &r, const Trajectory &parked) {
+  const Model &m = *p.query.model;
+  Instance inst;
+  inst.env = *p.env;
+  for (const Vec &start : {p.query.start, parked.states.front()}) {
+    RobotSpec rs;
+    rs.model = makeModel(m.name());
+    rs.footprint = m.footprint();
+    rs.radius = m.radius();
+    rs.start = start;
+    rs.goal = start;
+    inst.robots.push_back(rs);
+  }
+  inst.robots[0].goal = p.query.goal;
+  inst.goalTolerance = p.query.goalTolerance;
+  Solution sol;
+  sol.result = {r.traj, parked};
+  sol.solved = true;
+  const CheckReport rep = checkSolution(inst, sol);
+  EXPECT_TRUE(rep.valid()) << describe(rep.violations.front());
+}
+
 TEST(Optimizer, BoxUnicyclePassesACorridorNarrowerThanItsCoveringDisc) {
   Environment env = world(2, 4);
   env.obstacles = {box(2.0, 0.9, 1.0, 0.9), box(2.0, 3.1, 1.0, 0.9)};
@@ -309,23 +332,31 @@ TEST(Optimizer, BoxKeepOutWhoseCoveringDiscOverlapsButBoxDoesNotIsPassed) {
   // Straight past: the centre line never bends away by more than a few centimetres.
   for (const Vec &x : r.traj.states)
     EXPECT_LT(std::abs(x[1] - 2.0), 0.05);
-  Instance inst;
-  inst.env = env;
-  for (const Vec &start : {p.query.start, parked.states.front()}) {
-    RobotSpec rs;
-    rs.model = makeModel("unicycle_first_order_0");
-    rs.footprint = m.footprint();
-    rs.radius = m.radius();
-    rs.start = start;
-    rs.goal = start;
-    inst.robots.push_back(rs);
-  }
-  inst.robots[0].goal = p.query.goal;
-  Solution sol;
-  sol.result = {r.traj, parked};
-  sol.solved = true;
-  const CheckReport rep = checkSolution(inst, sol);
-  EXPECT_TRUE(rep.valid()) << describe(rep.violations.front());
+  expectAcceptedBesideParkedBox(p, r, parked);
+}
+
+/// A box unicycle parks nose to tail 0.056 m behind a parked box (db-CBS gen_p10_n16_0's
+/// robots 4 and 15 stand so at their starts): the end cover discs overlap by 0.012 m at the
+/// goal, the boxes do not touch. On the whole cover discs no solve can end there; with
+/// shrinkAtRest the parked box's discs are shrunk, the final check is exact, and the
+/// checker accepts the plan.
+TEST(Optimizer, BoxParksNoseToTailCloserThanTheCoverDiscsAllow) {
+  Environment env = world(2, 4);
+  auto p = problem(env, "unicycle_first_order_0", vec({0.4, 2.0, 0.0}), vec({2.444, 2.0, 0.0}), 60);
+  p.query.goalTolerance = 0.02;
+  p.query.footprint = p.query.model->footprint();
+  const Model &m = *p.query.model;
+  Trajectory parked;
+  parked.states = {vec({3.0, 2.0, 0.0})};
+  p.keepOuts = {motionOf(m, m.footprint(), parked, m.radius())};
+  const OptimizeResult whole = optimizeTrajectory(p);
+  EXPECT_FALSE(whole.success);
+  EXPECT_FALSE(whole.shrunkAtRest);
+  p.shrinkAtRest = true;
+  const OptimizeResult r = optimizeTrajectory(p);
+  EXPECT_TRUE(r.shrunkAtRest);
+  expectValid(p, r);
+  expectAcceptedBesideParkedBox(p, r, parked);
 }
 
 TEST(Optimizer, ConcurrentSolvesMatchSequentialOnes) {

@@ -42,6 +42,51 @@ TEST(Prioritized, ReachesAGoalBesideAParkedRobot) {
   test::expectPlannedBesideAndChecked(env, r.query, r.warm, m, parked);
 }
 
+/// A 0.5 x 0.25 m box unicycle at rest heading +x, with its straight warm start.
+test::StraightRobot boxUnicycle(double x0, double y0, double x1, double y1) {
+  test::StraightRobot r = test::straightUnicycle(x0, y0, x1, y1);
+  r.query.model = makeModel("unicycle_first_order_0").get();
+  r.query.footprint = r.query.model->footprint();
+  r.query.radius = r.query.model->radius();
+  return r;
+}
+
+// Two box unicycles start nose to tail 0.056 m apart (db-CBS gen_p10_n16_0, robots 4 and
+// 15): their cover discs overlap at the start though the boxes do not. Before the keep-out
+// discs were shrunk there (keepOutDiscs) and the exact footprints judged them
+// (firstFootprintConflict), the robot behind failed at t = 0 in every priority order; now
+// it follows the one ahead, and the checker accepts the plan.
+TEST(Prioritized, BoxesStartingNoseToTailCloserThanTheirCoverDiscs) {
+  const Environment env = field();
+  const test::StraightRobot front = boxUnicycle(1.556, 3, 4.5, 3), rear = boxUnicycle(1, 3, 3.5, 3);
+  PrioritizedProblem p;
+  p.env = &env;
+  for (const test::StraightRobot *r : {&front, &rear}) {
+    p.robots.push_back(r->query);
+    p.warm.push_back(r->warm);
+    p.steps.push_back(stepsForWarmStart(*r->query.model, r->warm.size()));
+  }
+  p.order = {0, 1};
+  const PrioritizedResult res = prioritizedOptimize(p);
+  ASSERT_TRUE(res.success) << res.status;
+  Instance inst;
+  inst.env = env;
+  for (const test::StraightRobot *r : {&front, &rear}) {
+    RobotSpec s;
+    s.model = makeModel("unicycle_first_order_0");
+    s.footprint = r->query.footprint;
+    s.radius = r->query.radius;
+    s.start = r->query.start;
+    s.goal = r->query.goal;
+    inst.robots.push_back(s);
+  }
+  Solution sol;
+  sol.result = res.trajs;
+  sol.solved = true;
+  const CheckReport rep = checkSolution(inst, sol);
+  EXPECT_TRUE(rep.valid()) << describe(rep.violations.front());
+}
+
 TEST(Prioritized, OrderMemoSharesPrefixesWithoutChangingAnswers) {
   const Environment env = field();
   PrioritizedProblem a = crossing(env), b = crossing(env);

@@ -4,6 +4,7 @@
 #include "karc/engine/optimize/optimizer.hpp"
 
 #include "karc/check/checker.hpp"
+#include "karc/check/footprint_check.hpp"
 #include "karc/engine/optimize/clearance_rows.hpp"
 #include "karc/engine/optimize/ipopt_solve.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
@@ -88,14 +89,15 @@ Vec fitControl(const Model &model, const Vec &x, const Vec &xn, double dt) {
 }
 
 /// checkTrajectory plus continuous-time clearance from the keep-outs from t0 on (the robot's
-/// motion before t0 is not this trajectory's), cover discs against cover discs.
-std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj) {
+/// motion before t0 is not this trajectory's): cover discs against cover discs, and with
+/// `exact`, where those meet, the exact footprints (firstFootprintConflict).
+std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj, bool exact) {
   std::vector<Violation> out = checkTrajectory(*p.env, p.query, traj, 0, p.t0);
   if (!out.empty())
     return out;
   const Motion me = motionOf(*p.query.model, p.query.footprint, traj, p.query.radius, p.t0);
   for (size_t j = 0; j < p.keepOuts.size(); ++j)
-    if (auto c = firstConflict(me, p.keepOuts[j], p.t0)) {
+    if (auto c = exact ? firstFootprintConflict(me, p.keepOuts[j], p.t0) : firstConflict(me, p.keepOuts[j], p.t0)) {
       Violation v;
       v.kind = ViolationKind::Collision;
       v.other = static_cast<int>(j);
@@ -230,19 +232,14 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
     s.zeroAtEnd = model.restIndices();
   s.obstacles = &p.env->obstacles;
   c.duplicate = detail::duplicateObstacles(p.env->obstacles);
-  for (const Motion &k : p.keepOuts)
-    for (Motion &d : discMotions(k))
-      c.motions.push_back(std::move(d));
-  s.motions = &c.motions;
-  for (const Motion &mo : c.motions)
-    c.keepOutSpeed.push_back(detail::maxMotionSpeed(mo));
   // Knot clearance that keeps the whole Euler segment clear: a segment of length L whose
   // ends are D from a set stays sqrt(D^2 - L^2/4) away, with L <= vmax dtMax.
   const double half = 0.5 * c.vmax * p.dtMax, want = p.query.radius + p.margin;
   c.obstacleClearance = std::sqrt(want * want + half * half);
   // A box footprint keeps its cover discs clear; a disc's centre moves at most
   // vmax + (angle rate) |offset|.
-  if (!p.query.footprint.isDiscOfRadius()) {
+  const bool box = !p.query.footprint.isDiscOfRadius();
+  if (box) {
     c.discs = p.query.footprint.cover().parts;
     s.discs = c.discs;
     for (const FootprintPart &d : c.discs) {
@@ -254,6 +251,28 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
       c.discSpeed.push_back(c.vmax + rate * d.offset.norm());
     }
   }
+  for (const Motion &k : p.keepOuts)
+    for (Motion &d : discMotions(k))
+      c.motions.push_back(std::move(d));
+  if (p.shrinkAtRest && box) {
+    // The keep-outs' discs, shrunk where the own discs overlap them at the start or goal
+    // (keepOutDiscs); verify() then judges the keep-outs by their exact footprints.
+    RestDiscs rest;
+    rest.disc = false;
+    rest.start = placedDiscs(model, p.query.footprint, p.query.radius, p.query.start);
+    rest.goal = placedDiscs(model, p.query.footprint, p.query.radius, p.query.goal);
+    for (size_t d = 0; d < c.discs.size(); ++d)
+      rest.start[d].radius = rest.goal[d].radius = c.discRadius[d];
+    const double ownSpeed = *std::max_element(c.discSpeed.begin(), c.discSpeed.end());
+    std::vector<Motion> shrunk = keepOutDiscs(p.keepOuts, p.t0, rest, p.margin, ownSpeed, p.dtMax);
+    for (size_t j = 0; j < shrunk.size() && !res.shrunkAtRest; ++j)
+      res.shrunkAtRest = shrunk[j].radius != c.motions[j].radius;
+    if (res.shrunkAtRest)
+      c.motions = std::move(shrunk);
+  }
+  s.motions = &c.motions;
+  for (const Motion &mo : c.motions)
+    c.keepOutSpeed.push_back(detail::maxMotionSpeed(mo));
 
   const double dtLo = std::max(p.dtMin, (1 - kTimeWindow) * warmDt);
   const double dtHi = std::min(p.dtMax, (1 + kTimeWindow) * warmDt);
@@ -298,7 +317,7 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
     res.traj = traj;
     res.dt = dt;
     res.objective = out.objective;
-    const std::vector<Violation> viol = verify(p, traj);
+    const std::vector<Violation> viol = verify(p, traj, res.shrunkAtRest);
     if (viol.empty()) {
       res.success = true;
       return finish(out.status);

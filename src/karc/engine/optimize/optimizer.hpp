@@ -50,6 +50,12 @@ struct OptimizeProblem {
   /// last state (Model::holdControl). The replay's rounding residue in those components
   /// (below 1e-7) is set to zero: the last step is then Euler to within 1e-7, not bit for bit.
   bool restAtEnd = false;
+  /// For a footprint that is not one disc: shrink the keep-outs' discs where they overlap
+  /// its own discs at its start or goal (keepOutDiscs, check/motion.hpp; docs/optimizer.md)
+  /// and, when any was shrunk (OptimizeResult::shrunkAtRest), judge the keep-outs by their
+  /// exact footprints where the cover discs meet (firstFootprintConflict). Off, or a disc
+  /// robot: the cover discs throughout.
+  bool shrinkAtRest = false;
   Deadline deadline = Deadline::never();
 };
 
@@ -62,6 +68,7 @@ struct OptimizeResult {
   int iterations = 0;
   std::string status; ///< IPOPT's status or the checker's first complaint
   double seconds = 0.0;
+  bool shrunkAtRest = false; ///< some keep-out disc was shrunk (OptimizeProblem::shrinkAtRest)
 };
 
 OptimizeResult optimizeTrajectory(const OptimizeProblem &problem);

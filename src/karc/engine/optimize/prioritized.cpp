@@ -16,11 +16,19 @@ namespace {
 /// space and time: 8 times fewer search states for the same corridor).
 constexpr int kCorridorStep = 2;
 
+/// How a robot is tried among keep-outs: with their discs shrunk where they overlap it at
+/// its start or goal (keepOutDiscs), and whether any was.
+struct AtRest {
+  bool shrink = false;
+  bool shrunk = false;
+};
+
 /// A warm start that keeps clear of the keep-outs in time (engine/guide/corridor), along
 /// the given one; nullopt (and the search's status in `why`) when it finds none.
 std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const RobotQuery &q, double t0,
                                                const std::vector<Vec> &warm, const std::vector<Motion> &keepOuts,
-                                               const Deadline &deadline, bool timeTurns, CorridorStatus &why) {
+                                               const Deadline &deadline, bool timeTurns, AtRest &rest,
+                                               CorridorStatus &why) {
   CorridorProblem cp;
   cp.env = &env;
   cp.query = q;
@@ -28,10 +36,22 @@ std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const Rob
     cp.path.push_back(q.model->position(x));
   cp.t0 = t0;
   cp.dt = kCorridorStep * kMaxStepDuration;
-  // A box keep-out by its cover discs, as the optimiser sees it.
+  // A box keep-out by its cover discs, as the optimiser sees it; with rest.shrink shrunk
+  // where they overlap the search's own disc (passRadius) at the start or goal.
   for (const Motion &k : keepOuts)
     for (Motion &d : discMotions(k))
       cp.keepOuts.push_back(std::move(d));
+  if (rest.shrink && !q.footprint.isDiscOfRadius()) {
+    RestDiscs own;
+    own.disc = false;
+    const double r = passRadius(q.footprint, q.radius);
+    own.start = {{q.model->position(q.start), r}};
+    own.goal = {{q.model->position(q.goal), r}};
+    std::vector<Motion> shrunk = keepOutDiscs(keepOuts, t0, own, cp.margin, 0.0, 0.0);
+    for (size_t j = 0; j < shrunk.size(); ++j)
+      rest.shrunk = rest.shrunk || shrunk[j].radius != cp.keepOuts[j].radius;
+    cp.keepOuts = std::move(shrunk);
+  }
   cp.width = 4.0 * q.radius;
   cp.maxSteps = kMaxPrioritizedSteps / kCorridorStep;
   cp.deadline = deadline;
@@ -60,8 +80,9 @@ int stepsForWarmStart(const Model &model, size_t warmStates) {
 
 namespace {
 
-/// Robot i of the order, after the robots whose trajectories are in keepOuts (Sec. IV-C).
-OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vector<Motion> &keepOuts) {
+/// Robot i of the order, after the robots whose trajectories are in keepOuts (Sec. IV-C),
+/// with or without the keep-outs' discs shrunk at rest (`rest`).
+OrderMemo::Entry solveRobotOnce(const PrioritizedProblem &p, int i, const std::vector<Motion> &keepOuts, AtRest &rest) {
   OrderMemo::Entry e;
   const RobotQuery &q = p.robots[static_cast<size_t>(i)];
   OptimizeProblem op;
@@ -76,7 +97,7 @@ OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vecto
   // of a guide (stretched to its step count) runs into them where the guide's did not.
   if (!keepOuts.empty()) {
     CorridorStatus why = CorridorStatus::NoPath;
-    auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.deadline, false, why);
+    auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.deadline, false, rest, why);
     if (!w) {
       // No timed path in the corridor: the optimiser, local to the same corridor, would
       // only spend its iterations finding that out.
@@ -95,6 +116,7 @@ OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vecto
   op.margin = p.margin;
   op.beta = p.beta;
   op.restAtEnd = p.restAtEnd;
+  op.shrinkAtRest = rest.shrink;
   op.deadline = p.deadline;
   if (op.steps > kMaxPrioritizedSteps) {
     // IPOPT iterations on larger problems outlast the deadlines; leave those to the RRTs.
@@ -104,11 +126,12 @@ OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vecto
   }
   ++e.optimizations;
   OptimizeResult r = optimizeTrajectory(op);
+  rest.shrunk = rest.shrunk || r.shrunkAtRest;
   if (!r.success && timed && q.model->turnsOnTheSpot() && !p.deadline.expired()) {
     // Among the keep-outs the optimiser cannot follow a warm start that turns at once
     // (without them it can, measured: docs/engines.md): time the turns, and try again.
     CorridorStatus why = CorridorStatus::NoPath;
-    if (auto w = timedWarmStart(*p.env, q, p.t0, p.warm[static_cast<size_t>(i)], keepOuts, p.deadline, true, why);
+    if (auto w = timedWarmStart(*p.env, q, p.t0, p.warm[static_cast<size_t>(i)], keepOuts, p.deadline, true, rest, why);
         w && static_cast<int>(w->size()) - 1 <= kMaxPrioritizedSteps) {
       OptimizeProblem turned = op;
       turned.warmStates = std::move(*w);
@@ -136,6 +159,27 @@ OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vecto
   }
   e.traj = std::move(r.traj);
   return e;
+}
+
+OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vector<Motion> &keepOuts) {
+  AtRest rest;
+  rest.shrink = true;
+  OrderMemo::Entry e = solveRobotOnce(p, i, keepOuts, rest);
+  if (e.traj || !rest.shrunk || p.deadline.expired())
+    return e;
+  // The shrunk discs let the robot come where only the exact footprints can judge, and it
+  // failed (boxes that touch, or no solution): again on the whole cover discs.
+  AtRest whole;
+  OrderMemo::Entry plain = solveRobotOnce(p, i, keepOuts, whole);
+  plain.optimizations += e.optimizations;
+  plain.timedWarmStarts += e.timedWarmStarts;
+  if (!plain.traj) {
+    // Failed both ways, for the first attempt's reason: a goal the whole discs call taken
+    // for good is not, when the shrunk ones reach it (K-ARC would widen at no cost).
+    plain.failure = e.failure;
+    plain.status = "with discs shrunk at rest: " + e.status + "; without: " + plain.status;
+  }
+  return plain;
 }
 
 } // namespace
