@@ -119,6 +119,7 @@ TEST(Experiment, BadInputNamesFileLineAndField) {
                 .find("no such file or folder 'nowhere/'"),
             std::string::npos);
   EXPECT_NE(errorOf("time_limit: -1\nseeds: 1\n").find("time_limit: must be in"), std::string::npos);
+  EXPECT_NE(errorOf("time_limit: 1\nseeds: 2\ngive_up: 3\n").find("give_up"), std::string::npos);
 }
 
 TEST(Experiment, ShippedExperimentsRead) {
@@ -136,12 +137,16 @@ TEST(Experiment, ShippedExperimentsRead) {
   const Experiment scale = loadExperiment((bench / "scale.yaml").string(), anyOption);
   EXPECT_EQ(scale.cases.size(), 6u);
   EXPECT_EQ(scale.threads, 2);
+  const Experiment compare = loadExperiment((bench / "compare.yaml").string(), anyOption);
+  EXPECT_EQ(compare.cases.size(), 10u + 8u + 5u);
+  EXPECT_EQ(compare.giveUp, 3);
+  EXPECT_EQ(compare.timeLimit, 120.0);
 }
 
 TEST(Experiment, ShippedExperimentsTakeOnlyRealPlanOptions) {
   // The real check: `karc bench --list` refuses options `karc plan` does not have.
   const std::filesystem::path bench = std::filesystem::path(KARC_DATA_DIR).parent_path() / "bench";
-  for (const char *file : {"quick.yaml", "paper.yaml", "dbcbs.yaml", "scale.yaml"}) {
+  for (const char *file : {"quick.yaml", "paper.yaml", "dbcbs.yaml", "scale.yaml", "compare.yaml"}) {
     const std::string cmd =
         std::string(KARC_BINARY) + " bench '" + (bench / file).string() + "' --list >/dev/null 2>&1";
     const int status = std::system(cmd.c_str());

@@ -1,7 +1,8 @@
 // A misbehaving `karc plan` for the sweep tests, made only for them: when the runner under
 // test executes this test binary with KARC_TEST_FAKE_PLAN set, it acts before main() on
 // the planner name it is given: "sleep" never returns, "hog" allocates until the memory
-// limit stops it (and exits as karc does then), "segv" crashes; any real planner name
+// limit stops it (and exits as karc does then), "segv" crashes, "fail" gives up at once
+// (exit 1), "odd" is K-ARC on odd seeds and fails on even ones; any real planner name
 // runs the real karc binary with the same arguments.
 #include <csignal>
 #include <cstdlib>
@@ -28,9 +29,20 @@ std::vector<std::string> commandLine() {
     return false;
   std::vector<std::string> args = commandLine();
   std::string planner;
+  long seed = 0;
   for (size_t i = 0; i + 1 < args.size(); ++i)
     if (args[i] == "--planner")
       planner = args[i + 1];
+    else if (args[i] == "--seed")
+      seed = std::strtol(args[i + 1].c_str(), nullptr, 10);
+  if (planner == "fail" || (planner == "odd" && seed % 2 == 0)) {
+    std::cerr << "no solution\n";
+    std::_Exit(1);
+  }
+  if (planner == "odd")
+    for (size_t i = 0; i + 1 < args.size(); ++i)
+      if (args[i] == "--planner")
+        args[i + 1] = "karc";
   if (planner == "sleep") {
     for (;;)
       ::pause();

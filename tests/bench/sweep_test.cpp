@@ -317,6 +317,80 @@ planners:
   fs::remove_all(d);
 }
 
+/// give_up: a planner that solves none of a case's first K seeds is not run on the rest of
+/// them nor on the larger robot counts; one that solves one of them goes on. The same trials
+/// run at any --jobs, and two shards merged hold what the unsharded run holds.
+TEST(SweepGiveUp, PlannersThatFailTheFirstSeedsAreNotRunFurther) {
+  const std::string text = R"(name: give-up
+time_limit: 30
+threads: 1
+free_flow: false
+give_up: 2
+seeds: 3
+cases:
+  - scenario: open-cross
+    robots: [4, 2]
+planners:
+  - planner: karc
+    label: fail
+  - planner: karc
+    label: odd
+)";
+  Experiment ex = parseExperiment(text, "give-up.yaml", ".", planOption);
+  for (PlannerConfig &p : ex.planners)
+    p.planner = p.label;
+  char self[4096] = {};
+  ASSERT_GT(::readlink("/proc/self/exe", self, sizeof self - 1), 0);
+  ::setenv("KARC_TEST_FAKE_PLAN", "1", 1);
+  const fs::path d = tempDir("give_up");
+  SweepOptions o;
+  o.binary = self;
+  std::vector<std::vector<std::tuple<std::string, std::string, std::string, std::string>>> runs;
+  for (int jobs : {1, 2}) {
+    o.outDir = (d / ("jobs" + std::to_string(jobs))).string();
+    o.jobs = jobs;
+    runs.push_back(outcomes(runSweep(ex, text, o).database));
+  }
+  o.jobs = 2;
+  std::vector<std::string> shards;
+  for (int i = 0; i < 2; ++i) {
+    o.outDir = (d / "shards").string();
+    o.shardIndex = i;
+    o.shardCount = 2;
+    shards.push_back(runSweep(ex, text, o).database);
+  }
+  ::unsetenv("KARC_TEST_FAKE_PLAN");
+  mergeDatabases(shards, (d / "merged.db").string(), nullptr);
+  runs.push_back(outcomes((d / "merged.db").string()));
+  std::map<std::string, std::string> status;
+  for (const auto &[key, st, cost, makespan] : runs[0])
+    status[key] = st;
+  const std::map<std::string, std::string> expected{
+      {"open-cross-2-unicycle1.fail.s1", "unsolved"}, {"open-cross-2-unicycle1.fail.s2", "unsolved"},
+      {"open-cross-2-unicycle1.fail.s3", "skipped"},  {"open-cross-4-unicycle1.fail.s1", "skipped"},
+      {"open-cross-4-unicycle1.fail.s2", "skipped"},  {"open-cross-4-unicycle1.fail.s3", "skipped"},
+      {"open-cross-2-unicycle1.odd.s1", "solved"},    {"open-cross-2-unicycle1.odd.s2", "unsolved"},
+      {"open-cross-2-unicycle1.odd.s3", "solved"},    {"open-cross-4-unicycle1.odd.s1", "solved"},
+      {"open-cross-4-unicycle1.odd.s2", "unsolved"},  {"open-cross-4-unicycle1.odd.s3", "solved"}};
+  EXPECT_EQ(status, expected);
+  auto sorted = [](auto v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  EXPECT_EQ(sorted(runs[1]), sorted(runs[0]));
+  EXPECT_EQ(sorted(runs[2]), sorted(runs[0]));
+  for (const TrialRow &t : Database((d / "jobs1" / "results.db").string()).trials())
+    if (t.status == "skipped")
+      EXPECT_NE(t.message.find("given up (none of the first 2 seeds solved on open-cross-2-unicycle1)"),
+                std::string::npos)
+          << t.message;
+  // The report counts given-up trials apart from the ones that ran.
+  const std::string html = renderReport({readResults((d / "jobs1" / "results.db").string())});
+  EXPECT_NE(html.find("1 not run (given up), 2 unsolved"), std::string::npos);
+  EXPECT_NE(html.find("3 not run (given up)"), std::string::npos);
+  fs::remove_all(d);
+}
+
 /// `karc bench` itself, interrupted with SIGINT after its first trials, then resumed.
 TEST(SweepCli, InterruptedSweepResumesWithOnlyWhatWasMissing) {
   const fs::path d = tempDir("resume");

@@ -119,6 +119,7 @@ struct Parser {
         cs.scenario = scen;
         cs.name = sanitize(scen + "-" + std::to_string(k) + "-" + cs.model);
         cs.group = scen + " / " + cs.model;
+        cs.generated = true;
         cs.origin = "karc scenario " + scen + " --robots " + std::to_string(k) + (m.empty() ? "" : " --model " + m);
         out.push_back(std::move(cs));
       }
@@ -180,8 +181,8 @@ Experiment parseExperiment(const std::string &text, const std::string &file, con
   if (!root.IsMap())
     inputError(file, 0, "", "expected a map with cases, planners, seeds and time_limit");
   p.onlyKeys(root, "",
-             {"name", "description", "time_limit", "grace", "memory_limit", "threads", "free_flow", "seeds", "cases",
-              "planners"});
+             {"name", "description", "time_limit", "grace", "memory_limit", "threads", "free_flow", "give_up", "seeds",
+              "cases", "planners"});
   Experiment ex;
   ex.file = file;
   ex.name = root["name"] ? c.string(root["name"], "name") : fs::path(file).stem().string();
@@ -216,6 +217,8 @@ Experiment parseExperiment(const std::string &text, const std::string &file, con
   } else
     for (int s = 1, n = p.integer(seeds, "seeds", 1, 100000); s <= n; ++s)
       ex.seeds.push_back(static_cast<unsigned>(s));
+  if (root["give_up"])
+    ex.giveUp = p.integer(root["give_up"], "give_up", 0, static_cast<int>(ex.seeds.size()));
 
   const YAML::Node cases = c.require(root, "cases", "cases");
   if (!cases.IsSequence() || cases.size() == 0)
@@ -285,6 +288,8 @@ Experiment parseExperiment(const std::string &text, const std::string &file, con
   fp["memory_limit"] = ex.memoryLimit;
   fp["free_flow"] = ex.freeFlow;
   fp["seeds"] = ex.seeds;
+  if (ex.giveUp > 0)
+    fp["give_up"] = ex.giveUp;
   for (const Case &cs : ex.cases)
     fp["cases"].push_back(
         {{"name", cs.name}, {"digest", cs.error.empty() ? digest(instanceToYaml(cs.instance)) : "-"}});
@@ -293,16 +298,21 @@ Experiment parseExperiment(const std::string &text, const std::string &file, con
   ex.fingerprint = fp.dump();
 
   int units = 0;
+  std::map<std::string, int> chains;
   for (size_t ci = 0; ci < ex.cases.size(); ++ci) {
     const Case &cs = ex.cases[ci];
     if (!cs.error.empty())
       continue;
     for (size_t pi = 0; pi < ex.planners.size(); ++pi)
-      for (unsigned seed : ex.seeds) {
+      for (size_t si = 0; si < ex.seeds.size(); ++si) {
+        const unsigned seed = ex.seeds[si];
         Trial t;
         t.caseIndex = static_cast<int>(ci);
         t.plannerIndex = static_cast<int>(pi);
         t.seed = seed;
+        t.seedIndex = static_cast<int>(si);
+        const std::string chain = (cs.generated ? "g:" + cs.group : "c:" + cs.name) + "#" + std::to_string(pi);
+        t.chain = chains.emplace(chain, static_cast<int>(chains.size())).first->second;
         t.key = cs.name + "." + ex.planners[pi].label + ".s" + std::to_string(seed);
         t.index = static_cast<int>(ex.trials.size());
         t.unit = units++;

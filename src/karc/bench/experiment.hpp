@@ -24,6 +24,8 @@ struct Case {
   double straightCost = 0.0, straightMakespan = 0.0;
   /// Why the case cannot be run (karc cannot load the instance); empty when it can.
   std::string error;
+  /// A built-in scenario (its group's cases differ only in their robot count), not a file.
+  bool generated = false;
   Instance instance; ///< the problem (valid when error is empty)
 };
 
@@ -46,6 +48,10 @@ struct Trial {
   TrialKind kind = TrialKind::Plan;
   int caseIndex = 0, plannerIndex = 0;
   unsigned seed = 0;
+  int seedIndex = 0; ///< position of the seed in Experiment::seeds
+  /// The trials a `give_up` decision links (one planner on a scenario's group of robot
+  /// counts, or on one instance); shards keep a chain together when give_up is set.
+  int chain = 0;
   int robot = -1; ///< free-flow trials only
 };
 
@@ -57,6 +63,10 @@ struct Experiment {
   double memoryLimit = 0.0; ///< MiB of address space per trial
   int threads = 0;          ///< per trial; 0: cores / jobs
   bool freeFlow = true;     ///< also plan each robot alone (free-flow reference)
+  /// 0: run every trial. K > 0: a planner that solves none of a case's first K seeds is
+  /// not run on its other seeds, nor on the larger robot counts of the same scenario and
+  /// model (their trials are recorded as skipped).
+  int giveUp = 0;
   std::vector<unsigned> seeds;
   std::vector<Case> cases;
   std::vector<PlannerConfig> planners;

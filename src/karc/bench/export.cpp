@@ -124,7 +124,7 @@ std::map<std::string, std::string> toOmplLogs(const Results &r) {
     double total = 0;
     size_t runsPerPlanner = 0;
     for (const TrialRow &t : r.trials)
-      if (t.kind == "plan" && t.caseName == c.name) {
+      if (t.kind == "plan" && t.caseName == c.name && t.status != "skipped") { // given-up trials never ran
         byPlanner[t.planner].push_back(&t);
         total += std::isnan(t.wallTime) ? 0.0 : t.wallTime;
       }

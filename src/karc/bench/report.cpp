@@ -24,8 +24,10 @@ struct Cell {
   std::map<std::string, size_t> statuses;
 
   void add(const TrialRow &t, const CaseRow &c, const FreeFlow &f) {
-    ++n;
     ++statuses[t.status];
+    if (t.status == "skipped") // given up (give_up): not run, so not in the success rate
+      return;
+    ++n;
     if (!std::isnan(t.runtime))
       runtime.push_back(t.runtime);
     if (!std::isnan(t.conflicts))
@@ -50,7 +52,7 @@ struct Cell {
     std::string s;
     for (const auto &[k, v] : statuses)
       if (k != "solved")
-        s += (s.empty() ? "" : ", ") + std::to_string(v) + " " + k;
+        s += (s.empty() ? "" : ", ") + std::to_string(v) + " " + (k == "skipped" ? "not run (given up)" : k);
     return s;
   }
 };
@@ -171,10 +173,11 @@ std::string caseTable(const View &v) {
         const Cell &x = ci->second;
         o << "<tr><td title=\"" << escapeXml(c->origin) << "\">" << escapeXml(c->name) << "</td><td>" << c->robots
           << "</td><td><i class=\"sw\" style=\"background:" << v.color(l) << "\"></i>" << escapeXml(l) << "</td><td>"
-          << x.solved << "/" << x.n << "</td><td>" << avgStd(x.runtime) << "</td><td>" << avgStd(x.cost) << "</td><td>"
-          << avgStd(x.makespan) << "</td><td>" << avgStd(x.conflicts) << "</td><td>" << fix(median(x.ffCost))
-          << "</td><td>" << fix(median(x.ffMakespan)) << "</td><td>" << fix(median(x.slCost)) << "</td><td>"
-          << fix(median(x.slMakespan)) << "</td><td>" << escapeXml(x.failures()) << "</td></tr>";
+          << (x.n ? std::to_string(x.solved) + "/" + std::to_string(x.n) : "-") << "</td><td>" << avgStd(x.runtime)
+          << "</td><td>" << avgStd(x.cost) << "</td><td>" << avgStd(x.makespan) << "</td><td>" << avgStd(x.conflicts)
+          << "</td><td>" << fix(median(x.ffCost)) << "</td><td>" << fix(median(x.ffMakespan)) << "</td><td>"
+          << fix(median(x.slCost)) << "</td><td>" << fix(median(x.slMakespan)) << "</td><td>" << escapeXml(x.failures())
+          << "</td></tr>";
       }
   o << "</tbody></table>";
   return o.str();

@@ -92,7 +92,7 @@ public:
     // Plan trials in order; free-flow trials wait for their plan trial (by unit) and
     // run only when it is solved, else they are recorded as skipped.
     const std::vector<Trial> mine = shardTrials(ex_, o_.shardIndex, o_.shardCount);
-    std::map<std::string, std::string> done;
+    std::map<std::string, std::string> &done = status_;
     for (const TrialRow &t : db.trials())
       done[t.key] = t.status;
     std::deque<Trial> plans, ready;
@@ -150,6 +150,7 @@ public:
     auto record = [&](TrialRow row) {
       row.runId = runId;
       db.record(row);
+      status_[row.key] = row.status;
       ++sum.ran;
       ++sum.byStatus[row.status];
       report(row, sum.ran, total);
@@ -170,10 +171,32 @@ public:
       if (done.count(key))
         release(unit, done[key]);
     while ((!plans.empty() || !ready.empty() || !running.empty()) && !gStop) {
-      while (static_cast<int>(running.size()) < jobs && (!ready.empty() || !plans.empty())) {
-        std::deque<Trial> &from = ready.empty() ? plans : ready;
-        running.push_back(start(from.front()));
-        from.pop_front();
+      while (static_cast<int>(running.size()) < jobs) {
+        if (!ready.empty()) {
+          running.push_back(start(ready.front()));
+          ready.pop_front();
+          continue;
+        }
+        // The first plan trial that may start; those given up are recorded at once.
+        bool started = false;
+        for (auto it = plans.begin(); it != plans.end() && !started;) {
+          const Gate g = gate(*it);
+          if (g.verdict == Verdict::Wait) {
+            ++it;
+            continue;
+          }
+          const Trial t = *it;
+          it = plans.erase(it);
+          if (g.verdict == Verdict::Run) {
+            running.push_back(start(t));
+            started = true;
+          } else {
+            record(givenUp(t, g.decidedBy));
+            release(t.unit, "skipped");
+          }
+        }
+        if (!started)
+          break;
       }
       bool reaped = false;
       for (size_t i = 0; i < running.size();) {
@@ -284,6 +307,72 @@ private:
     return row;
   }
 
+  enum class Verdict { Run, Wait, GiveUp };
+  struct Gate {
+    Verdict verdict = Verdict::Run;
+    int decidedBy = -1; ///< the case whose first seeds all failed (GiveUp)
+  };
+
+  std::string planKeyOf(int caseIndex, int plannerIndex, size_t seedIndex) const {
+    return ex_.cases[static_cast<size_t>(caseIndex)].name + "." +
+           ex_.planners[static_cast<size_t>(plannerIndex)].label + ".s" + std::to_string(ex_.seeds[seedIndex]);
+  }
+
+  /// The generated case of the same group with the most robots below this one's, or -1.
+  int smallerCase(int caseIndex) const {
+    const Case &c = ex_.cases[static_cast<size_t>(caseIndex)];
+    int best = -1;
+    if (!c.generated)
+      return best;
+    for (size_t i = 0; i < ex_.cases.size(); ++i) {
+      const Case &o = ex_.cases[i];
+      if (o.generated && o.error.empty() && o.group == c.group && o.robots < c.robots &&
+          (best < 0 || o.robots > ex_.cases[static_cast<size_t>(best)].robots))
+        best = static_cast<int>(i);
+    }
+    return best;
+  }
+
+  /// give_up: whether the planner goes on after this case and the smaller ones of its
+  /// group (Wait while one of their first K seeds has not finished).
+  Gate caseVerdict(int caseIndex, int plannerIndex) const {
+    if (const int below = smallerCase(caseIndex); below >= 0)
+      if (const Gate g = caseVerdict(below, plannerIndex); g.verdict != Verdict::Run)
+        return g;
+    bool all = true;
+    for (size_t j = 0; j < static_cast<size_t>(ex_.giveUp); ++j) {
+      const auto it = status_.find(planKeyOf(caseIndex, plannerIndex, j));
+      if (it == status_.end())
+        all = false;
+      else if (it->second == "solved")
+        return {};
+    }
+    return all ? Gate{Verdict::GiveUp, caseIndex} : Gate{Verdict::Wait};
+  }
+
+  /// Whether a plan trial runs now, waits for the trials its give_up decision needs, or
+  /// is given up. Decided by recorded outcomes only, so the same trials run at any --jobs.
+  Gate gate(const Trial &t) const {
+    if (ex_.giveUp <= 0)
+      return {};
+    if (const int below = smallerCase(t.caseIndex); below >= 0)
+      if (const Gate g = caseVerdict(below, t.plannerIndex); g.verdict != Verdict::Run)
+        return g;
+    if (t.seedIndex < ex_.giveUp)
+      return {};
+    return caseVerdict(t.caseIndex, t.plannerIndex);
+  }
+
+  /// A plan trial not run: its planner solved none of the first seeds of this case or of
+  /// a smaller one of its group.
+  TrialRow givenUp(const Trial &t, int decidedBy) const {
+    TrialRow row = rowOf(t);
+    row.status = "skipped";
+    row.message = "not run: given up (none of the first " + std::to_string(ex_.giveUp) + " seeds solved on " +
+                  ex_.cases[static_cast<size_t>(decidedBy)].name + ")";
+    return row;
+  }
+
   /// A free-flow trial not run: its plan trial was not solved, so no ratio needs it.
   TrialRow skipped(const Trial &t, const std::string &planStatus) const {
     TrialRow row = rowOf(t);
@@ -329,6 +418,7 @@ private:
   const SweepOptions &o_;
   int threads_ = 1;
   std::map<std::string, Instance> solo_;
+  std::map<std::string, std::string> status_; ///< key -> status of every recorded trial
 };
 
 } // namespace
@@ -341,7 +431,7 @@ std::string databaseName(int shardIndex, int shardCount) {
 std::vector<Trial> shardTrials(const Experiment &ex, int shardIndex, int shardCount) {
   std::vector<Trial> out;
   for (const Trial &t : ex.trials)
-    if (t.unit % shardCount == shardIndex)
+    if ((ex.giveUp > 0 ? t.chain : t.unit) % shardCount == shardIndex)
       out.push_back(t);
   return out;
 }

@@ -36,7 +36,8 @@ struct SweepSummary {
 /// results.db, or shard-I-of-N.db for a shard.
 std::string databaseName(int shardIndex, int shardCount);
 
-/// The trials of shard I/N: every N-th plan trial starting at I, each with its free-flow trials.
+/// The trials of shard I/N: every N-th plan trial starting at I, each with its free-flow trials
+/// (with give_up: every N-th chain, so that a shard holds the trials its decisions need).
 std::vector<Trial> shardTrials(const Experiment &ex, int shardIndex, int shardCount);
 
 /// Run the missing trials of the shard into OUTDIR/databaseName(...). SIGINT and SIGTERM
