@@ -12,6 +12,7 @@
 #include <csignal>
 #include <deque>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -170,6 +171,7 @@ public:
     for (const auto &[unit, key] : planKey)
       if (done.count(key))
         release(unit, done[key]);
+    size_t scanned = std::numeric_limits<size_t>::max(); // outcomes known at the last idle scan
     while ((!plans.empty() || !ready.empty() || !running.empty()) && !gStop) {
       while (static_cast<int>(running.size()) < jobs) {
         if (!ready.empty()) {
@@ -177,7 +179,10 @@ public:
           ready.pop_front();
           continue;
         }
-        // The first plan trial that may start; those given up are recorded at once.
+        // The first plan trial that may start; those given up are recorded at once. A scan
+        // that started nothing is repeated only once another outcome is recorded.
+        if (status_.size() == scanned)
+          break;
         bool started = false;
         for (auto it = plans.begin(); it != plans.end() && !started;) {
           const Gate g = gate(*it);
@@ -195,8 +200,10 @@ public:
             release(t.unit, "skipped");
           }
         }
-        if (!started)
+        if (!started) {
+          scanned = status_.size();
           break;
+        }
       }
       bool reaped = false;
       for (size_t i = 0; i < running.size();) {
@@ -355,12 +362,10 @@ private:
   Gate gate(const Trial &t) const {
     if (ex_.giveUp <= 0)
       return {};
-    if (const int below = smallerCase(t.caseIndex); below >= 0)
-      if (const Gate g = caseVerdict(below, t.plannerIndex); g.verdict != Verdict::Run)
-        return g;
-    if (t.seedIndex < ex_.giveUp)
-      return {};
-    return caseVerdict(t.caseIndex, t.plannerIndex);
+    if (t.seedIndex >= ex_.giveUp)
+      return caseVerdict(t.caseIndex, t.plannerIndex);
+    const int below = smallerCase(t.caseIndex);
+    return below < 0 ? Gate{} : caseVerdict(below, t.plannerIndex);
   }
 
   /// A plan trial not run: its planner solved none of the first seeds of this case or of
