@@ -2,7 +2,7 @@
 # and CB-MPC on the open cross and the cluttered cross (both unicycles) and the quadrotor
 # cross, 10 trials of at most 120 s, each planner up to the robot count where it fails
 # (give_up: a planner that solves none of a size's first 3 seeds is not run further on
-# that scenario and model). About 3-4 hours on 2 cores (docs/results.md); resumable:
+# that scenario and model). 1 h 30 min on 2 cores (docs/results.md); resumable:
 #   build/karc bench bench/compare.yaml -o out/compare --jobs 2
 #   build/karc report out/compare/results.db -o out/compare/report.html
 name: compare

@@ -241,12 +241,14 @@ std::string plannerSummary(const View &v) {
       auto it = byPlanner.find(l);
       if (it == byPlanner.end())
         continue;
-      ++cases;
       const Cell &x = it->second;
-      all.n += x.n;
-      all.solved += x.solved;
       for (const auto &[k, n] : x.statuses)
         all.statuses[k] += n;
+      if (x.n == 0) // given up on that case: none of its trials ran
+        continue;
+      ++cases;
+      all.n += x.n;
+      all.solved += x.solved;
       all.runtime.insert(all.runtime.end(), x.runtime.begin(), x.runtime.end());
       all.firstSolution.insert(all.firstSolution.end(), x.firstSolution.begin(), x.firstSolution.end());
       all.cost.insert(all.cost.end(), x.cost.begin(), x.cost.end());
