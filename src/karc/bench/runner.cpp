@@ -78,7 +78,7 @@ struct Running {
 
 class Sweep {
 public:
-  Sweep(const Experiment &ex, const SweepOptions &o) : ex_(ex), o_(o) {}
+  Sweep(const Experiment &ex, const SweepOptions &o) : ex_(ex), o_(o), smaller_(smallerCases(ex)) {}
 
   SweepSummary run(const std::string &experimentText) {
     SweepSummary sum;
@@ -93,9 +93,8 @@ public:
     // Plan trials in order; free-flow trials wait for their plan trial (by unit) and
     // run only when it is solved, else they are recorded as skipped.
     const std::vector<Trial> mine = shardTrials(ex_, o_.shardIndex, o_.shardCount);
-    std::map<std::string, std::string> &done = status_;
     for (const TrialRow &t : db.trials())
-      done[t.key] = t.status;
+      status_[t.key] = t.status;
     std::deque<Trial> plans, ready;
     std::map<int, std::vector<Trial>> waiting;
     std::map<int, std::string> planKey;
@@ -103,7 +102,7 @@ public:
     for (const Trial &t : mine) {
       if (t.kind == TrialKind::Plan)
         planKey[t.unit] = t.key;
-      if (done.count(t.key))
+      if (status_.count(t.key))
         continue;
       ++missing;
       if (t.kind == TrialKind::Plan)
@@ -169,8 +168,8 @@ public:
       waiting.erase(it);
     };
     for (const auto &[unit, key] : planKey)
-      if (done.count(key))
-        release(unit, done[key]);
+      if (status_.count(key))
+        release(unit, status_[key]);
     size_t scanned = std::numeric_limits<size_t>::max(); // outcomes known at the last idle scan
     while ((!plans.empty() || !ready.empty() || !running.empty()) && !gStop) {
       while (static_cast<int>(running.size()) < jobs) {
@@ -325,20 +324,20 @@ private:
            ex_.planners[static_cast<size_t>(plannerIndex)].label + ".s" + std::to_string(ex_.seeds[seedIndex]);
   }
 
-  /// The generated case of the same group with the most robots below this one's, or -1.
-  int smallerCase(int caseIndex) const {
-    const Case &c = ex_.cases[static_cast<size_t>(caseIndex)];
-    int best = -1;
-    if (!c.generated)
-      return best;
-    for (size_t i = 0; i < ex_.cases.size(); ++i) {
-      const Case &o = ex_.cases[i];
-      if (o.generated && o.error.empty() && o.group == c.group && o.robots < c.robots &&
-          (best < 0 || o.robots > ex_.cases[static_cast<size_t>(best)].robots))
-        best = static_cast<int>(i);
-    }
-    return best;
+  /// Per case, the generated case of the same group with the most robots below its own, or -1.
+  static std::vector<int> smallerCases(const Experiment &ex) {
+    std::vector<int> below(ex.cases.size(), -1);
+    for (size_t c = 0; c < ex.cases.size(); ++c)
+      for (size_t i = 0; i < ex.cases.size() && ex.cases[c].generated; ++i) {
+        const Case &o = ex.cases[i];
+        const int best = below[c];
+        if (o.generated && o.error.empty() && o.group == ex.cases[c].group && o.robots < ex.cases[c].robots &&
+            (best < 0 || o.robots > ex.cases[static_cast<size_t>(best)].robots))
+          below[c] = static_cast<int>(i);
+      }
+    return below;
   }
+  int smallerCase(int caseIndex) const { return smaller_[static_cast<size_t>(caseIndex)]; }
 
   /// give_up: whether the planner goes on after this case and the smaller ones of its
   /// group (Wait while one of their first K seeds has not finished).
@@ -423,6 +422,7 @@ private:
   const SweepOptions &o_;
   int threads_ = 1;
   std::map<std::string, Instance> solo_;
+  const std::vector<int> smaller_;            ///< smallerCases(ex_)
   std::map<std::string, std::string> status_; ///< key -> status of every recorded trial
 };
 
