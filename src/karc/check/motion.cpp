@@ -292,4 +292,18 @@ double lastTimeNear(const Motion &m, const Eigen::Vector3d &p, double clearance)
   return -std::numeric_limits<double>::infinity();
 }
 
+std::vector<KeepOut> spanKeepOuts(const Motion &m) {
+  std::vector<KeepOut> out;
+  for (const Motion &d : discMotions(m))
+    for (size_t k = 0; k + 1 < d.pos.size(); ++k) {
+      KeepOut o;
+      o.center = 0.5 * (d.pos[k] + d.pos[k + 1]);
+      o.radius = d.radius + 0.5 * (d.pos[k + 1] - d.pos[k]).norm();
+      o.t0 = d.times[k];
+      o.t1 = d.times[k + 1];
+      out.push_back(o);
+    }
+  return out;
+}
+
 } // namespace karc

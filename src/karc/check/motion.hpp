@@ -5,6 +5,7 @@
 #pragma once
 
 #include "karc/core/instance.hpp"
+#include "karc/core/keep_out.hpp"
 #include "karc/core/trajectory.hpp"
 #include "karc/geometry/footprint.hpp"
 
@@ -97,6 +98,12 @@ struct RestDiscs {
 /// Only box keep-outs of a box robot are shrunk (disc motions carry no body for that test).
 std::vector<Motion> keepOutDiscs(const std::vector<Motion> &keepOuts, double t0, const RestDiscs &rest, double margin,
                                  double ownSpeed, double dt);
+
+/// A motion that is there only during its own time span (a CBS constraint) as discs over
+/// time intervals, SIPP's keep-outs and the optimiser's timed keep-outs: each straight
+/// piece of each disc motion lies inside a disc centred at its middle with the radius
+/// grown by half its length, during that piece's time interval.
+std::vector<KeepOut> spanKeepOuts(const Motion &m);
 
 struct Conflict {
   int a = -1, b = -1;    ///< robot indices, a < b

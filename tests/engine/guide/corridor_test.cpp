@@ -180,6 +180,33 @@ TEST(Corridor, WaitsLongInFewExpansions) {
   EXPECT_LT(r.expansions, 20'000);
 }
 
+// A keep-out that is there only during its own time span (a CBS constraint): the robot
+// waits while it crosses the lane, and may stand where it ended once it is gone; the same
+// motion as a robot that stays at its last position takes the goal for good.
+TEST(Corridor, PassingKeepOutsAreGoneAfterTheirSpan) {
+  Fixture f;
+  CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
+  p.width = 0.3; // too narrow to dodge
+  const Motion crossing = straight({3, 1, 0}, {3, 5, 0}, 0.5);
+  Motion ending = straight({5, 1, 0}, {5, 3.1, 0}, 0.5);
+  ending.pos.push_back({5, 3.1, 0});
+  ending.times.push_back(6.0);
+  p.passing = {crossing, ending};
+  const CorridorResult r = planCorridor(p);
+  ASSERT_TRUE(r.success) << statusName(r.status);
+  const Model &m = *f.model;
+  for (size_t k = 0; k < r.states.size(); ++k) {
+    const double t = static_cast<double>(k) * p.dt;
+    for (const Motion &o : p.passing)
+      if (t >= o.start() && t <= o.end())
+        EXPECT_GE((m.position(r.states[k]) - o.at(t)).norm(), p.query.radius + o.radius) << "step " << k;
+  }
+  EXPECT_GE(static_cast<double>(r.states.size() - 1) * p.dt, ending.end()); // waited for the goal
+  p.keepOuts = {ending};
+  p.passing = {crossing};
+  EXPECT_EQ(planCorridor(p).status, CorridorStatus::GoalTaken);
+}
+
 TEST(Corridor, GoalTakenForGood) {
   Fixture f;
   CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);

@@ -37,6 +37,16 @@ TEST(Cbmpc, OpenCross4) {
   EXPECT_GE(r.stats["replans_clear_of_all"].get<int>(), 1);
 }
 
+// Among the cluttered cross's obstacles the receding-horizon replans from the current
+// trajectory fail (the constraint's keep-outs push the optimiser into a wall); warm starts
+// timed around the constraints solve it.
+TEST(Cbmpc, ClutteredCross2) {
+  const Instance inst = makeScenario("cluttered-cross", 2, "unicycle1");
+  const PlanResult r = plan(inst);
+  test::expectCbsAnswer(inst, r);
+  EXPECT_GE(r.stats["replans_timed"].get<int>(), 1);
+}
+
 TEST(Cbmpc, Swap2UnicycleSphere) {
   const Instance inst = test::dbcbsInstance("swap2_unicycle_sphere");
   test::expectCbsAnswer(inst, plan(inst));

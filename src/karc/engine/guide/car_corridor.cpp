@@ -63,16 +63,7 @@ CorridorResult planCarCorridor(const CorridorProblem &p, const GoalRegion &goal)
   Eigen::AlignedBox3d box;
   for (const auto &q : pos)
     box.extend(q);
-  std::vector<size_t> near;
-  for (size_t m = 0; m < p.keepOuts.size(); ++m) {
-    const double grow = r + p.keepOuts[m].radius + p.margin;
-    Eigen::AlignedBox3d b = p.keepOuts[m].bounds();
-    b.min().array() -= grow;
-    b.max().array() += grow;
-    if (b.intersects(box))
-      near.push_back(m);
-  }
-  CellClock clock(p.keepOuts, near, p.t0, p.dt, p.maxSteps, r, p.margin, goal);
+  CellClock clock(keepOutsNear(p.keepOuts, p.passing, box, r + p.margin), p.t0, p.dt, p.maxSteps, r, p.margin, goal);
   // Samples in the goal region, and the first step any of them is free for good.
   int firstGoal = n;
   double firstFree = std::numeric_limits<double>::infinity();

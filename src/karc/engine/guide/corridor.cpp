@@ -80,28 +80,24 @@ public:
     Eigen::AlignedBox3d box;
     for (const auto &q : path_)
       box.extend(q);
-    for (size_t m = 0; m < p.keepOuts.size(); ++m) {
-      const double grow = p.width + r_ + p.keepOuts[m].radius + p.margin;
-      Eigen::AlignedBox3d b = p.keepOuts[m].bounds();
-      b.min().array() -= grow;
-      b.max().array() += grow;
-      if (b.intersects(box))
-        near_.push_back(m);
-    }
+    std::vector<ClockKeepOut> near = keepOutsNear(p.keepOuts, p.passing, box, p.width + r_ + p.margin);
     goalRegion_ = {goal_, std::min(std::max(2 * cell_, 0.5 * p.query.goalTolerance), kMaxReachCells * cell_),
                    p.restMargin};
     // Every cell the search may enter is within the corridor around the path's bounding
     // box; it must fit the packed grid coordinates.
     const double extent = (box.max() - start_).cwiseAbs().cwiseMax((box.min() - start_).cwiseAbs()).maxCoeff();
     fits_ = (extent + p.width + goalRegion_.reach) / cell_ + 4 < kBias;
-    clock_ = CellClock(p.keepOuts, near_, p.t0, p.dt, p.maxSteps, r_, p.margin, goalRegion_);
+    for (const ClockKeepOut &k : near)
+      if (!k.spanOnly)
+        standing_.push_back(k.motion);
+    clock_ = CellClock(std::move(near), p.t0, p.dt, p.maxSteps, r_, p.margin, goalRegion_);
   }
 
   CorridorResult run() {
     CorridorResult res;
     // A keep-out resting too near every point of the goal region.
-    for (size_t m : near_) {
-      const Motion &mo = p_.keepOuts[m];
+    for (const Motion *m : standing_) {
+      const Motion &mo = *m;
       if ((mo.pos.back() - goal_).norm() < r_ + mo.radius + goalRegion_.restMargin - goalRegion_.reach) {
         res.status = CorridorStatus::GoalTaken;
         return res;
@@ -336,7 +332,7 @@ private:
   std::unordered_map<std::int64_t, int> dist_;
   int waitUntil_ = 0;
   std::vector<Eigen::Vector3d> path_;
-  std::vector<size_t> near_;
+  std::vector<const Motion *> standing_; ///< the near keep-outs that stay for good
   std::vector<Node> nodes_;
   CellClock clock_; ///< when the keep-outs leave a cell free
 };

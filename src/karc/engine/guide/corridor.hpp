@@ -39,7 +39,9 @@ struct CorridorProblem {
   double t0 = 0.0;                   ///< absolute time of the start
   double dt = kMaxStepDuration;      ///< time step of the result
   std::vector<Motion> keepOuts;      ///< other robots (stay at their last position afterwards)
-  double margin = kCorridorMargin;   ///< clearance beyond the radii, covers motion between steps
+  /// Keep-outs only during their own time span, gone before and after (CBS constraints).
+  std::vector<Motion> passing;
+  double margin = kCorridorMargin; ///< clearance beyond the radii, covers motion between steps
   /// Clearance beyond the radii in the goal region, where the robot comes to rest: the
   /// optimiser's own margin, so that a goal it can reach is not called taken.
   double restMargin = kKeepOutMargin;

@@ -27,8 +27,8 @@ struct AtRest {
 /// the given one; nullopt (and the search's status in `why`) when it finds none.
 std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const RobotQuery &q, double t0,
                                                const std::vector<Vec> &warm, const std::vector<Motion> &keepOuts,
-                                               const Deadline &deadline, bool timeTurns, AtRest &rest,
-                                               CorridorStatus &why) {
+                                               const std::vector<Motion> &passing, const Deadline &deadline,
+                                               bool timeTurns, AtRest &rest, CorridorStatus &why) {
   CorridorProblem cp;
   cp.env = &env;
   cp.query = q;
@@ -52,6 +52,9 @@ std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const Rob
       rest.shrunk = rest.shrunk || shrunk[j].radius != cp.keepOuts[j].radius;
     cp.keepOuts = std::move(shrunk);
   }
+  for (const Motion &k : passing)
+    for (Motion &d : discMotions(k))
+      cp.passing.push_back(std::move(d));
   cp.width = 4.0 * q.radius;
   cp.maxSteps = kMaxPrioritizedSteps / kCorridorStep;
   cp.deadline = deadline;
@@ -95,9 +98,9 @@ OrderMemo::Entry solveRobotOnce(const PrioritizedProblem &p, int i, const std::v
   bool timed = false;
   // Among other robots the warm start is timed around them: the optimiser's own timing
   // of a guide (stretched to its step count) runs into them where the guide's did not.
-  if (!keepOuts.empty()) {
+  if (!keepOuts.empty() || !p.passing.empty()) {
     CorridorStatus why = CorridorStatus::NoPath;
-    auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.deadline, false, rest, why);
+    auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.passing, p.deadline, false, rest, why);
     if (!w) {
       // No timed path in the corridor: the optimiser, local to the same corridor, would
       // only spend its iterations finding that out.
@@ -113,6 +116,10 @@ OrderMemo::Entry solveRobotOnce(const PrioritizedProblem &p, int i, const std::v
     ++e.timedWarmStarts;
   }
   op.keepOuts = keepOuts;
+  for (const Motion &k : p.passing) {
+    const std::vector<KeepOut> discs = spanKeepOuts(k);
+    op.timedKeepOuts.insert(op.timedKeepOuts.end(), discs.begin(), discs.end());
+  }
   op.margin = p.margin;
   op.beta = p.beta;
   op.restAtEnd = p.restAtEnd;
@@ -131,7 +138,8 @@ OrderMemo::Entry solveRobotOnce(const PrioritizedProblem &p, int i, const std::v
     // Among the keep-outs the optimiser cannot follow a warm start that turns at once
     // (without them it can, measured: docs/engines.md): time the turns, and try again.
     CorridorStatus why = CorridorStatus::NoPath;
-    if (auto w = timedWarmStart(*p.env, q, p.t0, p.warm[static_cast<size_t>(i)], keepOuts, p.deadline, true, rest, why);
+    if (auto w = timedWarmStart(*p.env, q, p.t0, p.warm[static_cast<size_t>(i)], keepOuts, p.passing, p.deadline, true,
+                                rest, why);
         w && static_cast<int>(w->size()) - 1 <= kMaxPrioritizedSteps) {
       OptimizeProblem turned = op;
       turned.warmStates = std::move(*w);

@@ -38,7 +38,10 @@ struct PrioritizedProblem {
   std::vector<double> warmDt;         ///< warm-start dt per robot (0: optimiser default)
   double t0 = 0.0;                    ///< absolute start time of every robot
   std::vector<Motion> keepOuts;       ///< fixed trajectories of robots outside the group
-  std::vector<int> order;             ///< priority order (indices into robots)
+  /// Keep-outs only during their own time span (CBS constraints, spanKeepOuts): the timed
+  /// warm start keeps clear of them then, the optimiser through their timed discs.
+  std::vector<Motion> passing;
+  std::vector<int> order; ///< priority order (indices into robots)
   double margin = kKeepOutMargin;
   double beta = kDefaultEffortWeight; ///< OptimizeProblem::beta of every robot
   bool restAtEnd = false;             ///< every robot ends at rest (OptimizeProblem::restAtEnd)

@@ -4,7 +4,8 @@
 // plans a robot with the free-time trajectory optimiser (engine/optimize, the K-ARC paper's
 // Eq. 2), warm-started from its kinematic RRT guide path (engine/guide) at the root; a
 // replan keeps the current trajectory until shortly before its constraints (the receding
-// horizon) and optimises the rest, warm-started from the current trajectory. The node's
+// horizon) and optimises the rest, warm-started from the current trajectory, or where
+// that fails from a corridor guide timed around the constraints. The node's
 // constraints enter as signed-distance keep-outs: for a constraint (c, [t, t + h]) the
 // footprint keeps r_i + r_c from c during [t, t + h] (the K-ARC paper's wording).
 #include "karc/planner/cbmpc/cbmpc.hpp"
@@ -84,7 +85,11 @@ public:
     const double warmDt = op.warmDt;
     // First clear of the other robots' current trajectories as well (conflict avoidance),
     // then of the constraints only; each at the warm start's pace, then with twice the
-    // steps (room to wait or detour at up to dtMax).
+    // steps (room to wait or detour at up to dtMax). A replan makes only the first of
+    // these attempts: where it fails, the timed warm starts below succeed more often and
+    // sooner (docs/planners.md).
+    const bool replan = !current.empty();
+    int attempts = 0;
     for (const bool clear : {true, false}) {
       if (clear && avoid.empty())
         continue;
@@ -92,8 +97,9 @@ public:
       for (int k : {1, 2}) {
         op.steps = std::min(k * steps, kMaxPrioritizedSteps);
         op.warmDt = k == 1 ? warmDt : 0.0;
-        if (k == 2 && op.steps == steps)
+        if ((k == 2 && op.steps == steps) || (replan && attempts == 1))
           break;
+        ++attempts;
         ++optimizations_;
         OptimizeResult r = optimizeTrajectory(op);
         if (logEnabled(LogLevel::Debug)) {
@@ -114,6 +120,43 @@ public:
           return std::nullopt;
       }
     }
+    // Where the warm start runs into a constraint among obstacles (the cluttered cross),
+    // the keep-outs push the optimiser into the walls. A warm start timed around them
+    // (engine/guide/corridor) waits or steps aside instead, as K-ARC's prioritised level
+    // does: first clear of the other robots as well, then of the constraints only.
+    std::vector<Motion> passing;
+    for (const Constraint *c : constraints)
+      passing.push_back(c->keepOut);
+    for (const bool clear : {true, false}) {
+      if ((clear && avoid.empty()) || (!clear && passing.empty()))
+        continue;
+      PrioritizedProblem pp;
+      pp.env = &inst_.env;
+      pp.robots = {op.query};
+      pp.warm = {op.warmStates};
+      pp.steps = {steps};
+      pp.t0 = op.t0;
+      pp.keepOuts = clear ? avoid : std::vector<Motion>{};
+      pp.passing = passing;
+      pp.order = {0};
+      pp.beta = effortWeight_;
+      pp.deadline = deadline;
+      PrioritizedResult r = prioritizedOptimize(pp);
+      optimizations_ += r.optimizations;
+      failures_ += r.optimizations - (r.success ? 1 : 0); // only the last one can succeed
+      if (logEnabled(LogLevel::Debug))
+        logLine(LogLevel::Debug, "cbmpc: robot " + std::to_string(i) + ": timed warm start" +
+                                     (clear ? " clear of all: " : ": ") + (r.success ? "solved" : r.status));
+      if (r.success) {
+        ++timed_;
+        avoided_ += clear ? 1 : 0;
+        held_ += hold > 0 ? 1 : 0;
+        prefix.append(r.trajs.front());
+        return std::vector<Trajectory>{std::move(prefix)};
+      }
+      if (deadline.expired())
+        return std::nullopt;
+    }
     return std::nullopt;
   }
 
@@ -121,6 +164,7 @@ public:
     return {{"optimizations", optimizations_.load()},
             {"optimizer_failures", failures_.load()},
             {"replans_clear_of_all", avoided_.load()},
+            {"replans_timed", timed_.load()},
             {"replans_from_prefix", held_.load()}};
   }
 
@@ -128,7 +172,7 @@ private:
   const Instance &inst_;
   const std::vector<std::optional<GuidePath>> &guides_;
   const double effortWeight_;
-  std::atomic<long> optimizations_{0}, failures_{0}, avoided_{0}, held_{0};
+  std::atomic<long> optimizations_{0}, failures_{0}, avoided_{0}, held_{0}, timed_{0};
 };
 
 class CbmpcPlanner final : public Planner {

@@ -83,19 +83,7 @@ Constraint constraintFor(int robot, const Motion &robotMotion, int other, const 
   return k;
 }
 
-std::vector<KeepOut> constraintDiscs(const Constraint &c) {
-  std::vector<KeepOut> out;
-  for (const Motion &m : discMotions(c.keepOut))
-    for (size_t k = 0; k + 1 < m.pos.size(); ++k) {
-      KeepOut d;
-      d.center = 0.5 * (m.pos[k] + m.pos[k + 1]);
-      d.radius = m.radius + 0.5 * (m.pos[k + 1] - m.pos[k]).norm();
-      d.t0 = m.times[k];
-      d.t1 = m.times[k + 1];
-      out.push_back(d);
-    }
-  return out;
-}
+std::vector<KeepOut> constraintDiscs(const Constraint &c) { return spanKeepOuts(c.keepOut); }
 
 nlohmann::json CbsStats::toJson() const {
   return {{"ct_nodes_expanded", expanded},

@@ -41,9 +41,7 @@ inline constexpr double kConstraintPad = 1.5;
 /// (as the checker sees it) is `otherMotion`; `robotMotion` is its own.
 Constraint constraintFor(int robot, const Motion &robotMotion, int other, const Motion &otherMotion, const Conflict &c);
 
-/// The constraint as discs over time intervals (SIPP's keep-outs, the optimiser's timed
-/// keep-outs): each straight piece of the motion lies inside a disc centred at its middle
-/// with the radius grown by half its length, during that piece's time interval.
+/// The constraint as discs over time intervals (spanKeepOuts of its keep-out).
 std::vector<KeepOut> constraintDiscs(const Constraint &c);
 
 /// The low level of the search: plans a group of robots (one, or several merged) clear of
