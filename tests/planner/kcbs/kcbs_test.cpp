@@ -51,6 +51,15 @@ TEST(Kcbs, OpenCross8BestFirstWithBypass) {
   EXPECT_GT(r.stats["bypasses"].get<int>(), 0);
 }
 
+// Conflict avoidance: a replan's first query keeps clear of the other robots' current motions,
+// so children start with fewer conflicts; seed 1 went unsolved in 120 s without it.
+TEST(Kcbs, OpenCross8BestFirstAvoidsTheOthers) {
+  const Instance inst = makeScenario("open-cross", 8, "unicycle1");
+  const PlanResult r = plan(inst, "sipp", 2, 1);
+  test::expectCbsAnswer(inst, r);
+  EXPECT_GT(r.stats["replans_clear_of_all"].get<int>(), 0);
+}
+
 TEST(Kcbs, Swap2UnicycleSphere) {
   const Instance inst = test::dbcbsInstance("swap2_unicycle_sphere");
   test::expectCbsAnswer(inst, plan(inst));

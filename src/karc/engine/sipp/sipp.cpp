@@ -207,8 +207,14 @@ SippResult planSipp(const SippProblem &problem) {
       if ((!canWait(y) && onPath[static_cast<size_t>(y)]) || !leadsToGoal(y))
         continue;
       const size_t mark = pathBlocked.size();
+      // Only departures from `from` within [g, windowHi] are asked about: an interval
+      // that ends by g or starts at windowHi or later changes no answer of earliestFree
+      // that emit accepts, and a chain through many edges among many keep-outs (K-CBS's
+      // queries clear of the other robots) would otherwise carry and sort all of them.
+      const double g = nodes[static_cast<size_t>(from)].g;
       for (const auto &b : blockedOf(e))
-        pathBlocked.push_back({b.lo - offset, b.hi - offset});
+        if (b.hi - offset > g && b.lo - offset < windowHi)
+          pathBlocked.push_back({b.lo - offset, b.hi - offset});
       path.push_back(e);
       const double reach = offset + edge.duration;
       if (canWait(y) || isGoal(y))

@@ -40,11 +40,15 @@ constexpr int kRrtExtensions = 100000;
 
 /// Counters shared by the threads of one search.
 struct Counters {
-  std::atomic<long> extensions{0}, sippQueries{0}, sippFailures{0}, growths{0}, rrtRuns{0}, branches{0};
+  std::atomic<long> extensions{0}, sippQueries{0}, sippFailures{0}, growths{0}, rrtRuns{0}, branches{0}, avoided{0};
   nlohmann::json toJson() const {
-    return {{"rrt_extensions", extensions.load()},  {"sipp_queries", sippQueries.load()},
-            {"sipp_failures", sippFailures.load()}, {"tree_growths", growths.load()},
-            {"rrt_runs", rrtRuns.load()},           {"rrt_branches", branches.load()}};
+    return {{"rrt_extensions", extensions.load()},
+            {"sipp_queries", sippQueries.load()},
+            {"sipp_failures", sippFailures.load()},
+            {"tree_growths", growths.load()},
+            {"rrt_runs", rrtRuns.load()},
+            {"rrt_branches", branches.load()},
+            {"replans_clear_of_all", avoided.load()}};
   }
 };
 
@@ -90,7 +94,8 @@ public:
   std::optional<std::vector<Trajectory>> plan(const std::vector<int> &robots,
                                               const std::vector<const Constraint *> &constraints,
                                               const std::vector<const Trajectory *> &,
-                                              const std::vector<const Motion *> &, const Deadline &deadline) override {
+                                              const std::vector<const Motion *> &others,
+                                              const Deadline &deadline) override {
     const unsigned seed = seed_ + 104729u * static_cast<unsigned>(robots[0]) + 7919u * ++calls_[robots[0]];
     if (robots.size() > 1) // a merged group: the composite RRT
       return planRrt(inst_, robots, constraints, seed, deadline, counters_);
@@ -116,6 +121,24 @@ public:
     };
     while (rb.tree->goalNodes() == 0 && !deadline.expired())
       grow(rb, kGrowChunk, deadline);
+    if (!others.empty()) {
+      // Conflict avoidance (Sharon et al. 2015's conflict avoidance table, as a first
+      // query): the tree's earliest path clear of the other robots' current motions too,
+      // standing at their goals for good, when it has one; the child then starts with
+      // fewer conflicts than a path held to its constraints alone.
+      const std::vector<KeepOut> own = q.keepOuts;
+      for (const Motion *m : others) {
+        const std::vector<KeepOut> discs = spanKeepOuts(*m);
+        q.keepOuts.insert(q.keepOuts.end(), discs.begin(), discs.end());
+        for (const Motion &d : discMotions(*m))
+          q.keepOuts.push_back({d.pos.back(), d.radius, d.end(), std::numeric_limits<double>::infinity()});
+      }
+      if (auto t = query()) {
+        ++counters_.avoided;
+        return t;
+      }
+      q.keepOuts = own;
+    }
     for (int round = 0; round <= kGrowRounds && !deadline.expired(); ++round) {
       if (round > 0)
         grow(rb, std::clamp(rb.tree->extensions() / 2, kGrowMin, kGrowMax), deadline);
