@@ -200,8 +200,16 @@ SippResult planSipp(const SippProblem &problem) {
       open.push({arrive + heuristic(y), arrive, static_cast<int>(nodes.size()) - 1});
     }
   };
+  // One expansion of a robot that cannot wait follows every chain from its vertex (on a
+  // tree, possibly the whole tree), so the deadline is also checked along the chains.
+  long chained = 0;
+  bool late = false;
   auto extend = [&](auto &self, int from, double windowHi, int x, double offset) -> void {
     for (int e : rm.outEdges(x)) {
+      if ((++chained & 1023) == 0 && problem.deadline.expired())
+        late = true;
+      if (late)
+        return;
       const RoadmapEdge &edge = rm.edge(e);
       const int y = edge.to;
       if ((!canWait(y) && onPath[static_cast<size_t>(y)]) || !leadsToGoal(y))
@@ -250,6 +258,8 @@ SippResult planSipp(const SippProblem &problem) {
     onPath[static_cast<size_t>(n.v)] = !wait;
     extend(extend, top.node, wait ? here.hi : n.g, n.v, 0.0);
     onPath[static_cast<size_t>(n.v)] = 0;
+    if (late)
+      return finish("deadline");
   }
   if (goalNode < 0)
     return finish("no path");
