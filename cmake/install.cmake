@@ -6,8 +6,9 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 set(KARC_PUBLIC_HEADERS
-    check/checker.hpp check/footprint_check.hpp check/motion.hpp core/guide_path.hpp core/instance.hpp core/plan.hpp
-    core/query.hpp core/trajectory.hpp geometry/environment.hpp geometry/footprint.hpp io/error.hpp io/instance.hpp
+    check/checker.hpp check/footprint_check.hpp check/motion.hpp core/guide_path.hpp core/instance.hpp
+    core/keep_out.hpp core/plan.hpp core/query.hpp core/trajectory.hpp geometry/environment.hpp
+    geometry/footprint.hpp io/error.hpp io/instance.hpp
     io/solution.hpp model/model.hpp planner/free_flow.hpp planner/improve/improve.hpp planner/planner.hpp
     scenario/scenarios.hpp util/deadline.hpp util/log.hpp util/text.hpp)
 foreach(header ${KARC_PUBLIC_HEADERS})
