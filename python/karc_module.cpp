@@ -242,10 +242,10 @@ PYBIND11_MODULE(karc, m) {
   m.def("plan", &plan, "instance"_a, "planner"_a = "karc", "time_limit"_a = 60.0, "seed"_a = 1, "threads"_a = 0,
         "segments"_a = 0, "kcbs_low_level"_a = "sipp", "merge_bound"_a = 0, "focal"_a = 1.0,
         "effort_weight"_a = kDefaultEffortWeight, "improve"_a = 0, "shorten_rrt"_a = true, "replan_slowest"_a = true,
-        "progress"_a = py::none(),
+        "guides"_a = "independent", "segment_by"_a = "count", "progress"_a = py::none(),
         ("plan(instance, planner='karc', time_limit=60, seed=1, threads=0, segments=0, kcbs_low_level='sipp', "
          "merge_bound=0, focal=1.0, effort_weight=1.0, improve=0, shorten_rrt=True, replan_slowest=True, "
-         "progress=None) -> Solution\n\n"
+         "guides='independent', segment_by='count', progress=None) -> Solution\n\n"
          "Plans every robot of the instance, as `karc plan` does (docs/karc.md, docs/planners.md):\n"
          "  planner         " +
          joined(plannerNames()) +
@@ -259,6 +259,8 @@ PYBIND11_MODULE(karc, m) {
          "  improve         rounds of anytime improvement after the first solution (0 to 100)\n"
          "  shorten_rrt     K-ARC: re-optimise RRT-level subproblem answers before splicing\n"
          "  replan_slowest  K-ARC: plan the slowest robots of the assembled plan again\n"
+         "  guides          K-ARC: 'independent' or 'coordinated' guide paths (--guides)\n"
+         "  segment_by      K-ARC: 'count' or 'time' segments (--segment-by)\n"
          "  progress        None, or a function called with a karc.Progress at the planner's\n"
          "                  milestones, on this thread; an exception it raises stops the run\n"
          "The GIL is released while planning; Ctrl-C stops the planner and raises\n"

@@ -30,7 +30,8 @@ template <class T> void requireIn(const char *name, T v, T lo, T hi) {
 
 PySolution plan(const Instance &inst, const std::string &plannerName, double timeLimit, unsigned seed, int threads,
                 int segments, const std::string &kcbsLowLevel, int mergeBound, double focal, double effortWeight,
-                int improve, bool shortenRrt, bool replanSlowest, py::object progress) {
+                int improve, bool shortenRrt, bool replanSlowest, const std::string &guides,
+                const std::string &segmentBy, py::object progress) {
   auto planner = makePlanner(plannerName);
   if (!planner) {
     std::string known;
@@ -47,6 +48,10 @@ PySolution plan(const Instance &inst, const std::string &plannerName, double tim
   requireIn("improve", improve, 0, 100);
   if (kcbsLowLevel != "sipp" && kcbsLowLevel != "rrt")
     inputError("kcbs_low_level", 0, "", "expected 'sipp' or 'rrt', got '" + kcbsLowLevel + "'");
+  if (guides != "independent" && guides != "coordinated")
+    inputError("guides", 0, "", "expected 'independent' or 'coordinated', got '" + guides + "'");
+  if (segmentBy != "count" && segmentBy != "time")
+    inputError("segment_by", 0, "", "expected 'count' or 'time', got '" + segmentBy + "'");
 
   std::atomic<bool> cancel{false};
   std::mutex mutex;
@@ -65,6 +70,8 @@ PySolution plan(const Instance &inst, const std::string &plannerName, double tim
   opts.improveRounds = improve;
   opts.shortenRrt = shortenRrt;
   opts.replanSlowest = replanSlowest;
+  opts.guides = guides;
+  opts.segmentBy = segmentBy;
   opts.cancel = &cancel;
   if (!progress.is_none())
     opts.progress = [&](const PlanProgress &p) {

@@ -25,6 +25,7 @@ struct PySolution {
 /// (None or a callable) gets each PlanProgress. Bad options raise InputError.
 PySolution plan(const Instance &inst, const std::string &plannerName, double timeLimit, unsigned seed, int threads,
                 int segments, const std::string &kcbsLowLevel, int mergeBound, double focal, double effortWeight,
-                int improve, bool shortenRrt, bool replanSlowest, py::object progress);
+                int improve, bool shortenRrt, bool replanSlowest, const std::string &guides,
+                const std::string &segmentBy, py::object progress);
 
 } // namespace karc::python

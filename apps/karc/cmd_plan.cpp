@@ -40,6 +40,14 @@ void addPlanCommand(CLI::App &app, Runner &run) {
       ->capture_default_str()
       ->check(integerIn(0, 1024));
   sub->add_option("--segments", o->plan.segments, "K-ARC path segments m (0: default)")->check(integerIn(0, 10000));
+  sub->add_option("--guides", o->plan.guides,
+                  "K-ARC guide paths: independent (each robot alone) or coordinated (then timed among the others)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"independent", "coordinated"}));
+  sub->add_option("--segment-by", o->plan.segmentBy,
+                  "K-ARC segments: count (m pieces of equal length) or time (m pieces of equal duration)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"count", "time"}));
   sub->add_option("--kcbs-low-level", o->plan.kcbsLowLevel,
                   "K-CBS low level: sipp (kept RRT trees queried with SIPP) or rrt (a new RRT per replan)")
       ->capture_default_str()

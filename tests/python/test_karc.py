@@ -62,6 +62,19 @@ def test_plan_open_cross_4_checked_and_equal_to_the_cli(tmp_path):
     assert theirs.to_yaml() == sol.to_yaml()
 
 
+def test_design_choices_equal_to_the_cli(tmp_path):
+    problem, answer = tmp_path / "cross.yaml", tmp_path / "cross.solution.yaml"
+    assert cli("scenario", "open-cross", "--robots", 4, "-o", problem).returncode == 0
+    inst = karc.load_instance(str(problem))
+    sol = karc.plan(inst, time_limit=120, seed=1, threads=2, guides="coordinated", segment_by="time")
+    assert sol.solved and karc.check(inst, sol).valid
+    assert sol.stats["guides_coordinated"] >= 1
+    run = cli("plan", problem, "--seed", 1, "--threads", 2, "--time-limit", 120, "--guides", "coordinated",
+              "--segment-by", "time", "-o", answer)
+    assert run.returncode == 0, run.stderr
+    assert karc.load_solution(str(answer), inst).to_yaml() == sol.to_yaml()
+
+
 def test_instance_from_numpy_plan_render(tmp_path):
     inst = swap_instance()
     assert inst.name == "swap" and len(inst) == 2 and np.array_equal(inst.max, [4, 4])
@@ -116,6 +129,10 @@ def test_errors_are_the_cli_messages(tmp_path):
         karc.plan(swap_instance(), planner="fast")
     with pytest.raises(karc.InputError, match=r"time_limit: must be from 0.001 to 1e\+07, got -1"):
         karc.plan(swap_instance(), time_limit=-1)
+    with pytest.raises(karc.InputError, match="guides: expected 'independent' or 'coordinated', got 'joint'"):
+        karc.plan(swap_instance(), guides="joint")
+    with pytest.raises(karc.InputError, match="segment_by: expected 'count' or 'time', got 'length'"):
+        karc.plan(swap_instance(), segment_by="length")
     with pytest.raises(karc.InputError, match="unknown scenario"):
         karc.scenario("nowhere")
 

@@ -30,6 +30,13 @@ struct PlanOptions {
   unsigned seed = 0;
   int threads = 0;  ///< 0: all cores
   int segments = 0; ///< K-ARC's m; 0: the planner's default
+  /// K-ARC's guide paths (docs/karc.md, "Coordinated guides"): "independent", each robot
+  /// planned alone (the K-ARC paper's Alg. 1), or "coordinated", then made kinematically
+  /// conflict-free by prioritised timing (the paper's design choice 1).
+  std::string guides = "independent";
+  /// K-ARC's segments: "count", m pieces of equal length on every guide (Alg. 1), or
+  /// "time", m pieces of equal duration on the guides' common clock (design choice 2).
+  std::string segmentBy = "count";
   /// K-CBS's low level: "sipp" (kept RRT trees queried with SIPP, the K-ARC paper's) or
   /// "rrt" (a new kinodynamic RRT among the constraints per replan, the original K-CBS).
   std::string kcbsLowLevel = "sipp";

@@ -148,5 +148,32 @@ TEST(Karc, WindowWaitsAreCutTheSameAtAnyThreadCount) {
       << "cost " << a.solution.cost << " vs " << b.solution.cost;
 }
 
+// The paper's two design choices (docs/karc.md, "Coordinated guides", "Segments by
+// time"), alone and together: every plan accepted by the checker, the same at any thread
+// count. gen_p10_n4_1_unicycle_sphere's guides differ in length, so its cuts by time are
+// not its cuts by count.
+TEST(Karc, CoordinatedGuidesAndSegmentsByTime) {
+  for (const char *name : {"open-cross-4", "cluttered-cross-4", "gen_p10_n4_1_unicycle_sphere"}) {
+    const Instance inst = name[0] == 'g'                ? test::dbcbsInstance(name)
+                          : std::string(name)[0] == 'o' ? makeScenario("open-cross", 4, "unicycle1")
+                                                        : makeScenario("cluttered-cross", 4, "unicycle1");
+    for (const auto &[guides, by] :
+         {std::pair{"coordinated", "count"}, {"independent", "time"}, {"coordinated", "time"}}) {
+      SCOPED_TRACE(std::string(name) + " --guides " + guides + " --segment-by " + by);
+      PlanOptions o = test::planOptions(300, 1, 2);
+      o.guides = guides;
+      o.segmentBy = by;
+      o.segments = 2;
+      const PlanResult r = test::planWith("karc", inst, o);
+      expectSolved(inst, r);
+      EXPECT_EQ(r.stats.contains("guides_coordinated"), std::string(guides) == "coordinated");
+      o.threads = 1;
+      const PlanResult one = test::planWith("karc", inst, o);
+      ASSERT_TRUE(one.solution.solved);
+      EXPECT_TRUE(solutionToYaml(one.solution) == solutionToYaml(r.solution));
+    }
+  }
+}
+
 } // namespace
 } // namespace karc

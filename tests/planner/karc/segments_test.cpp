@@ -51,6 +51,30 @@ Instance twoRobots(const std::vector<Eigen::Vector3d> &a, const std::vector<Eige
   return inst;
 }
 
+TEST(KarcSegments, EqualTimeCutsOnTheLongestGuidesClock) {
+  std::vector<double> times;
+  for (int k = 0; k <= 10; ++k)
+    times.push_back(0.1 * k);
+  EXPECT_EQ(equalTimeCuts(times, 2, 1.0), (std::vector<size_t>{0, 5, 10}));
+  EXPECT_EQ(equalTimeCuts(times, 4, 2.0), (std::vector<size_t>{0, 5, 10, 10, 10}));
+  EXPECT_EQ(equalTimeCuts(times, 3, 3.0), (std::vector<size_t>{0, 10, 10, 10}));
+}
+
+// By time, the robot with the shorter guide reaches its goal at an earlier sub-goal and
+// stays there; by count its sub-goals are spread along its own guide.
+TEST(KarcSegments, ByTimeAShortGuideEndsEarly) {
+  const auto a = line({0, 0, 0}, {4, 0, 0}, 41), b = line({0, 3, 0}, {2, 3, 0}, 21);
+  const Instance inst = twoRobots(a, b);
+  const KarcParams p;
+  const Segments byTime(inst, {guide(a), guide(b)}, 2, p, SegmentBy::Time);
+  EXPECT_EQ(byTime.cut(0, 1), 20u);
+  EXPECT_EQ(byTime.cut(1, 1), 20u);
+  EXPECT_EQ(byTime.cut(1, 2), 20u);
+  const Segments byCount(inst, {guide(a), guide(b)}, 2, p, SegmentBy::Count);
+  EXPECT_EQ(byCount.cut(0, 1), 20u);
+  EXPECT_EQ(byCount.cut(1, 1), 10u);
+}
+
 TEST(KarcSegments, CountFromLengthOrRequest) {
   const KarcParams p;
   EXPECT_EQ(segmentCount(7.0, 0, p), 2);

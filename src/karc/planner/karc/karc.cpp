@@ -15,6 +15,7 @@
 
 #include "karc/check/checker.hpp"
 #include "karc/check/footprint_check.hpp"
+#include "karc/engine/guide/coordinated.hpp"
 #include "karc/engine/guide/guide.hpp"
 #include "karc/engine/optimize/trajectory_nlp.hpp"
 #include "karc/planner/improve/replan.hpp"
@@ -36,7 +37,6 @@ bool segmentGuides(KarcRun &run) {
   const Stopwatch sw;
   auto paths = karc::planGuides(run.inst, run.opts.seed, run.params.budget.guides(run.deadline, run.opts.timeLimit),
                                 run.threads);
-  run.stats.phases["guide"] += sw.seconds();
   std::vector<GuidePath> guides;
   double maxLen = 0;
   for (int i = 0; i < run.n; ++i) {
@@ -46,15 +46,23 @@ bool segmentGuides(KarcRun &run) {
       return false;
     }
     guides.push_back(std::move(*paths[static_cast<size_t>(i)]));
-    maxLen = std::max(maxLen, guides.back().length);
   }
+  if (run.opts.guides == "coordinated") {
+    run.stats.guidesCoordinated =
+        coordinateGuides(run.inst, guides, run.params.budget.guides(run.deadline, run.opts.timeLimit));
+    run.log("guides coordinated: " + std::to_string(run.stats.guidesCoordinated) + " re-timed among the others");
+  }
+  run.stats.phases["guide"] += sw.seconds();
+  for (const GuidePath &g : guides)
+    maxLen = std::max(maxLen, g.length);
   int m = segmentCount(maxLen, run.opts.segments, run.params);
   if (const int fit = segmentsThatFit(run.inst, guides); fit > m) {
     run.log("segments raised from " + std::to_string(m) + " to " + std::to_string(fit) +
             " so that every window fits one optimisation");
     m = fit;
   }
-  run.segments.emplace(run.inst, std::move(guides), m, run.params);
+  run.segments.emplace(run.inst, std::move(guides), m, run.params,
+                       run.opts.segmentBy == "time" ? SegmentBy::Time : SegmentBy::Count);
   run.stats.segments = m;
   run.stats.subgoalsMoved = run.segments->subgoalsMoved();
   const std::string line = "guides: " + std::to_string(run.n) + " robots, m = " + std::to_string(m) + " segments";

@@ -38,6 +38,17 @@ std::vector<size_t> equalArcCuts(const std::vector<Eigen::Vector3d> &pos, int m)
   return idx;
 }
 
+std::vector<size_t> equalTimeCuts(const std::vector<double> &times, int m, double horizon) {
+  std::vector<size_t> idx(static_cast<size_t>(m) + 1, 0);
+  for (int j = 1; j < m; ++j) {
+    const double target = horizon * j / m - 1e-9;
+    const auto k = static_cast<size_t>(std::lower_bound(times.begin(), times.end(), target) - times.begin());
+    idx[static_cast<size_t>(j)] = std::min(k, times.size() - 1);
+  }
+  idx[static_cast<size_t>(m)] = times.size() - 1;
+  return idx;
+}
+
 int separateSubgoals(const std::vector<double> &radii, const std::vector<std::vector<Eigen::Vector3d>> &pos,
                      double tolerance, const KarcParams &params, std::vector<std::vector<size_t>> &sub) {
   const auto cuts = sub; // equal-length cuts: the segment pieces others must travel
@@ -98,14 +109,18 @@ int separateSubgoals(const std::vector<double> &radii, const std::vector<std::ve
   return moved;
 }
 
-Segments::Segments(const Instance &inst, std::vector<GuidePath> guides, int m, const KarcParams &params)
+Segments::Segments(const Instance &inst, std::vector<GuidePath> guides, int m, const KarcParams &params, SegmentBy by)
     : inst_(inst), guides_(std::move(guides)), m_(m), tolerance_(params.localTolerance(inst.goalTolerance)) {
   std::vector<std::vector<Eigen::Vector3d>> pos;
   std::vector<double> radii;
+  double horizon = 0.0;
+  for (const GuidePath &g : guides_)
+    horizon = std::max(horizon, g.times.back());
   for (size_t i = 0; i < guides_.size(); ++i) {
     pos.push_back(guides_[i].positions());
     radii.push_back(passRadius(inst.robots[i].footprint, inst.robots[i].radius));
-    cuts_.push_back(equalArcCuts(pos.back(), m_));
+    cuts_.push_back(by == SegmentBy::Time ? equalTimeCuts(guides_[i].times, m_, horizon)
+                                          : equalArcCuts(pos.back(), m_));
   }
   moved_ = separateSubgoals(radii, pos, tolerance_, params, cuts_);
 }

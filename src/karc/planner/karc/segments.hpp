@@ -25,6 +25,18 @@ int segmentsThatFit(const Instance &inst, const std::vector<GuidePath> &guides);
 /// arc length: cut[0] = 0, cut[m] = last, non-decreasing.
 std::vector<size_t> equalArcCuts(const std::vector<Eigen::Vector3d> &positions, int m);
 
+/// Guide state indices of the cuts of a path timed by `times` into m pieces of equal
+/// duration on a common clock: cut j at time j * horizon / m (the first state at or after
+/// it), the last state where the path ends before. Robots whose guides end early have
+/// their later sub-goals at their goals (the paper's "fixed number of timesteps").
+std::vector<size_t> equalTimeCuts(const std::vector<double> &times, int m, double horizon);
+
+/// How guides are cut into segments (PlanOptions::segmentBy).
+enum class SegmentBy {
+  Count, ///< m pieces of equal length for every robot (Alg. 1 lines 9-10)
+  Time,  ///< m pieces of equal duration of the longest guide (the paper's design choice 2)
+};
+
 /// Robots hold their sub-goal states at the end of a window, so the sub-goals of one
 /// segment must be apart like starts and goals are (r_i + r_j + subgoalGap), and a robot
 /// holding at its sub-goal must not stand on the piece of guide another robot travels in
@@ -39,7 +51,8 @@ int separateSubgoals(const std::vector<double> &radii, const std::vector<std::ve
 class Segments {
 public:
   /// Cuts every guide into `m` segments and separates the sub-goals.
-  Segments(const Instance &inst, std::vector<GuidePath> guides, int m, const KarcParams &params);
+  Segments(const Instance &inst, std::vector<GuidePath> guides, int m, const KarcParams &params,
+           SegmentBy by = SegmentBy::Count);
 
   int count() const { return m_; }
   /// Segment e is the last one: its window ends in the instance's goal regions, where

@@ -17,6 +17,8 @@ nlohmann::json KarcStats::toJson() const {
   nlohmann::json s;
   s["segments"] = segments;
   s["subgoals_moved"] = subgoalsMoved;
+  if (guidesCoordinated >= 0)
+    s["guides_coordinated"] = guidesCoordinated;
   s["threads"] = threads;
   s["conflicts_found"] = conflicts.load();
   s["subproblems_attempted"] = subproblems.load();

@@ -23,6 +23,8 @@ struct KarcStats {
 
   int segments = 1;
   int subgoalsMoved = 0;
+  /// With coordinated guides (PlanOptions::guides): guides re-timed among the others; -1: independent guides.
+  int guidesCoordinated = -1;
   int threads = 1;
   std::atomic<int> conflicts{0}, subproblems{0}, adaptations{0}, optimizations{0}, timedWarmStarts{0}, holds{0},
       resolves{0};
