@@ -61,6 +61,10 @@ TEST(GiveWay, ParkingSpotIsInThePocketOffTheOtherRobotsPath) {
   // The way there keeps the robot's disc off the walls (cell centres; the ends are exact).
   for (size_t k = 1; k + 1 < p->toSpot.size(); ++k)
     EXPECT_LT(inst.env.collidingObstacle(p->toSpot[k], a.radius), 0) << k;
+  // A passed deadline ends the search without a spot (the give-way level's time limit).
+  ParkingQuery late = pq;
+  late.deadline = Deadline(0.0);
+  EXPECT_FALSE(findParking(late).has_value());
   // Nowhere is far enough from a line through the whole corridor and pocket.
   pq.keep.front().clearance = 2.0;
   EXPECT_FALSE(findParking(pq).has_value());

@@ -182,20 +182,37 @@ std::optional<Parking> findParking(const ParkingQuery &q) {
   std::vector<int> towardsStart, towardsGoal;
   distances(g, open, sc, fromStart, towardsStart);
   distances(g, free, gc, fromGoal, towardsGoal);
+  // A keep's bounding box: a cell farther than its clearance from the box is clear of it
+  // without a look at its segments (the keep-outs' whole motions have hundreds of knots).
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (const ParkingQuery::Keep &k : q.keep) {
+    Eigen::AlignedBox3d b;
+    for (const Eigen::Vector3d &p : k.points)
+      b.extend(p);
+    boxes.push_back(b);
+  }
+  const auto clearOfAll = [&](const Eigen::Vector3d &p) {
+    for (size_t k = 0; k < q.keep.size(); ++k)
+      if (boxes[k].exteriorDistance(p) < q.keep[k].clearance &&
+          polylineDistance(p, q.keep[k].points) < q.keep[k].clearance)
+        return false;
+    return true;
+  };
   int best = -1;
+  int tested = 0;
   for (int c = 0; c < g.size(); ++c) {
     const auto i = static_cast<size_t>(c);
     if (!open[i] || fromStart[i] == kInf || fromGoal[i] == kInf)
       continue;
-    const Eigen::Vector3d p = g.centre(c);
-    const bool clear = std::all_of(q.keep.begin(), q.keep.end(), [&](const ParkingQuery::Keep &k) {
-      return polylineDistance(p, k.points) >= k.clearance;
-    });
-    if (!clear)
-      continue;
+    // The order first: only a cell that would replace the best so far needs the clearances.
     const auto b = static_cast<size_t>(best);
-    if (best < 0 || fromStart[i] + fromGoal[i] < fromStart[b] + fromGoal[b] - 1e-9 ||
-        (fromStart[i] + fromGoal[i] <= fromStart[b] + fromGoal[b] + 1e-9 && fromStart[i] < fromStart[b] - 1e-9))
+    if (best >= 0 &&
+        !(fromStart[i] + fromGoal[i] < fromStart[b] + fromGoal[b] - 1e-9 ||
+          (fromStart[i] + fromGoal[i] <= fromStart[b] + fromGoal[b] + 1e-9 && fromStart[i] < fromStart[b] - 1e-9)))
+      continue;
+    if (tested++ % 256 == 0 && q.deadline.expired())
+      return std::nullopt;
+    if (clearOfAll(g.centre(c)))
       best = c;
   }
   if (best < 0)
@@ -327,6 +344,7 @@ std::optional<std::vector<Trajectory>> giveWay(const Subproblem &sp, const std::
     pq.env = sp.env;
     pq.robot = qy;
     pq.cell = cell;
+    pq.deadline = deadline;
     for (size_t p : passers) {
       const RobotQuery &qp = sp.robots[p];
       pq.keep.push_back({positions(qp, sp.guides[p]), reach(qy) + reach(qp) + kParkGap});

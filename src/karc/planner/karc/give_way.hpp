@@ -30,6 +30,8 @@ struct ParkingQuery {
   std::vector<Eigen::Vector3d> standing;
   std::vector<double> standingRadius;
   double cell = 0.1; ///< grid cell side (m)
+  /// The search gives up (nullopt) once this has passed.
+  Deadline deadline = Deadline::never();
 };
 
 struct Parking {
@@ -41,7 +43,8 @@ struct Parking {
 /// The spot of least detour (grid path from the start plus grid path on to the goal, the
 /// start side around the standing discs), among the free cells (the robot's disc clear of
 /// obstacles and inside the workspace) that keep every clearance; ties by distance from
-/// the start, then by cell. Planar workspaces only; nullopt when no cell qualifies.
+/// the start, then by cell. Planar workspaces only; nullopt when no cell qualifies or the
+/// query's deadline passed.
 /// Deterministic.
 std::optional<Parking> findParking(const ParkingQuery &q);
 
