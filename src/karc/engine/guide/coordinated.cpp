@@ -49,12 +49,7 @@ int coordinateGuides(const Instance &inst, std::vector<GuidePath> &guides, const
         const Model &m = *r.model;
         GuidePath t;
         t.dim = g.dim;
-        t.states.push_back(res.states.front());
-        for (size_t k = 1; k < res.states.size(); ++k) {
-          const Vec d = m.difference(res.states[k], res.states[k - 1]);
-          for (int s = 1; s <= kSearchStep; ++s)
-            t.states.push_back(res.states[k - 1] + d * (static_cast<double>(s) / kSearchStep));
-        }
+        t.states = refineSteps(m, res.states, kSearchStep);
         for (size_t k = 0; k < t.states.size(); ++k) {
           t.times.push_back(static_cast<double>(k) * kMaxStepDuration);
           if (k > 0)

@@ -355,6 +355,16 @@ const char *statusName(CorridorStatus s) {
   return "?";
 }
 
+std::vector<Vec> refineSteps(const Model &model, const std::vector<Vec> &states, int substeps) {
+  std::vector<Vec> out{states.front()};
+  for (size_t k = 1; k < states.size(); ++k) {
+    const Vec d = model.difference(states[k], states[k - 1]);
+    for (int s = 1; s <= substeps; ++s)
+      out.push_back(states[k - 1] + d * (static_cast<double>(s) / substeps));
+  }
+  return out;
+}
+
 CorridorResult planCorridor(const CorridorProblem &p) {
   Search grid(p);
   // A car cannot follow the grid's turns on the spot: the timing of a curve it can drive

@@ -74,4 +74,8 @@ struct CorridorResult {
 /// car_corridor.hpp), the grid's path only where that finds none. See docs/engines.md.
 CorridorResult planCorridor(const CorridorProblem &p);
 
+/// The states with `substeps` - 1 more linearly in between each two (angles the short way,
+/// Model::difference): a search result on a clock `substeps` times finer.
+std::vector<Vec> refineSteps(const Model &model, const std::vector<Vec> &states, int substeps);
+
 } // namespace karc

@@ -63,14 +63,8 @@ std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const Rob
   why = r.status;
   if (!r.success)
     return std::nullopt;
-  // On the optimiser's clock: kCorridorStep states per search step (angles the short way).
-  std::vector<Vec> out{r.states.front()};
-  for (size_t k = 1; k < r.states.size(); ++k) {
-    const Vec d = q.model->difference(r.states[k], r.states[k - 1]);
-    for (int s = 1; s <= kCorridorStep; ++s)
-      out.push_back(r.states[k - 1] + d * (static_cast<double>(s) / kCorridorStep));
-  }
-  return out;
+  // On the optimiser's clock: kCorridorStep states per search step.
+  return refineSteps(*q.model, r.states, kCorridorStep);
 }
 
 } // namespace
