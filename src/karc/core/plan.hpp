@@ -80,7 +80,8 @@ struct PlanResult {
   /// Planner statistics: at least runtime, solved, cost, makespan, phases (seconds per phase).
   nlohmann::json stats;
   /// Robot i's single-robot guide path as planGuides (engine/guide/guide.hpp) plans it with
-  /// the run's seed, one a robot, when the planner planned them (K-ARC); else empty.
+  /// the run's seed, one a robot, when the planner planned them (K-ARC; with
+  /// PlanOptions::guides "coordinated", as coordinated); else empty.
   /// planAndImprove hands them to improveSolution (ImproveOptions::guides).
   std::vector<GuidePath> guides;
 };
