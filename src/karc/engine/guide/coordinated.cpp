@@ -33,7 +33,8 @@ int coordinateGuides(const Instance &inst, std::vector<GuidePath> &guides, const
   for (size_t i = 0; i < guides.size() && !deadline.expired(); ++i) {
     const RobotSpec &r = inst.robots[i];
     GuidePath &g = guides[i];
-    if (meets(guideMotion(r, g), before)) {
+    Motion own = guideMotion(r, g);
+    if (meets(own, before)) {
       CorridorProblem cp;
       cp.env = &inst.env;
       cp.query = queryOf(inst, static_cast<int>(i));
@@ -56,10 +57,11 @@ int coordinateGuides(const Instance &inst, std::vector<GuidePath> &guides, const
             t.length += (m.position(t.states[k]) - m.position(t.states[k - 1])).norm();
         }
         g = std::move(t);
+        own = guideMotion(r, g);
         ++retimed;
       }
     }
-    before.push_back(guideMotion(r, g));
+    before.push_back(std::move(own));
   }
   return retimed;
 }

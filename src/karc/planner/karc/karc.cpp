@@ -35,8 +35,9 @@ namespace {
 /// Alg. 1 lines 2-10: guide paths and their segmentation.
 bool segmentGuides(KarcRun &run) {
   const Stopwatch sw;
-  auto paths = karc::planGuides(run.inst, run.opts.seed, run.params.budget.guides(run.deadline, run.opts.timeLimit),
-                                run.threads);
+  // One budget for the guide paths and, with --guides coordinated, their coordination.
+  const Deadline guideDeadline = run.params.budget.guides(run.deadline, run.opts.timeLimit);
+  auto paths = karc::planGuides(run.inst, run.opts.seed, guideDeadline, run.threads);
   std::vector<GuidePath> guides;
   double maxLen = 0;
   for (int i = 0; i < run.n; ++i) {
@@ -48,8 +49,7 @@ bool segmentGuides(KarcRun &run) {
     guides.push_back(std::move(*paths[static_cast<size_t>(i)]));
   }
   if (run.opts.guides == "coordinated") {
-    run.stats.guidesCoordinated =
-        coordinateGuides(run.inst, guides, run.params.budget.guides(run.deadline, run.opts.timeLimit));
+    run.stats.guidesCoordinated = coordinateGuides(run.inst, guides, guideDeadline);
     run.log("guides coordinated: " + std::to_string(run.stats.guidesCoordinated) + " re-timed among the others");
   }
   run.stats.phases["guide"] += sw.seconds();
