@@ -165,6 +165,27 @@ TEST(Optimizer, AvoidsAMovingKeepOutInContinuousTime) {
   EXPECT_TRUE(v.empty()) << describe(v.front());
 }
 
+// The warm start keeps wide of a parked robot, so no clearance row holds the first solve,
+// which cuts straight through it; the safety pass then solves again with the rows added.
+TEST(Optimizer, SafetyPassAfterASolutionThroughAKeepOutNoRowHeld) {
+  const Environment env = world(2, 5);
+  auto p = problem(env, "unicycle1", vec({0.5, 2.5, 0}), vec({4.5, 2.5, 0}), 100);
+  Motion parked;
+  parked.radius = 0.28;
+  parked.times = {0.0, 20.0};
+  parked.pos = {{2.5, 2.5, 0}, {2.5, 2.5, 0}};
+  p.keepOuts = {parked};
+  // Half an ellipse 1.4 m to the side of the parked robot.
+  for (int k = 0; k <= 100; ++k) {
+    const double a = kPi * (1.0 - k / 100.0);
+    p.warmStates.push_back(vec({2.5 + 2.0 * std::cos(a), 2.5 + 1.4 * std::sin(a), a - kPi / 2}));
+  }
+  const auto r = optimizeTrajectory(p);
+  expectValid(p, r);
+  const auto v = checkKeepOuts(motionOf(*p.query.model, r.traj, p.query.radius), p.keepOuts);
+  EXPECT_TRUE(v.empty()) << describe(v.front());
+}
+
 TEST(Optimizer, FixedStepDuration) {
   const Environment env = world(2, 5);
   auto p = problem(env, "unicycle1", vec({1, 1, 0}), vec({3, 2, 0}), 70);

@@ -290,6 +290,7 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
   }
   s.initial.back() = warmDt;
 
+  const std::vector<double> warm = s.initial;
   std::string last;
   for (int pass = 0; pass < kMaxPasses; ++pass) {
     if (p.deadline.expired())
@@ -333,7 +334,11 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
     });
     if (out.deadlineHit || !out.converged || !clearance)
       return finish(last);
-    // Safety pass: constrain what the solution came close to and solve again from it.
+    // Safety pass: constrain what the solution came close to and solve again, from the
+    // warm start. Not from the solution: it went through a keep-out or obstacle where no
+    // row held it, often right across (0.2-0.6 m deep), and IPOPT rarely finds its way
+    // out from inside (cluttered cross 16: 26 of 47 second passes "infeasible" from the
+    // solution, 4 of 51 from the warm start; docs/optimizer.md).
     int changed = detail::addRows(c, s, unwrap(model, traj.states, p.query.start), dt, dt, kSafetySlack, 1);
     const Motion me = motionOf(model, p.query.footprint, traj, p.query.radius, p.t0);
     const std::vector<Motion> mine = discMotions(me);
@@ -344,7 +349,7 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
           changed += detail::strengthen(c, s, static_cast<int>(j), own[d], cf->time, cf->distance, dt);
     if (changed == 0)
       return finish(last);
-    s.initial = out.z;
+    s.initial = warm;
   }
   return finish(last);
 }
