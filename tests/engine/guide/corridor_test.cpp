@@ -110,6 +110,27 @@ TEST(Corridor, GoalsBeyondTheHorizonFailAtOnce) {
   EXPECT_EQ(r.expansions, 0);
 }
 
+// A robot crosses the goal 70 s from now, after the 60 s horizon (300 steps of 0.2 s): the
+// goal is not free for good within the horizon, and the search says so before expanding.
+TEST(Corridor, GoalsCrossedAfterTheHorizonFailAtOnce) {
+  Fixture f;
+  CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
+  p.maxSteps = 300;
+  Motion late = straight({5, 1, 0}, {5, 5, 0}, 0.5);
+  for (double &t : late.times)
+    t += 70.0;
+  late.pos.insert(late.pos.begin(), late.pos.front());
+  late.times.insert(late.times.begin(), 0.0);
+  p.keepOuts = {late};
+  const CorridorResult r = planCorridor(p);
+  EXPECT_FALSE(r.success);
+  EXPECT_TRUE(r.status == CorridorStatus::BeyondHorizon) << statusName(r.status);
+  EXPECT_EQ(r.expansions, 0);
+  for (double &t : p.keepOuts.front().times)
+    t -= 30.0; // now within the horizon: the robot waits for it
+  expectSound(p, planCorridor(p));
+}
+
 /// How far the robot leaves its lane y = 3.
 double offLane(const CorridorResult &r) {
   double side = 0;

@@ -6,6 +6,7 @@
 #include "karc/engine/guide/static_corridor.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -125,8 +126,18 @@ public:
       return res;
     }
     waitUntil_ = firstStepFrom(firstFree);
+    if (waitUntil_ > p_.maxSteps) {
+      // Every goal cell is crossed by a keep-out after the horizon: the search could only
+      // exhaust its expansions finding that out (the 64-robot open cross: 150,000 in
+      // 0.3 s, again and again, where a crossing robot passes the goal 130 s later).
+      res.status = CorridorStatus::BeyondHorizon;
+      return res;
+    }
     clock_.box();
-    using Entry = std::pair<std::pair<int, int>, int>; // ((f, -g), node)
+    // ((f, unclamped f, -g), node): where waiting for the goal to clear makes f the same for
+    // every node, the nearest to the goal first, else the search wanders depth-first and
+    // reaches each cell again and again at earlier steps.
+    using Entry = std::pair<std::array<int, 3>, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
     // Earliest arrival pushed per (cell, safe interval): a later one in the same interval
     // can do nothing the earlier cannot (it may wait).
@@ -139,7 +150,8 @@ public:
         it->second = k;
       }
       nodes_.push_back({cell, k, iv, h, parent, done});
-      open.push({{std::max(k + dist_.at(cell), waitUntil_), -k}, static_cast<int>(nodes_.size()) - 1});
+      const int f = k + dist_.at(cell);
+      open.push({{std::max(f, waitUntil_), f, -k}, static_cast<int>(nodes_.size()) - 1});
     };
     {
       // The start need not be clear (a keep-out may start touching it): then it leaves at once.

@@ -21,7 +21,8 @@ namespace karc {
 enum class CorridorStatus {
   Solved,
   NoPath, ///< the corridor is exhausted
-  /// the goal is farther than maxSteps moves, or the corridor too large for the grid
+  /// the goal is farther than maxSteps moves, a keep-out passes every goal cell after
+  /// the horizon, or the corridor is too large for the grid
   BeyondHorizon,
   GoalTaken, ///< another robot stays in the goal region for good
   Deadline,  ///< the deadline or the expansion limit stopped the search
