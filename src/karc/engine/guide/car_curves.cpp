@@ -19,7 +19,94 @@ namespace ob = ompl::base;
 /// Arc length between the samples a motion is validated at.
 constexpr double kValidationStep = 0.05;
 
+/// Where OMPL 1.5 snaps an angle to zero (its mod2pi: within 0.5e-6 below a full turn,
+/// or -1e-7 to 0), with a margin.
+constexpr double kSnapZone = 1e-6;
+/// OMPL asserts the curve's end within 2e-6; snapping a first arc by e moves it by about
+/// e times the rest of the word's length (in turning radii): tolerated up to a tenth.
+constexpr double kSnapError = 2e-7;
+
+double mod2pi(double x) { return x - 2.0 * std::numbers::pi * std::floor(x / (2.0 * std::numbers::pi)); }
+
+/// Whether OMPL's snapping of this raw first arc, of a word whose other pieces reach
+/// `reach` turning radii, trips its assertion.
+bool snapTrips(double raw, double reach) {
+  const double gap = 2.0 * std::numbers::pi - mod2pi(raw);
+  return gap < kSnapZone && gap * reach > kSnapError;
+}
+
+/// Whether OMPL's curve from (x1, y1, th1) to (x2, y2, th2) computes a word whose first
+/// arc its snapping moves too far (the normalisation of DubinsStateSpace::dubins; the words
+/// with a straight piece p: LSL, RSR, RSL, LSR; the others reach no more than 2 pi).
+bool snaps(double x1, double y1, double th1, double x2, double y2, double th2, double rho) {
+  const double dx = x2 - x1, dy = y2 - y1, d = std::sqrt(dx * dx + dy * dy) / rho, th = std::atan2(dy, dx);
+  const double alpha = mod2pi(th1 - th), beta = mod2pi(th2 - th);
+  if (d < 1e-6 && std::abs(alpha - beta) < 1e-6)
+    return false;
+  const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
+  constexpr double kZero = -1e-7; // OMPL's test that a word exists
+  if (const double tmp = 2. + d * d - 2. * (ca * cb + sa * sb - d * (sa - sb)); tmp >= kZero) {
+    if (snapTrips(-alpha + std::atan2(cb - ca, d + sa - sb), std::sqrt(std::max(tmp, 0.0)) + 1.0))
+      return true;
+  }
+  if (const double tmp = 2. + d * d - 2. * (ca * cb + sa * sb - d * (sb - sa)); tmp >= kZero) {
+    if (snapTrips(alpha - std::atan2(ca - cb, d - sa + sb), std::sqrt(std::max(tmp, 0.0)) + 1.0))
+      return true;
+  }
+  if (const double tmp = d * d - 2. + 2. * (ca * cb + sa * sb - d * (sa + sb)); tmp >= kZero) {
+    const double p = std::sqrt(std::max(tmp, 0.0));
+    if (snapTrips(alpha - (std::atan2(ca + cb, d - sa - sb) - std::atan2(2., p)), p + 2.0))
+      return true;
+  }
+  if (const double tmp = -2. + d * d + 2. * (ca * cb + sa * sb + d * (sa + sb)); tmp >= kZero) {
+    const double p = std::sqrt(std::max(tmp, 0.0));
+    if (snapTrips(-alpha + (std::atan2(-ca - cb, d + sa + sb) - std::atan2(-2., p)), p + 2.0))
+      return true;
+  }
+  return false;
+}
+
 } // namespace
+
+void CheckedDubinsStateSpace::checked(const ob::State *a, const ob::State *b, ob::State *ca, ob::State *cb) const {
+  copyState(ca, a);
+  copyState(cb, b);
+  const Pose pa = getPose(a), pb = getPose(b);
+  // Both directions: OMPL takes the shorter of the curves a-b and b-a (reversed).
+  static constexpr double kTurns[] = {0.0, 3e-6, -3e-6, 1e-5, -1e-5, 3e-5, -3e-5};
+  for (double da : kTurns)
+    for (double db : kTurns)
+      if (!snaps(pa.x, pa.y, pa.yaw + da, pb.x, pb.y, pb.yaw + db, rho_) &&
+          !snaps(pb.x, pb.y, pb.yaw + db, pa.x, pa.y, pa.yaw + da, rho_)) {
+        if (da != 0.0)
+          setPose(ca, {pa.x, pa.y, pa.yaw + da});
+        if (db != 0.0)
+          setPose(cb, {pb.x, pb.y, pb.yaw + db});
+        return;
+      }
+}
+
+double CheckedDubinsStateSpace::distance(const ob::State *a, const ob::State *b) const {
+  ob::State *ca = allocState(), *cb = allocState();
+  checked(a, b, ca, cb);
+  const double d = DubinsStateSpace::distance(ca, cb);
+  freeState(ca);
+  freeState(cb);
+  return d;
+}
+
+void CheckedDubinsStateSpace::interpolate(const ob::State *from, const ob::State *to, double t,
+                                          ob::State *state) const {
+  if (t <= 0.0 || t >= 1.0) {
+    copyState(state, t <= 0.0 ? from : to);
+    return;
+  }
+  ob::State *ca = allocState(), *cb = allocState();
+  checked(from, to, ca, cb);
+  DubinsStateSpace::interpolate(ca, cb, t, state);
+  freeState(ca);
+  freeState(cb);
+}
 
 void setPose(ob::State *s, const Pose &p) {
   auto *se = s->as<ob::SE2StateSpace::StateType>();
@@ -39,7 +126,7 @@ Curves::Curves(const Environment &env, double rho, bool reverse, double clearanc
   if (reverse)
     space_ = reeds_ = std::make_shared<ob::ReedsSheppStateSpace>(rho);
   else
-    space_ = dubins_ = std::make_shared<ob::DubinsStateSpace>(rho);
+    space_ = dubins_ = std::make_shared<CheckedDubinsStateSpace>(rho);
   ob::RealVectorBounds b(2);
   for (unsigned k = 0; k < 2; ++k) {
     b.setLow(k, env.min[k]);
@@ -59,6 +146,13 @@ std::vector<Pose> Curves::at(const Pose &a, const Pose &b, const std::vector<dou
   ob::ScopedState<> sa(space_), sb(space_), out(space_);
   setPose(sa.get(), a);
   setPose(sb.get(), b);
+  const Pose ends[] = {getPose(sa.get()), getPose(sb.get())};
+  if (!reverse_) {
+    ob::ScopedState<> ca(space_), cb(space_);
+    dubins_->checked(sa.get(), sb.get(), ca.get(), cb.get());
+    sa = ca;
+    sb = cb;
+  }
   std::vector<Pose> poses;
   poses.reserve(ts.size());
   bool first = true;
@@ -71,6 +165,10 @@ std::vector<Pose> Curves::at(const Pose &a, const Pose &b, const std::vector<dou
       dubins_->interpolate(sa.get(), sb.get(), t, first, dubins, out.get());
     poses.push_back(getPose(out.get()));
   }
+  // The ends as given (a checked heading is a few micro-radians off).
+  for (size_t k = 0; k < ts.size(); ++k)
+    if (ts[k] <= 0.0 || ts[k] >= 1.0)
+      poses[k] = ends[ts[k] <= 0.0 ? 0 : 1];
   return poses;
 }
 

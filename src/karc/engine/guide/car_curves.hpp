@@ -22,6 +22,25 @@ struct Pose {
 void setPose(ompl::base::State *s, const Pose &p);
 Pose getPose(const ompl::base::State *s);
 
+/// OMPL's Dubins curves with inputs that trip its assertions moved aside first. OMPL 1.5
+/// (Debian 12) snaps a first arc within 0.5e-6 rad of a full turn to zero and then asserts
+/// that the curve still meets the goal within 2e-6: false for straight pieces longer than
+/// about 4 turning radii, which RRT-Connect's interpolation makes on its own (a state on a
+/// curve's straight piece, then the curve on from it). Such a start heading is turned by a
+/// few micro-radians (at most 3e-5 rad) until no word of the four with a straight piece is
+/// in that zone, in either direction; poses at the curve's ends stay as given.
+class CheckedDubinsStateSpace final : public ompl::base::DubinsStateSpace {
+public:
+  explicit CheckedDubinsStateSpace(double rho) : DubinsStateSpace(rho) {}
+  using DubinsStateSpace::interpolate;
+  double distance(const ompl::base::State *a, const ompl::base::State *b) const override;
+  void interpolate(const ompl::base::State *from, const ompl::base::State *to, double t,
+                   ompl::base::State *state) const override;
+  /// The headings of a and b as OMPL's curves may take them (the given ones if they can).
+  void checked(const ompl::base::State *a, const ompl::base::State *b, ompl::base::State *ca,
+               ompl::base::State *cb) const;
+};
+
 /// Part of a curve driven in one direction: curve parameters t0 to t1, dir +1 forward, -1 reverse.
 struct Piece {
   double t0 = 0.0, t1 = 1.0;
@@ -67,7 +86,7 @@ private:
   double clearance_, forward_, backward_;
   std::shared_ptr<ompl::base::SE2StateSpace> space_;
   std::shared_ptr<ompl::base::ReedsSheppStateSpace> reeds_; ///< space_ when reversing
-  std::shared_ptr<ompl::base::DubinsStateSpace> dubins_;    ///< space_ otherwise
+  std::shared_ptr<CheckedDubinsStateSpace> dubins_;         ///< space_ otherwise
 };
 
 } // namespace karc::car
