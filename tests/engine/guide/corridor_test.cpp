@@ -112,6 +112,8 @@ TEST(Corridor, GoalsBeyondTheHorizonFailAtOnce) {
 
 // A robot crosses the goal 70 s from now, after the 60 s horizon (300 steps of 0.2 s): the
 // goal is not free for good within the horizon, and the search says so before expanding.
+// Crossed at 40 s instead, it is reached after the crossing (3,496 expansions; with ties
+// to the later arrival alone the search ran out of its 150,000).
 TEST(Corridor, GoalsCrossedAfterTheHorizonFailAtOnce) {
   Fixture f;
   CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
@@ -127,8 +129,10 @@ TEST(Corridor, GoalsCrossedAfterTheHorizonFailAtOnce) {
   EXPECT_TRUE(r.status == CorridorStatus::BeyondHorizon) << statusName(r.status);
   EXPECT_EQ(r.expansions, 0);
   for (double &t : p.keepOuts.front().times)
-    t -= 30.0; // now within the horizon: the robot waits for it
-  expectSound(p, planCorridor(p));
+    t -= 30.0; // now within the horizon: the robot waits for it, in few expansions
+  const CorridorResult w = planCorridor(p);
+  expectSound(p, w);
+  EXPECT_LT(w.expansions, 20'000);
 }
 
 /// How far the robot leaves its lane y = 3.
