@@ -139,8 +139,10 @@ def test_errors_are_the_cli_messages(tmp_path):
 
 def test_ctrl_c_cancels_planning():
     # A 600 s run interrupted after 1 s, as Ctrl-C would: KeyboardInterrupt once the planner
-    # has stopped; without the cancel flag this test would wait for the time limit.
-    inst = karc.scenario("open-cross", robots=16)
+    # has stopped; without the cancel flag this test would wait for the time limit. The
+    # 64-robot open cross, which K-ARC does not solve within 120 s (docs/results.md): the
+    # 16-robot one is now solved in about a second, sometimes before the interrupt.
+    inst = karc.scenario("open-cross", robots=64)
     timer = threading.Timer(1.0, _thread.interrupt_main)
     start = time.monotonic()
     timer.start()
