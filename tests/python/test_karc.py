@@ -5,6 +5,7 @@ answers the module's must equal (default: karc on PATH)."""
 import _thread
 import os
 import shutil
+import signal
 import subprocess
 import threading
 import time
@@ -140,15 +141,20 @@ def test_errors_are_the_cli_messages(tmp_path):
 def test_ctrl_c_cancels_planning():
     # A 600 s run interrupted after 1 s, as Ctrl-C would: KeyboardInterrupt once the planner
     # has stopped; without the cancel flag this test would wait for the time limit. The
-    # 64-robot open cross, which K-ARC does not solve within 120 s (docs/results.md): the
-    # 16-robot one is now solved in about a second, sometimes before the interrupt.
+    # 64-robot open cross, far from solved after 1 s whatever the machine.
     inst = karc.scenario("open-cross", robots=64)
+    # Python's own Ctrl-C handler even where SIGINT came ignored (a job started with & in a
+    # script): interrupt_main does nothing without it.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(1.0, _thread.interrupt_main)
     start = time.monotonic()
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        karc.plan(inst, time_limit=600, seed=1)
-    timer.join()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            karc.plan(inst, time_limit=600, seed=1)
+    finally:
+        timer.join()
+        signal.signal(signal.SIGINT, previous)
     assert time.monotonic() - start < 300
 
 
