@@ -35,12 +35,12 @@ bool snapTrips(double raw, double reach) {
   return gap < kSnapZone && gap * reach > kSnapError;
 }
 
-/// Whether OMPL's curve from (x1, y1, th1) to (x2, y2, th2) computes a word whose first
-/// arc its snapping moves too far (the normalisation of DubinsStateSpace::dubins; the words
-/// with a straight piece p: LSL, RSR, RSL, LSR; the others reach no more than 2 pi).
-bool snaps(double x1, double y1, double th1, double x2, double y2, double th2, double rho) {
-  const double dx = x2 - x1, dy = y2 - y1, d = std::sqrt(dx * dx + dy * dy) / rho, th = std::atan2(dy, dx);
-  const double alpha = mod2pi(th1 - th), beta = mod2pi(th2 - th);
+/// Whether OMPL's curve from a to b computes a word whose first arc its snapping moves too
+/// far (the normalisation of DubinsStateSpace::dubins; the words with a straight piece p:
+/// LSL, RSR, RSL, LSR; the others reach no more than 2 pi).
+bool snaps(const Pose &a, const Pose &b, double rho) {
+  const double dx = b.x - a.x, dy = b.y - a.y, d = std::sqrt(dx * dx + dy * dy) / rho, th = std::atan2(dy, dx);
+  const double alpha = mod2pi(a.yaw - th), beta = mod2pi(b.yaw - th);
   if (d < 1e-6 && std::abs(alpha - beta) < 1e-6)
     return false;
   const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
@@ -75,15 +75,17 @@ void CheckedDubinsStateSpace::checked(const ob::State *a, const ob::State *b, ob
   // Both directions: OMPL takes the shorter of the curves a-b and b-a (reversed).
   static constexpr double kTurns[] = {0.0, 3e-6, -3e-6, 1e-5, -1e-5, 3e-5, -3e-5};
   for (double da : kTurns)
-    for (double db : kTurns)
-      if (!snaps(pa.x, pa.y, pa.yaw + da, pb.x, pb.y, pb.yaw + db, rho_) &&
-          !snaps(pb.x, pb.y, pb.yaw + db, pa.x, pa.y, pa.yaw + da, rho_)) {
+    for (double db : kTurns) {
+      const Pose ta{pa.x, pa.y, pa.yaw + da}, tb{pb.x, pb.y, pb.yaw + db};
+      if (!snaps(ta, tb, rho_) && !snaps(tb, ta, rho_)) {
         if (da != 0.0)
-          setPose(ca, {pa.x, pa.y, pa.yaw + da});
+          setPose(ca, ta);
         if (db != 0.0)
-          setPose(cb, {pb.x, pb.y, pb.yaw + db});
+          setPose(cb, tb);
         return;
       }
+    }
+  // None found (never seen): the states as given.
 }
 
 double CheckedDubinsStateSpace::distance(const ob::State *a, const ob::State *b) const {
