@@ -24,6 +24,16 @@ Motion straight(const Eigen::Vector3d &a, const Eigen::Vector3d &b, double speed
   return m;
 }
 
+/// The same robot standing at a from time 0 and driving off only at `leave`.
+Motion leavingAt(const Eigen::Vector3d &a, const Eigen::Vector3d &b, double speed, double leave) {
+  Motion m = straight(a, b, speed);
+  for (double &t : m.times)
+    t += leave;
+  m.pos.insert(m.pos.begin(), m.pos.front());
+  m.times.insert(m.times.begin(), 0.0);
+  return m;
+}
+
 struct Fixture {
   ModelPtr model = makeModel("unicycle1");
   Environment env = openEnv(6);
@@ -118,18 +128,12 @@ TEST(Corridor, GoalsCrossedAfterTheHorizonFailAtOnce) {
   Fixture f;
   CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
   p.maxSteps = 300;
-  Motion late = straight({5, 1, 0}, {5, 5, 0}, 0.5);
-  for (double &t : late.times)
-    t += 70.0;
-  late.pos.insert(late.pos.begin(), late.pos.front());
-  late.times.insert(late.times.begin(), 0.0);
-  p.keepOuts = {late};
+  p.keepOuts = {leavingAt({5, 1, 0}, {5, 5, 0}, 0.5, 70.0)};
   const CorridorResult r = planCorridor(p);
   EXPECT_FALSE(r.success);
   EXPECT_TRUE(r.status == CorridorStatus::BeyondHorizon) << statusName(r.status);
   EXPECT_EQ(r.expansions, 0);
-  for (double &t : p.keepOuts.front().times)
-    t -= 30.0; // now within the horizon: the robot waits for it, in few expansions
+  p.keepOuts = {leavingAt({5, 1, 0}, {5, 5, 0}, 0.5, 40.0)}; // the robot waits for it, in few expansions
   const CorridorResult w = planCorridor(p);
   expectSound(p, w);
   EXPECT_LT(w.expansions, 20'000);
@@ -193,12 +197,7 @@ TEST(Corridor, WaitsLongInFewExpansions) {
   f.env = openEnv(12);
   CorridorProblem p = f.problem({1, 3, 0}, {9, 3, 0}, 0.0);
   p.width = 0.3; // too narrow to dodge
-  Motion parked = straight({5, 3, 0}, {5, 11, 0}, 0.5);
-  for (double &t : parked.times)
-    t += 40.0;
-  parked.pos.insert(parked.pos.begin(), parked.pos.front());
-  parked.times.insert(parked.times.begin(), 0.0);
-  p.keepOuts = {parked};
+  p.keepOuts = {leavingAt({5, 3, 0}, {5, 11, 0}, 0.5, 40.0)};
   const CorridorResult r = planCorridor(p);
   expectSound(p, r);
   EXPECT_GE(static_cast<double>(r.states.size() - 1) * p.dt, 40.0);
