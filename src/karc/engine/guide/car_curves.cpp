@@ -7,6 +7,7 @@
 #include <ompl/base/ScopedState.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -68,29 +69,33 @@ bool snaps(const Pose &a, const Pose &b, double rho) {
 
 } // namespace
 
-void CheckedDubinsStateSpace::checked(const ob::State *a, const ob::State *b, ob::State *ca, ob::State *cb) const {
-  copyState(ca, a);
-  copyState(cb, b);
-  const Pose pa = getPose(a), pb = getPose(b);
+std::optional<std::array<double, 2>> CheckedDubinsStateSpace::turns(const Pose &a, const Pose &b) const {
   // Both directions: OMPL takes the shorter of the curves a-b and b-a (reversed).
   static constexpr double kTurns[] = {0.0, 3e-6, -3e-6, 1e-5, -1e-5, 3e-5, -3e-5};
   for (double da : kTurns)
     for (double db : kTurns) {
-      const Pose ta{pa.x, pa.y, pa.yaw + da}, tb{pb.x, pb.y, pb.yaw + db};
-      if (!snaps(ta, tb, rho_) && !snaps(tb, ta, rho_)) {
-        if (da != 0.0)
-          setPose(ca, ta);
-        if (db != 0.0)
-          setPose(cb, tb);
-        return;
-      }
+      const Pose ta{a.x, a.y, a.yaw + da}, tb{b.x, b.y, b.yaw + db};
+      if (!snaps(ta, tb, rho_) && !snaps(tb, ta, rho_))
+        return da == 0.0 && db == 0.0 ? std::nullopt : std::optional<std::array<double, 2>>({da, db});
     }
-  // None found (never seen): the states as given.
+  return std::nullopt; // none found (never seen): the states as given
+}
+
+void CheckedDubinsStateSpace::turn(ob::State *s, double by) {
+  if (by == 0.0)
+    return;
+  Pose p = getPose(s);
+  p.yaw += by;
+  setPose(s, p);
 }
 
 double CheckedDubinsStateSpace::distance(const ob::State *a, const ob::State *b) const {
-  ob::State *ca = allocState(), *cb = allocState();
-  checked(a, b, ca, cb);
+  const auto t = turns(getPose(a), getPose(b));
+  if (!t)
+    return DubinsStateSpace::distance(a, b);
+  ob::State *ca = cloneState(a), *cb = cloneState(b);
+  turn(ca, (*t)[0]);
+  turn(cb, (*t)[1]);
   const double d = DubinsStateSpace::distance(ca, cb);
   freeState(ca);
   freeState(cb);
@@ -103,8 +108,14 @@ void CheckedDubinsStateSpace::interpolate(const ob::State *from, const ob::State
     copyState(state, t <= 0.0 ? from : to);
     return;
   }
-  ob::State *ca = allocState(), *cb = allocState();
-  checked(from, to, ca, cb);
+  const auto by = turns(getPose(from), getPose(to));
+  if (!by) {
+    DubinsStateSpace::interpolate(from, to, t, state);
+    return;
+  }
+  ob::State *ca = cloneState(from), *cb = cloneState(to);
+  turn(ca, (*by)[0]);
+  turn(cb, (*by)[1]);
   DubinsStateSpace::interpolate(ca, cb, t, state);
   freeState(ca);
   freeState(cb);
@@ -149,12 +160,11 @@ std::vector<Pose> Curves::at(const Pose &a, const Pose &b, const std::vector<dou
   setPose(sa.get(), a);
   setPose(sb.get(), b);
   const Pose ends[] = {getPose(sa.get()), getPose(sb.get())};
-  if (!reverse_) {
-    ob::ScopedState<> ca(space_), cb(space_);
-    dubins_->checked(sa.get(), sb.get(), ca.get(), cb.get());
-    sa = ca;
-    sb = cb;
-  }
+  if (!reverse_)
+    if (const auto t = dubins_->turns(ends[0], ends[1])) {
+      CheckedDubinsStateSpace::turn(sa.get(), (*t)[0]);
+      CheckedDubinsStateSpace::turn(sb.get(), (*t)[1]);
+    }
   std::vector<Pose> poses;
   poses.reserve(ts.size());
   bool first = true;

@@ -9,7 +9,9 @@
 #include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 
+#include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace karc::car {
@@ -36,9 +38,11 @@ public:
   double distance(const ompl::base::State *a, const ompl::base::State *b) const override;
   void interpolate(const ompl::base::State *from, const ompl::base::State *to, double t,
                    ompl::base::State *state) const override;
-  /// The headings of a and b as OMPL's curves may take them (the given ones if they can).
-  void checked(const ompl::base::State *a, const ompl::base::State *b, ompl::base::State *ca,
-               ompl::base::State *cb) const;
+  /// The turns of a's and b's headings OMPL's curves need; nullopt where the given ones do
+  /// (nearly always: distance and interpolate then call OMPL on the states as they are).
+  std::optional<std::array<double, 2>> turns(const Pose &a, const Pose &b) const;
+  /// Turns state s's heading by `by` (nothing for 0).
+  static void turn(ompl::base::State *s, double by);
 };
 
 /// Part of a curve driven in one direction: curve parameters t0 to t1, dir +1 forward, -1 reverse.
