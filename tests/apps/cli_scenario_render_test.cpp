@@ -52,7 +52,7 @@ TEST_F(CliScenarioRender, ScenarioWritesALoadableProblemFile) {
 
 TEST_F(CliScenarioRender, ScenarioListPrintsTheNames) {
   ASSERT_EQ(karc("scenario --list"), 0);
-  EXPECT_EQ(out_, "open-cross\ncluttered-cross\nquadrotor-cross\nquadrotor-inlet\npocket\n");
+  EXPECT_EQ(out_, "open-cross\ncluttered-cross\nquadrotor-cross\nquadrotor-inlet\npocket\nmaze\n");
 }
 
 TEST_F(CliScenarioRender, ScenarioBadInputIsExitTwo) {

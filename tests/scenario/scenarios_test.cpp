@@ -1,4 +1,4 @@
-// The four benchmark scenarios: valid problem files with the documented geometry.
+// The benchmark scenarios: valid problem files with the documented geometry.
 #include "karc/io/error.hpp"
 #include "karc/scenario/scenarios.hpp"
 
@@ -200,6 +200,71 @@ TEST(Scenario, PocketIsACorridorTooNarrowToPassWithSidePockets) {
   EXPECT_THROW(makeScenario("pocket", 4, "quadrotor"), InputError);
 }
 
+TEST(Scenario, MazeIsAConnectedMazeOfOneMetreCorridorsWithLoopsAndDeadEnds) {
+  for (const int n : {2, 4, 10, 20}) {
+    const Instance inst = roundTrip(makeScenario("maze", n, ""));
+    const int k = n / 2, rows = std::max(3, k), cols = 2 * rows, h = 2 * rows + 1, w = 2 * cols + 1;
+    ASSERT_EQ(static_cast<int>(inst.robots.size()), n);
+    EXPECT_EQ(inst.name, "maze_" + std::to_string(n));
+    EXPECT_EQ(inst.env.max, Eigen::Vector3d(w, h, 0));
+    // A grid of 1 m squares, each wholly free or wholly solid; the border solid, cells free.
+    std::vector<std::vector<int>> open(static_cast<size_t>(h), std::vector<int>(static_cast<size_t>(w)));
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const bool free = inst.env.obstacleDistance({x + 0.5, y + 0.5, 0}) > 0;
+        for (const double dx : {0.02, 0.98})
+          for (const double dy : {0.02, 0.98})
+            ASSERT_EQ(inst.env.obstacleDistance({x + dx, y + dy, 0}) > 0, free) << n << ": " << x << " " << y;
+        if (x == 0 || y == 0 || x == w - 1 || y == h - 1 || (x % 2 == 0 && y % 2 == 0))
+          ASSERT_FALSE(free) << n << ": " << x << " " << y;
+        if (x % 2 == 1 && y % 2 == 1)
+          ASSERT_TRUE(free) << n << ": " << x << " " << y;
+        open[static_cast<size_t>(y)][static_cast<size_t>(x)] = free;
+      }
+    auto at = [&](int y, int x) { return open[static_cast<size_t>(y)][static_cast<size_t>(x)]; };
+    // Every cell reachable from the first bay; the bays (first and last columns) open only sideways.
+    std::vector<std::pair<int, int>> todo{{1, 1}};
+    std::set<std::pair<int, int>> seen{{1, 1}};
+    int openWalls = 0, deadEnds = 0;
+    while (!todo.empty()) {
+      const auto [y, x] = todo.back();
+      todo.pop_back();
+      for (const auto [dy, dx] : {std::pair{0, 1}, {1, 0}, {0, -1}, {-1, 0}})
+        if (at(y + dy, x + dx) && seen.insert({y + 2 * dy, x + 2 * dx}).second)
+          todo.emplace_back(y + 2 * dy, x + 2 * dx);
+    }
+    EXPECT_EQ(static_cast<int>(seen.size()), rows * cols) << n;
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) {
+        const int y = 2 * r + 1, x = 2 * c + 1;
+        const int ways = at(y, x + 1) + at(y, x - 1) + at(y + 1, x) + at(y - 1, x);
+        openWalls += at(y, x + 1) + at(y + 1, x);
+        if (c == 0 || c == cols - 1)
+          EXPECT_EQ(ways, 1) << n << ": bay " << r << " " << c;
+        else
+          deadEnds += ways == 1;
+      }
+    EXPECT_GT(openWalls, rows * cols - 1) << n << ": no loop";
+    if (n >= 10) // the small mazes (3 x 6 cells) may have none
+      EXPECT_GT(deadEnds, 0) << n << ": no side corridor";
+    // Too narrow for two robots side by side; robots start in the left or right bays and cross.
+    EXPECT_GT(4 * inst.robots[0].radius, 1.0);
+    for (int i = 0; i < n; ++i) {
+      const RobotSpec &rb = inst.robots[static_cast<size_t>(i)];
+      const Eigen::Vector3d s = rb.model->position(rb.start), g = rb.model->position(rb.goal);
+      EXPECT_DOUBLE_EQ(s.x(), i % 2 == 0 ? 1.5 : w - 1.5);
+      EXPECT_DOUBLE_EQ(std::abs(g.x() - s.x()), w - 3);
+      EXPECT_EQ(rb.model->heading(rb.start), i % 2 == 0 ? 0.0 : std::numbers::pi);
+    }
+  }
+  // The same maze on every run and platform (std::mt19937's sequence is standard).
+  EXPECT_EQ(instanceToYaml(makeScenario("maze", 10, "")), instanceToYaml(makeScenario("maze", 10, "")));
+  EXPECT_EQ(makeScenario("maze", 10, "unicycle2").name, "maze_10_unicycle2");
+  for (const int n : {0, 3, kMaxMazeRobots + 2})
+    EXPECT_THROW(makeScenario("maze", n, ""), InputError) << n;
+  EXPECT_THROW(makeScenario("maze", 4, "quadrotor"), InputError);
+}
+
 TEST(Scenario, DynobenchBoxUnicyclesAreNotThePapersDiscs) {
   // The paper's scenarios are defined for karc's disc unicycles; dynobench's names are box models.
   EXPECT_THROW(makeScenario("open-cross", 4, "unicycle_second_order_0"), InputError);
@@ -225,9 +290,9 @@ TEST(Scenario, BadRequestsAreInputErrors) {
   }
 }
 
-TEST(Scenario, NamesAreThePapersFourAndPocket) {
+TEST(Scenario, NamesAreThePapersFourPocketAndMaze) {
   EXPECT_EQ(scenarioNames(), (std::vector<std::string>{"open-cross", "cluttered-cross", "quadrotor-cross",
-                                                       "quadrotor-inlet", "pocket"}));
+                                                       "quadrotor-inlet", "pocket", "maze"}));
   for (const auto &name : scenarioNames())
     EXPECT_NO_THROW(makeScenario(name, 2, ""));
 }

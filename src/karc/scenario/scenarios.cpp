@@ -1,11 +1,12 @@
 // Scenario generator: exact geometry of the paper's four benchmark scenarios and of the
-// tight-space `pocket` scenario (docs/scenarios.md).
+// tight-space `pocket` and `maze` scenarios (docs/scenarios.md).
 #include "karc/scenario/scenarios.hpp"
 
 #include "karc/io/error.hpp"
 
 #include <algorithm>
 #include <numbers>
+#include <random>
 
 namespace karc {
 namespace {
@@ -200,10 +201,94 @@ Instance pocketScenario(int n, const std::string &model) {
   return inst;
 }
 
+/// A maze of 1 m corridors (docs/scenarios.md): R rows of 2R cells, R = max(3, N/2). Between
+/// the first and last columns, bays where the robots start and end, a fixed maze is dug by a
+/// depth-first search with a few extra openings, so that it has loops and dead ends. N/2
+/// robots start in the left bays and N/2 in the right ones, and each crosses to a bay on the
+/// far side: the teams meet head-on in corridors too narrow to pass in, and one of each
+/// meeting pair must back into a side corridor or go round a loop.
+Instance mazeScenario(int n, const std::string &model) {
+  const std::string scenario = "maze";
+  if (n < 2 || n % 2 != 0 || n > kMaxMazeRobots)
+    inputError("scenario " + scenario, 0, "robots",
+               "needs an even number of robots from 2 to " + std::to_string(kMaxMazeRobots) + ", got " +
+                   std::to_string(n));
+  const ModelPtr m = resolveModel(scenario, model, {"unicycle1", "unicycle2"});
+  const int k = n / 2, rows = std::max(3, k), cols = 2 * rows;
+  // Squares of 1 m: cell (r, c) is square (2r + 1, 2c + 1); the squares between two cells
+  // are their wall, the others pillars or the border. Solid until dug.
+  const int h = 2 * rows + 1, w = 2 * cols + 1;
+  std::vector<std::vector<char>> solid(static_cast<size_t>(h), std::vector<char>(static_cast<size_t>(w), 1));
+  auto at = [&](int y, int x) -> char & { return solid[static_cast<size_t>(y)][static_cast<size_t>(x)]; };
+  auto inner = [&](int r, int c) { return r >= 0 && r < rows && c >= 1 && c < cols - 1; };
+  // mt19937's sequence is fixed by the standard (its distributions are not): the same maze everywhere.
+  std::mt19937 gen(20261224U + static_cast<unsigned>(rows));
+  const int dr[4] = {0, 1, 0, -1}, dc[4] = {1, 0, -1, 0};
+  std::vector<std::pair<int, int>> stack{{0, 1}};
+  at(1, 3) = 0;
+  while (!stack.empty()) {
+    const auto [r, c] = stack.back();
+    int options[4], count = 0;
+    for (int d = 0; d < 4; ++d) {
+      const int r2 = r + dr[d], c2 = c + dc[d];
+      if (inner(r2, c2) && at(2 * r2 + 1, 2 * c2 + 1))
+        options[count++] = d;
+    }
+    if (count == 0) {
+      stack.pop_back();
+      continue;
+    }
+    const int d = options[gen() % static_cast<unsigned>(count)];
+    at(2 * r + 1 + dr[d], 2 * c + 1 + dc[d]) = 0;
+    at(2 * (r + dr[d]) + 1, 2 * (c + dc[d]) + 1) = 0;
+    stack.emplace_back(r + dr[d], c + dc[d]);
+  }
+  // Open one in six of the remaining walls between inner cells that are no dead end: loops,
+  // and every dead end the search dug stays.
+  auto ways = [&](int y, int x) { return !at(y, x + 1) + !at(y, x - 1) + !at(y + 1, x) + !at(y - 1, x); };
+  for (int y = 1; y < h - 1; ++y)
+    for (int x = 3; x < w - 3; ++x) {
+      if ((x + y) % 2 == 0 || !at(y, x))
+        continue;
+      const int ax = x % 2 == 0 ? x - 1 : x, ay = x % 2 == 0 ? y : y - 1; // the cells it parts
+      const int bx = x % 2 == 0 ? x + 1 : x, by = x % 2 == 0 ? y : y + 1;
+      if (ways(ay, ax) > 1 && ways(by, bx) > 1 && gen() % 6 == 0)
+        at(y, x) = 0;
+    }
+  // The bays: each opens only into the maze beside it.
+  for (int r = 0; r < rows; ++r)
+    for (const int x : {1, 2, w - 3, w - 2})
+      at(2 * r + 1, x) = 0;
+  Instance inst;
+  inst.source = "scenario " + scenario;
+  inst.name = "maze_" + std::to_string(n) + modelSuffix(*m);
+  inst.env.dim = 2;
+  inst.env.max = {static_cast<double>(w), static_cast<double>(h), 0.0};
+  // One box per run of solid squares in a row of squares.
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w;) {
+      if (!at(y, x)) {
+        ++x;
+        continue;
+      }
+      const int from = x;
+      while (x < w && at(y, x))
+        ++x;
+      inst.env.obstacles.push_back(box({(from + x) / 2.0, y + 0.5, 0.0}, {static_cast<double>(x - from), 1.0, 0.0}));
+    }
+  auto centre = [](int r, int c) { return Eigen::Vector3d(2 * c + 1.5, 2 * r + 1.5, 0.0); };
+  for (int i = 0; i < k; ++i) {
+    addRobot(inst, m, centre(i, 0), centre(rows - 1 - i, cols - 1), 0.0);
+    addRobot(inst, m, centre(i, cols - 1), centre(rows - 1 - i, 0), kPi);
+  }
+  validateInstance(inst);
+  return inst;
+}
+
 } // namespace
 
 std::vector<std::string> scenarioNames() {
-  return {"open-cross", "cluttered-cross", "quadrotor-cross", "quadrotor-inlet", "pocket"};
+  return {"open-cross", "cluttered-cross", "quadrotor-cross", "quadrotor-inlet", "pocket", "maze"};
 }
 
 Instance makeScenario(const std::string &name, int robots, const std::string &model) {
@@ -215,6 +300,8 @@ Instance makeScenario(const std::string &name, int robots, const std::string &mo
     return quadrotorInlet(robots, model);
   if (name == "pocket")
     return pocketScenario(robots, model);
+  if (name == "maze")
+    return mazeScenario(robots, model);
   inputError("scenario", 0, "name", "unknown scenario '" + name + "' (known: " + joined(scenarioNames()) + ")");
 }
 

@@ -71,6 +71,13 @@ TEST(Karc, Pocket4ByGivingWay) {
   EXPECT_GE(r.stats["solved_by"]["give-way"].get<int>(), 1);
 }
 
+// Maze 2 (docs/scenarios.md): the two robots cross a maze of 1 m corridors from opposite
+// bays, along corridors they share, judged by the checker.
+TEST(Karc, Maze2) {
+  const Instance inst = makeScenario("maze", 2, "unicycle1");
+  expectSolved(inst, plan(inst));
+}
+
 TEST(Karc, ClutteredCross4) {
   const Instance inst = makeScenario("cluttered-cross", 4, "unicycle1");
   expectSolved(inst, plan(inst));
