@@ -116,6 +116,43 @@ Subproblem crossing(const Environment &env) {
   return sp;
 }
 
+// The RRT levels end on their extension budgets (work), not on their clocks: with a robot
+// whose goal is walled in, both fail after their extensions though their wall-clock bounds
+// are days away, and no budget counts as reached; with no time at all they fail on the
+// clock, which counts.
+TEST(KarcHierarchy, TheRrtLevelsEndOnTheirExtensionsNotOnTheClock) {
+  Environment env;
+  env.min = {0, 0, 0};
+  env.max = {6, 6, 0};
+  for (const auto &[c, size] : {std::pair{Eigen::Vector3d(3, 4.7, 0), Eigen::Vector3d(2.4, 0.2, 0)},
+                                {Eigen::Vector3d(1.9, 5.3, 0), Eigen::Vector3d(0.2, 1.4, 0)},
+                                {Eigen::Vector3d(4.1, 5.3, 0), Eigen::Vector3d(0.2, 1.4, 0)}}) {
+    Obstacle o;
+    o.type = Obstacle::Type::Box;
+    o.center = c;
+    o.half = size / 2;
+    env.obstacles.push_back(o);
+  }
+  const Subproblem sp = crossing(env); // robot 1 ends at (3, 5.5), inside the walls
+  KarcParams p;
+  p.decoupledExtensions = 3'000;
+  p.compositeExtensions = 1'000;
+  p.decoupledPerRobot = p.compositePerRobot = 1e6;
+  const Hierarchy roomy = defaultHierarchy(p);
+  for (const size_t level : {2u, 3u}) {
+    const LevelResult r = roomy[level]->solve(sp);
+    EXPECT_EQ(r.outcome, Outcome::Failed) << level;
+    EXPECT_FALSE(r.budgetReached) << level;
+  }
+  p.decoupledPerRobot = p.compositePerRobot = 1e-9;
+  const Hierarchy hurried = defaultHierarchy(p);
+  for (const size_t level : {2u, 3u}) {
+    const LevelResult r = hurried[level]->solve(sp);
+    EXPECT_EQ(r.outcome, Outcome::Failed) << level;
+    EXPECT_TRUE(r.budgetReached) << level;
+  }
+}
+
 TEST(KarcHierarchy, ShortenMembersKeepsAnRrtAnswerValidAndShortensIt) {
   Environment env;
   env.min = {0, 0, 0};

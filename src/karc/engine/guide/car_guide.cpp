@@ -26,7 +26,12 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-/// Longest time the forward-only search may take before forward and reverse curves are tried.
+/// RRT-Connect iterations of the forward-only search before forward and reverse curves are
+/// tried: work, so that the guide does not depend on how busy the machine is. Every
+/// forward-only search that succeeded on the car instances did so within 131-1,248
+/// iterations; the others ran to their clock (docs/karc.md, "Determinism").
+constexpr int kForwardOnlyIterations = 2'000;
+/// Wall-clock safety bound of the same search (about 30,000 iterations on a quiet core).
 constexpr double kForwardOnlySeconds = 1.0;
 /// Longest curve between two waypoints before shortcutting (more waypoints to cut between).
 constexpr double kWaypointSpacing = 0.5;
@@ -94,9 +99,10 @@ public:
   }
 };
 
-/// RRT-Connect between the poses; the waypoints, or empty.
+/// RRT-Connect between the poses, for at most maxIterations iterations (0: no limit); the
+/// waypoints, or empty.
 std::vector<Pose> rrtConnect(const Curves &c, const Pose &start, const Pose &goal, unsigned seed,
-                             const Deadline &deadline) {
+                             const Deadline &deadline, int maxIterations) {
   static std::once_flag quiet;
   std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
   const auto &space = c.space();
@@ -116,7 +122,11 @@ std::vector<Pose> rrtConnect(const Curves &c, const Pose &start, const Pose &goa
   auto planner = std::make_shared<SeededRrtConnect>(si, mixSeed(seed, 0));
   planner->setProblemDefinition(pdef);
   planner->setup();
-  planner->solve(ob::PlannerTerminationCondition([&deadline] { return deadline.expired(); }));
+  // Counts the times RRT-Connect asks (about once per iteration): the same each run.
+  int asked = 0;
+  planner->solve(ob::PlannerTerminationCondition([&deadline, &asked, maxIterations] {
+    return deadline.expired() || (maxIterations > 0 && asked++ >= maxIterations);
+  }));
   std::vector<Pose> path;
   if (!pdef->hasExactSolution())
     return path;
@@ -227,12 +237,12 @@ GuidePath parameterise(const Curves &c, const RobotQuery &q, const std::vector<P
 
 /// One curve family: the direct curve when it is valid, else RRT-Connect and shortcutting.
 std::optional<GuidePath> planWith(const Curves &c, const RobotQuery &q, const Pose &start, const Pose &goal,
-                                  const GuideOptions &opt, const Deadline &deadline) {
+                                  const GuideOptions &opt, const Deadline &deadline, int maxIterations) {
   std::vector<Pose> path;
   if (c.validMotion(start, goal))
     path = {start, goal};
   else {
-    path = rrtConnect(c, start, goal, opt.seed, deadline);
+    path = rrtConnect(c, start, goal, opt.seed, deadline, maxIterations);
     if (path.empty())
       return std::nullopt;
     std::vector<Pose> simple = simplify(c, path, opt.seed, deadline);
@@ -260,20 +270,21 @@ std::optional<GuidePath> planCarGuide(const Environment &env, const RobotQuery &
   const double clearance = std::max(r, std::min(r + opt.clearance, tight));
   const double rho = kCarGuideRadiusMargin * m.minTurningRadius();
   const double forward = m.cruiseSpeed(), backward = 0.8 * m.maxReverseSpeed();
-  // Forward only first (a trailer is stable only forward), with a quarter of the time and
-  // at most kForwardOnlySeconds (RRT-Connect spends all it is given where no forward path
-  // exists: a car facing a wall closer than its turning circle); then forward and reverse,
-  // until three quarters of it, leaving the rest for the caller's fallback.
+  // Forward only first (a trailer is stable only forward), for kForwardOnlyIterations
+  // (RRT-Connect spends all it is given where no forward path exists: a car facing a wall
+  // closer than its turning circle) within a quarter of the time and at most
+  // kForwardOnlySeconds; then forward and reverse, until three quarters of it, leaving the
+  // rest for the caller's fallback.
   const double secs = opt.deadline.remaining();
   const Deadline forwardOnly = opt.deadline.sub(std::min(kForwardOnlySeconds, 0.25 * secs));
   const Deadline both = opt.deadline.sub(0.75 * secs);
   const Curves dubins(env, rho, false, clearance, forward, backward);
-  if (auto g = planWith(dubins, q, start, goal, opt, forwardOnly))
+  if (auto g = planWith(dubins, q, start, goal, opt, forwardOnly, kForwardOnlyIterations))
     return g;
   if (backward <= 0.0)
     return std::nullopt;
   const Curves reeds(env, rho, true, clearance, forward, backward);
-  return planWith(reeds, q, start, goal, opt, both);
+  return planWith(reeds, q, start, goal, opt, both, 0);
 }
 
 } // namespace karc

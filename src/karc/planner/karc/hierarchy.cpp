@@ -10,6 +10,7 @@
 #include "karc/util/parallel.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <optional>
 
@@ -40,6 +41,12 @@ KinoRrtProblem rrtProblem(const Subproblem &sp, std::vector<RobotQuery> robots, 
   kp.seed = sp.seed;
   kp.deadline = deadline;
   return kp;
+}
+
+/// KinoRrtProblem::maxIterations for what is left of an extension budget: at least 1 (0
+/// would mean no limit), at most what an int holds (the budget grows with the scale).
+int extensionsLeft(double budget, double used) {
+  return static_cast<int>(std::clamp(budget - used, 1.0, static_cast<double>(std::numeric_limits<int>::max())));
 }
 
 LevelResult solvedWith(std::vector<Trajectory> trajs) {
@@ -134,6 +141,8 @@ public:
   LevelResult solve(const Subproblem &sp) override {
     const size_t k = sp.robots.size();
     const Deadline levelDeadline = sp.deadline.sub(params_.decoupledPerRobot * sp.scale * static_cast<double>(k));
+    const double budget = params_.decoupledExtensions * sp.scale * static_cast<double>(k);
+    double used = 0;
     for (const auto &order : {identity(k), reversed(k)}) {
       std::vector<Motion> ko = sp.keepOuts;
       std::vector<Trajectory> out(k);
@@ -142,7 +151,9 @@ public:
         KinoRrtProblem kp = rrtProblem(sp, {sp.robots[a]}, levelDeadline);
         kp.keepOuts = ko;
         kp.seed = sp.seed + static_cast<unsigned>(a);
+        kp.maxIterations = extensionsLeft(budget, used);
         KinoRrtResult r = planKinoRrt(kp);
+        used += r.iterations;
         if (!r.success) {
           ok = false;
           break;
@@ -153,7 +164,7 @@ public:
       }
       if (ok)
         return solvedWith(std::move(out));
-      if (levelDeadline.expired())
+      if (used >= budget || levelDeadline.expired())
         break;
     }
     LevelResult failed;
@@ -178,7 +189,9 @@ public:
     if (k < 2)
       return {};
     const Deadline levelDeadline = sp.deadline.sub(params_.compositePerRobot * sp.scale * static_cast<double>(k));
-    const KinoRrtResult r = planKinoRrt(rrtProblem(sp, sp.robots, levelDeadline));
+    KinoRrtProblem kp = rrtProblem(sp, sp.robots, levelDeadline);
+    kp.maxIterations = extensionsLeft(params_.compositeExtensions * sp.scale * static_cast<double>(k), 0);
+    const KinoRrtResult r = planKinoRrt(kp);
     if (!r.success) {
       LevelResult failed;
       failed.budgetReached = budgetReached(levelDeadline, sp.deadline);

@@ -37,6 +37,8 @@ std::vector<std::pair<std::string, std::string>> KarcParams::list() const {
       {"group_guide_budget", formatDouble(groupGuideBudget)},
       {"prioritized_budget", formatDouble(prioritizedBudget)},
       {"prioritized_per_robot", formatDouble(prioritizedPerRobot)},
+      {"decoupled_extensions", std::to_string(decoupledExtensions)},
+      {"composite_extensions", std::to_string(compositeExtensions)},
       {"decoupled_per_robot", formatDouble(decoupledPerRobot)},
       {"composite_per_robot", formatDouble(compositePerRobot)},
       {"scale_growth", formatDouble(scaleGrowth)},

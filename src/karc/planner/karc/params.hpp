@@ -86,12 +86,21 @@ struct KarcParams {
   /// Set by hand.
   double prioritizedBudget = 15.0;
   double prioritizedPerRobot = 0.5;
-  /// Decoupled RRT level: decoupledPerRobot * scale * k; composite RRT level:
-  /// compositePerRobot * scale * k; > 0. Set by hand. Wall-clock budgets that decide: an
-  /// RRT that finds nothing ends on them, and ordinary runs reach them (gen_p10_n2_1_hetero,
-  /// open cross 32; docs/karc.md, "Determinism", which proposes extension counts instead).
-  double decoupledPerRobot = 1.0;
-  double compositePerRobot = 2.0;
+  /// Decoupled RRT level: at most decoupledExtensions * scale * k RRT extensions for k
+  /// robots, shared by its two orders and their robots; composite RRT level:
+  /// compositeExtensions * scale * k; > 0. Work, so that an RRT that finds nothing ends
+  /// at the same point on any machine, however busy. 20,000 and 16,000 keep the answers
+  /// the former clock budgets (1 s and 2 s per robot) gave on the quiet machine
+  /// (docs/karc.md, "Determinism"; 10,000 changed the cluttered cross 16).
+  int decoupledExtensions = 20'000;
+  int compositeExtensions = 16'000;
+  /// Wall-clock safety bounds of the same levels: decoupledPerRobot * scale * k and
+  /// compositePerRobot * scale * k seconds; > 0. Three times what the extensions take on
+  /// the quiet machine (15-50 us per one-robot extension, 40-100 us per two-robot one),
+  /// so that only a machine several times slower reaches them (counted in
+  /// budgets_reached).
+  double decoupledPerRobot = 3.0;
+  double compositePerRobot = 6.0;
   /// Budget multiplier once a subproblem spans the whole problem and fails again; > 1.
   double scaleGrowth = 2.0;
 
