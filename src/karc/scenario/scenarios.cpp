@@ -5,6 +5,7 @@
 #include "karc/io/error.hpp"
 
 #include <algorithm>
+#include <array>
 #include <numbers>
 #include <random>
 
@@ -223,22 +224,20 @@ Instance mazeScenario(int n, const std::string &model) {
   auto inner = [&](int r, int c) { return r >= 0 && r < rows && c >= 1 && c < cols - 1; };
   // mt19937's sequence is fixed by the standard (its distributions are not): the same maze everywhere.
   std::mt19937 gen(20261224U + static_cast<unsigned>(rows));
-  const int dr[4] = {0, 1, 0, -1}, dc[4] = {1, 0, -1, 0};
+  constexpr std::array<int, 4> dr = {0, 1, 0, -1}, dc = {1, 0, -1, 0};
   std::vector<std::pair<int, int>> stack{{0, 1}};
   at(1, 3) = 0;
   while (!stack.empty()) {
     const auto [r, c] = stack.back();
-    int options[4], count = 0;
-    for (int d = 0; d < 4; ++d) {
-      const int r2 = r + dr[d], c2 = c + dc[d];
-      if (inner(r2, c2) && at(2 * r2 + 1, 2 * c2 + 1))
-        options[count++] = d;
-    }
-    if (count == 0) {
+    std::vector<size_t> options;
+    for (size_t d = 0; d < 4; ++d)
+      if (inner(r + dr[d], c + dc[d]) && at(2 * (r + dr[d]) + 1, 2 * (c + dc[d]) + 1))
+        options.push_back(d);
+    if (options.empty()) {
       stack.pop_back();
       continue;
     }
-    const int d = options[gen() % static_cast<unsigned>(count)];
+    const size_t d = options[gen() % options.size()];
     at(2 * r + 1 + dr[d], 2 * c + 1 + dc[d]) = 0;
     at(2 * (r + dr[d]) + 1, 2 * (c + dc[d]) + 1) = 0;
     stack.emplace_back(r + dr[d], c + dc[d]);
