@@ -33,7 +33,7 @@ std::string modelSuffix(const Model &m) {
 /// The canonical model for `requested` ("" = the first allowed one), if the scenario supports it.
 ModelPtr resolveModel(const std::string &scenario, const std::string &requested,
                       const std::vector<std::string> &allowed) {
-  const ModelPtr m = makeModel(requested.empty() ? allowed.front() : requested);
+  ModelPtr m = makeModel(requested.empty() ? allowed.front() : requested);
   if (!m || std::find(allowed.begin(), allowed.end(), m->name()) == allowed.end())
     inputError("scenario " + scenario, 0, "model",
                "unsupported model '" + requested + "' (supported: " + joined(allowed) + ")");

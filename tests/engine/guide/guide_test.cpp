@@ -198,6 +198,24 @@ TEST(GroupGuide, SwapIsConflictFreeInContinuousTime) {
   EXPECT_EQ((*again)[0].states, (*gs)[0].states);
 }
 
+// Two robots swapping ends of a corridor 1 m wide, too narrow to pass (two 0.28 m discs
+// need 1.12 m): no joint path exists. With no clock at all the search ends on its
+// iteration count, on any machine; without one it would run to the deadline.
+TEST(GroupGuide, EndsOnItsIterationsWhereNoJointPathExists) {
+  Environment env = openEnv(6);
+  env.obstacles = {box(3, 0.5, 3, 0.5), box(3, 4, 3, 2)}; // the corridor: 1 <= y <= 2
+  const std::vector<RobotQuery> qs = {query("unicycle1", vec3(0.5, 1.5, 0), vec3(5.5, 1.5, 0)),
+                                      query("unicycle1", vec3(5.5, 1.5, 3.14), vec3(0.5, 1.5, 3.14))};
+  GuideOptions opt;
+  opt.seed = 3;
+  opt.deadline = Deadline::never();
+  opt.maxIterations = 2'000;
+  EXPECT_FALSE(planGroupGuide(env, qs, opt));
+  // A corridor wide enough to pass: found within the same count.
+  env.obstacles.pop_back();
+  EXPECT_TRUE(planGroupGuide(env, qs, opt));
+}
+
 TEST(GroupGuide, FindsTheWayThroughACorridorOneRobotWide) {
   // The quadrotor inlet: the corridor leaves each centre 0.1 m of play in y and z, so joint
   // samples must put every robot in free space for RRT-Connect to get through quickly.

@@ -134,7 +134,7 @@ std::optional<std::vector<GuidePath>> plan(const Environment &env, const std::ve
   if (g.validMotion(start, goal))
     path = {start, goal};
   else {
-    path = guide::rrtConnect(g, start, goal, opt.seed, opt.deadline);
+    path = guide::rrtConnect(g, start, goal, opt.seed, opt.deadline, opt.maxIterations);
     if (path.empty())
       return std::nullopt;
     path = guide::simplify(g, std::move(path), opt.seed, opt.deadline);

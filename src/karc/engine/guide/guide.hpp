@@ -20,6 +20,8 @@ struct GuideOptions {
   double dt = kMaxStepDuration; ///< time step of the parameterisation
   double clearance = 0.05;      ///< extra obstacle clearance beyond the footprint radius
   Deadline deadline = Deadline(1.0);
+  /// RRT-Connect iterations at most (0: until the deadline); see planGroupGuide.
+  int maxIterations = 0;
 };
 
 /// One robot, ignoring the others. nullopt when no path was found in time.

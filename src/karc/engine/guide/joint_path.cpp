@@ -132,7 +132,7 @@ std::vector<Config> skipVisible(const Group &g, const std::vector<Config> &path)
 } // namespace
 
 std::vector<Config> rrtConnect(const Group &g, const Config &start, const Config &goal, unsigned seed,
-                               const Deadline &deadline) {
+                               const Deadline &deadline, int maxIterations) {
   static std::once_flag quiet;
   std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
   const int n = static_cast<int>(g.size()) * g.dim;
@@ -160,7 +160,11 @@ std::vector<Config> rrtConnect(const Group &g, const Config &start, const Config
   auto planner = std::make_shared<SeededRrtConnect>(si, mixSeed(seed, 0));
   planner->setProblemDefinition(pdef);
   planner->setup();
-  planner->solve(ob::PlannerTerminationCondition([&deadline] { return deadline.expired(); }));
+  // Counts the times RRT-Connect asks (about once per iteration): the same each run.
+  int asked = 0;
+  planner->solve(ob::PlannerTerminationCondition([&deadline, &asked, maxIterations] {
+    return deadline.expired() || (maxIterations > 0 && asked++ >= maxIterations);
+  }));
   std::vector<Config> path;
   if (!pdef->hasExactSolution())
     return path;

@@ -49,9 +49,10 @@ struct Group {
   }
 };
 
-/// RRT-Connect in the product of the robots' position spaces; the waypoints, or empty.
+/// RRT-Connect in the product of the robots' position spaces, for at most maxIterations
+/// iterations (0: no limit); the waypoints, or empty.
 std::vector<Config> rrtConnect(const Group &g, const Config &start, const Config &goal, unsigned seed,
-                               const Deadline &deadline);
+                               const Deadline &deadline, int maxIterations = 0);
 
 /// Seeded shortcutting: greedy waypoint skipping, then straight connections between random
 /// points along the path (its own RNG, so the result depends only on the seed).

@@ -76,6 +76,7 @@ public:
     GuideOptions go;
     go.seed = sp.seed;
     go.deadline = sp.deadline.sub(params_.groupGuideBudget * sp.scale);
+    go.maxIterations = extensionsLeft(params_.groupGuideIterations * sp.scale, 0.0);
     std::optional<std::vector<GuidePath>> gg;
     if (k > 1)
       gg = planGroupGuide(*sp.env, sp.robots, go);

@@ -34,6 +34,7 @@ std::vector<std::pair<std::string, std::string>> KarcParams::list() const {
       {"max_group_with_blockers", std::to_string(maxGroupWithBlockers)},
       {"max_blocker_rounds", std::to_string(maxBlockerRounds)},
       {"max_grown_group", std::to_string(maxGrownGroup)},
+      {"group_guide_iterations", std::to_string(groupGuideIterations)},
       {"group_guide_budget", formatDouble(groupGuideBudget)},
       {"prioritized_budget", formatDouble(prioritizedBudget)},
       {"prioritized_per_robot", formatDouble(prioritizedPerRobot)},

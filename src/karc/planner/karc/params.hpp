@@ -78,7 +78,13 @@ struct KarcParams {
 
   // --- Alg. 2: the solver hierarchy's budgets (s; `scale` doubles once the window spans
   // the whole problem) ------------------------------------------------------------------
-  /// Group guide of the prioritised level: groupGuideBudget * scale; > 0. Set by hand.
+  /// Group guide of the prioritised level: at most groupGuideIterations * scale
+  /// RRT-Connect iterations; > 0. Work, as the RRT levels' extensions: a group guide found
+  /// on the quiet machine took at most 4,000 (pocket 10; the paper's scenarios at most
+  /// 200, the db-CBS instances measured at most 300), one not found ran to the clock
+  /// (64,000-270,000 in the maze). groupGuideBudget * scale seconds is its safety bound;
+  /// > 0. Set by hand.
+  int groupGuideIterations = 20'000;
   double groupGuideBudget = 0.5;
   /// Prioritised level: prioritizedBudget * (1 + prioritizedPerRobot * k) * scale for k
   /// robots; > 0. A backstop: each optimisation ends at its iteration limit and each
