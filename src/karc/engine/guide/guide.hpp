@@ -20,7 +20,7 @@ struct GuideOptions {
   double dt = kMaxStepDuration; ///< time step of the parameterisation
   double clearance = 0.05;      ///< extra obstacle clearance beyond the footprint radius
   Deadline deadline = Deadline(1.0);
-  /// RRT-Connect iterations at most (0: until the deadline); see planGroupGuide.
+  /// RRT-Connect iterations at most (0: until the deadline).
   int maxIterations = 0;
 };
 
@@ -34,7 +34,8 @@ std::vector<std::optional<GuidePath>> planGuides(const Instance &inst, unsigned 
 
 /// Several robots together (a group planner: geometric planning in the product of their
 /// position spaces with robot-robot clearance), each path time-parameterised on a
-/// common clock so that they do not collide kinematically.
+/// common clock so that they do not collide kinematically. RRT-Connect ends at
+/// opt.deadline or after opt.maxIterations iterations, whichever comes first.
 std::optional<std::vector<GuidePath>> planGroupGuide(const Environment &env, const std::vector<RobotQuery> &qs,
                                                      const GuideOptions &opt);
 

@@ -43,8 +43,9 @@ KinoRrtProblem rrtProblem(const Subproblem &sp, std::vector<RobotQuery> robots, 
   return kp;
 }
 
-/// KinoRrtProblem::maxIterations for what is left of an extension budget: at least 1 (0
-/// would mean no limit), at most what an int holds (the budget grows with the scale).
+/// An iteration limit (KinoRrtProblem::maxIterations, GuideOptions::maxIterations) for what
+/// is left of a work budget: at least 1 (0 would mean no limit), at most what an int holds
+/// (the budget grows with the scale).
 int extensionsLeft(double budget, double used) {
   return static_cast<int>(std::clamp(budget - used, 1.0, static_cast<double>(std::numeric_limits<int>::max())));
 }
