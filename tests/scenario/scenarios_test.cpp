@@ -259,6 +259,7 @@ TEST(Scenario, MazeIsAConnectedMazeOfOneMetreCorridorsWithLoopsAndDeadEnds) {
   }
   // The same maze on every run and platform (std::mt19937's sequence is standard).
   EXPECT_EQ(instanceToYaml(makeScenario("maze", 10, "")), instanceToYaml(makeScenario("maze", 10, "")));
+  EXPECT_EQ(makeScenario("maze", 10, "").env.obstacles.size(), 46u); // the maze of docs/scenarios.md
   EXPECT_EQ(makeScenario("maze", 10, "unicycle2").name, "maze_10_unicycle2");
   for (const int n : {0, 3, kMaxMazeRobots + 2})
     EXPECT_THROW(makeScenario("maze", n, ""), InputError) << n;
