@@ -90,11 +90,10 @@ Obstacle box(const Eigen::Vector3d &center, const Eigen::Vector3d &size) {
   return o;
 }
 
-void requireEvenTeam(const std::string &scenario, int n) {
-  if (n < 2 || n % 2 != 0 || n > kMaxScenarioRobots)
+void requireEvenTeam(const std::string &scenario, int n, int most = kMaxScenarioRobots) {
+  if (n < 2 || n % 2 != 0 || n > most)
     inputError("scenario " + scenario, 0, "robots",
-               "needs an even number of robots from 2 to " + std::to_string(kMaxScenarioRobots) + ", got " +
-                   std::to_string(n));
+               "needs an even number of robots from 2 to " + std::to_string(most) + ", got " + std::to_string(n));
 }
 
 Instance crossScenario(const std::string &scenario, int n, const std::string &model, bool cluttered) {
@@ -167,10 +166,7 @@ Instance quadrotorInlet(int n, const std::string &model) {
 /// pair must back or turn into a pocket.
 Instance pocketScenario(int n, const std::string &model) {
   const std::string scenario = "pocket";
-  if (n < 2 || n % 2 != 0 || n > kMaxPocketRobots)
-    inputError("scenario " + scenario, 0, "robots",
-               "needs an even number of robots from 2 to " + std::to_string(kMaxPocketRobots) + ", got " +
-                   std::to_string(n));
+  requireEvenTeam(scenario, n, kMaxPocketRobots);
   const ModelPtr m = resolveModel(scenario, model, {"unicycle1", "unicycle2"});
   const int k = n / 2, pockets = k;
   const double length = 2 * k + pockets;
@@ -210,10 +206,7 @@ Instance pocketScenario(int n, const std::string &model) {
 /// meeting pair must back into a side corridor or go round a loop.
 Instance mazeScenario(int n, const std::string &model) {
   const std::string scenario = "maze";
-  if (n < 2 || n % 2 != 0 || n > kMaxMazeRobots)
-    inputError("scenario " + scenario, 0, "robots",
-               "needs an even number of robots from 2 to " + std::to_string(kMaxMazeRobots) + ", got " +
-                   std::to_string(n));
+  requireEvenTeam(scenario, n, kMaxMazeRobots);
   const ModelPtr m = resolveModel(scenario, model, {"unicycle1", "unicycle2"});
   const int k = n / 2, rows = std::max(3, k), cols = 2 * rows;
   // Squares of 1 m: cell (r, c) is square (2r + 1, 2c + 1); the squares between two cells

@@ -5,6 +5,7 @@
 #include "karc/engine/guide/car_guide.hpp"
 
 #include "karc/engine/guide/car_curves.hpp"
+#include "karc/engine/guide/seeded_rrt_connect.hpp"
 #include "karc/util/seed.hpp"
 
 #include <ompl/base/MotionValidator.h>
@@ -41,6 +42,7 @@ using car::getPose;
 using car::Piece;
 using car::Pose;
 using car::setPose;
+using guide::SeededRrtConnect;
 
 /// Uniform poses with their own seed, each position drawn again (up to 200 times) until
 /// it is valid, as the other guides' sampler does.
@@ -92,13 +94,6 @@ private:
   const Curves &c_;
 };
 
-class SeededRrtConnect : public og::RRTConnect {
-public:
-  SeededRrtConnect(const ob::SpaceInformationPtr &si, std::uint_fast32_t seed) : og::RRTConnect(si) {
-    rng_.setLocalSeed(seed);
-  }
-};
-
 /// RRT-Connect between the poses, for at most maxIterations iterations (0: no limit); the
 /// waypoints, or empty.
 std::vector<Pose> rrtConnect(const Curves &c, const Pose &start, const Pose &goal, unsigned seed,
@@ -122,11 +117,7 @@ std::vector<Pose> rrtConnect(const Curves &c, const Pose &start, const Pose &goa
   auto planner = std::make_shared<SeededRrtConnect>(si, mixSeed(seed, 0));
   planner->setProblemDefinition(pdef);
   planner->setup();
-  // Counts the times RRT-Connect asks (about once per iteration): the same each run.
-  int asked = 0;
-  planner->solve(ob::PlannerTerminationCondition([&deadline, &asked, maxIterations] {
-    return deadline.expired() || (maxIterations > 0 && asked++ >= maxIterations);
-  }));
+  planner->solveWithin(deadline, maxIterations);
   std::vector<Pose> path;
   if (!pdef->hasExactSolution())
     return path;

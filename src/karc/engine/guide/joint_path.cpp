@@ -2,6 +2,7 @@
 // with local seeds, so that concurrent planners are deterministic, and exact motion checks.
 #include "karc/engine/guide/joint_path.hpp"
 
+#include "karc/engine/guide/seeded_rrt_connect.hpp"
 #include "karc/util/seed.hpp"
 
 #include <ompl/base/MotionValidator.h>
@@ -83,13 +84,6 @@ private:
   const Group &g_;
 };
 
-class SeededRrtConnect : public og::RRTConnect {
-public:
-  SeededRrtConnect(const ob::SpaceInformationPtr &si, std::uint_fast32_t seed) : og::RRTConnect(si) {
-    rng_.setLocalSeed(seed);
-  }
-};
-
 class ExactMotionValidator : public ob::MotionValidator {
 public:
   ExactMotionValidator(const ob::SpaceInformationPtr &si, const Group &g) : ob::MotionValidator(si), g_(g) {}
@@ -160,11 +154,7 @@ std::vector<Config> rrtConnect(const Group &g, const Config &start, const Config
   auto planner = std::make_shared<SeededRrtConnect>(si, mixSeed(seed, 0));
   planner->setProblemDefinition(pdef);
   planner->setup();
-  // Counts the times RRT-Connect asks (about once per iteration): the same each run.
-  int asked = 0;
-  planner->solve(ob::PlannerTerminationCondition([&deadline, &asked, maxIterations] {
-    return deadline.expired() || (maxIterations > 0 && asked++ >= maxIterations);
-  }));
+  planner->solveWithin(deadline, maxIterations);
   std::vector<Config> path;
   if (!pdef->hasExactSolution())
     return path;

@@ -46,7 +46,7 @@ KinoRrtProblem rrtProblem(const Subproblem &sp, std::vector<RobotQuery> robots, 
 /// An iteration limit (KinoRrtProblem::maxIterations, GuideOptions::maxIterations) for what
 /// is left of a work budget: at least 1 (0 would mean no limit), at most what an int holds
 /// (the budget grows with the scale).
-int extensionsLeft(double budget, double used) {
+int iterationsLeft(double budget, double used) {
   return static_cast<int>(std::clamp(budget - used, 1.0, static_cast<double>(std::numeric_limits<int>::max())));
 }
 
@@ -77,7 +77,7 @@ public:
     GuideOptions go;
     go.seed = sp.seed;
     go.deadline = sp.deadline.sub(params_.groupGuideBudget * sp.scale);
-    go.maxIterations = extensionsLeft(params_.groupGuideIterations * sp.scale, 0.0);
+    go.maxIterations = iterationsLeft(params_.groupGuideIterations * sp.scale, 0.0);
     std::optional<std::vector<GuidePath>> gg;
     if (k > 1)
       gg = planGroupGuide(*sp.env, sp.robots, go);
@@ -153,7 +153,7 @@ public:
         KinoRrtProblem kp = rrtProblem(sp, {sp.robots[a]}, levelDeadline);
         kp.keepOuts = ko;
         kp.seed = sp.seed + static_cast<unsigned>(a);
-        kp.maxIterations = extensionsLeft(budget, used);
+        kp.maxIterations = iterationsLeft(budget, used);
         KinoRrtResult r = planKinoRrt(kp);
         used += r.iterations;
         if (!r.success) {
@@ -192,7 +192,7 @@ public:
       return {};
     const Deadline levelDeadline = sp.deadline.sub(params_.compositePerRobot * sp.scale * static_cast<double>(k));
     KinoRrtProblem kp = rrtProblem(sp, sp.robots, levelDeadline);
-    kp.maxIterations = extensionsLeft(params_.compositeExtensions * sp.scale * static_cast<double>(k), 0);
+    kp.maxIterations = iterationsLeft(params_.compositeExtensions * sp.scale * static_cast<double>(k), 0);
     const KinoRrtResult r = planKinoRrt(kp);
     if (!r.success) {
       LevelResult failed;
