@@ -91,13 +91,14 @@ TEST(KarcHierarchy, AllLevelsFail) {
 
 TEST(KarcHierarchy, DefaultLevels) {
   const Hierarchy h = defaultHierarchy(KarcParams{});
-  ASSERT_EQ(h.size(), 4u);
+  ASSERT_EQ(h.size(), 5u);
   EXPECT_EQ(h[0]->name(), "prioritized-opt");
   EXPECT_EQ(h[1]->name(), "give-way");
   EXPECT_EQ(h[2]->name(), "decoupled-rrt");
   EXPECT_EQ(h[3]->name(), "composite-rrt");
+  EXPECT_EQ(h[4]->name(), "routes");
   // Only the sampling levels' answers are shortened before splicing.
-  EXPECT_FALSE(h[0]->wanders() || h[1]->wanders());
+  EXPECT_FALSE(h[0]->wanders() || h[1]->wanders() || h[4]->wanders());
   EXPECT_TRUE(h[2]->wanders() && h[3]->wanders());
   // The give-way and composite levels are for groups: a single robot is left to the others.
   EXPECT_EQ(h[1]->solve(Subproblem{}).outcome, Outcome::Failed);

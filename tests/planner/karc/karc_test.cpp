@@ -78,6 +78,16 @@ TEST(Karc, Maze2) {
   expectSolved(inst, plan(inst));
 }
 
+// Maze 6: a conflict no other level solves goes to the routes level, whose search over the
+// whole workspace finds the members blocked at their window's sub-goals; the window is
+// widened to the whole problem at once, where timed routes solve it.
+TEST(Karc, Maze6ByTimedRoutes) {
+  const Instance inst = makeScenario("maze", 6, "unicycle1");
+  const PlanResult r = plan(inst);
+  expectSolved(inst, r);
+  EXPECT_GE(r.stats["solved_by"]["routes"].get<int>(), 1);
+}
+
 TEST(Karc, ClutteredCross4) {
   const Instance inst = makeScenario("cluttered-cross", 4, "unicycle1");
   expectSolved(inst, plan(inst));

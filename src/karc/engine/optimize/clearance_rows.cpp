@@ -169,6 +169,8 @@ int addRows(RowContext &c, NlpSetup &s, const std::vector<Vec> &xs, double dtLo,
         if (d < clearanceNeed(r, dtHi) + slack)
           addClearance({KMoving, k, ji, 0, disc}, r);
       }
+      if (c.p.continued)
+        continue; // the robot does not stay at x_T: another piece goes on from there
       const Eigen::Vector3d pT = ownCentre(c, xs.back(), disc);
       for (size_t i = 0; i < mo.pos.size(); ++i) {
         if (mo.times[i] < t0 + c.T * dtLo)

@@ -96,8 +96,10 @@ std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj, 
   if (!out.empty())
     return out;
   const Motion me = motionOf(*p.query.model, p.query.footprint, traj, p.query.radius, p.t0);
+  const double until = p.continued ? p.t0 + traj.duration() : 1e300;
   for (size_t j = 0; j < p.keepOuts.size(); ++j)
-    if (auto c = exact ? firstFootprintConflict(me, p.keepOuts[j], p.t0) : firstConflict(me, p.keepOuts[j], p.t0)) {
+    if (auto c = exact ? firstFootprintConflict(me, p.keepOuts[j], p.t0, until)
+                       : firstConflict(me, p.keepOuts[j], p.t0, until)) {
       Violation v;
       v.kind = ViolationKind::Collision;
       v.other = static_cast<int>(j);
@@ -108,13 +110,13 @@ std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj, 
     }
   for (size_t j = 0; j < p.timedKeepOuts.size(); ++j) {
     const KeepOut &t = p.timedKeepOuts[j];
-    if (t.t1 < p.t0)
+    if (t.t1 < p.t0 || t.t0 > until)
       continue;
     Motion still;
     still.pos = {t.center, t.center};
     still.times = {t.t0, t.t1};
     still.radius = t.radius;
-    if (auto c = firstConflict(me, still, std::max(p.t0, t.t0), t.t1)) {
+    if (auto c = firstConflict(me, still, std::max(p.t0, t.t0), std::min(t.t1, until))) {
       Violation v;
       v.kind = ViolationKind::Collision;
       v.other = static_cast<int>(j);

@@ -56,6 +56,9 @@ struct OptimizeProblem {
   /// exact footprints where the cover discs meet (firstFootprintConflict). Off, or a disc
   /// robot: the cover discs throughout.
   bool shrinkAtRest = false;
+  /// The trajectory is a piece that another one continues (routes.hpp): clearance from the
+  /// keep-outs is judged over its own span only, not with the robot standing at its end.
+  bool continued = false;
   Deadline deadline = Deadline::never();
 };
 

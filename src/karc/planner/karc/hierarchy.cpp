@@ -5,6 +5,7 @@
 #include "karc/engine/guide/guide.hpp"
 #include "karc/engine/kinorrt/kinorrt.hpp"
 #include "karc/engine/optimize/prioritized.hpp"
+#include "karc/engine/optimize/routes.hpp"
 #include "karc/planner/karc/give_way.hpp"
 #include "karc/planner/karc/stats.hpp"
 #include "karc/util/parallel.hpp"
@@ -132,7 +133,7 @@ private:
   const KarcParams params_;
 };
 
-/// Level 2: decoupled kinodynamic RRT, robots in index order, then reversed, the earlier
+/// Level 3: decoupled kinodynamic RRT, robots in index order, then reversed, the earlier
 /// ones as moving obstacles.
 class DecoupledRrtLevel final : public SubproblemSolver {
 public:
@@ -178,8 +179,8 @@ private:
   const KarcParams params_;
 };
 
-/// Level 3: composite kinodynamic RRT in the product space of the group (groups of two
-/// or more; a single robot is level 2's problem).
+/// Level 4: composite kinodynamic RRT in the product space of the group (groups of two
+/// or more; a single robot is level 3's problem).
 class CompositeRrtLevel final : public SubproblemSolver {
 public:
   explicit CompositeRrtLevel(const KarcParams &params) : params_(params) {}
@@ -206,6 +207,55 @@ private:
   const KarcParams params_;
 };
 
+/// Level 5 (karc's own, last): timed routes over the whole workspace (routes.hpp), for
+/// robots that must back into a side corridor or a pocket and wait there while others
+/// pass, which the prioritised level's corridors around the guides do not allow and the
+/// RRT levels do not find within their budgets.
+class RoutesLevel final : public SubproblemSolver {
+public:
+  explicit RoutesLevel(const KarcParams &params) : params_(params) {}
+  std::string name() const override { return "routes"; }
+
+  LevelResult solve(const Subproblem &sp) override {
+    const size_t k = sp.robots.size();
+    RouteProblem rp;
+    rp.env = sp.env;
+    rp.robots = sp.robots;
+    rp.warm = sp.guides;
+    for (size_t a = 0; a < k; ++a)
+      rp.warm[a].front() = sp.robots[a].start;
+    rp.t0 = sp.t0;
+    rp.keepOuts = sp.keepOuts;
+    rp.beta = sp.effortWeight;
+    rp.restAtEnd = sp.restAtEnd;
+    rp.pieceSteps = params_.routePieceSteps;
+    rp.maxSteps = params_.routeMaxSteps;
+    rp.maxOrders = params_.routeOrders;
+    rp.deadline = sp.deadline.sub(params_.routesPerRobot * sp.scale * static_cast<double>(k));
+    RouteResult r = planRoutes(rp);
+    LevelResult out;
+    if (r.success)
+      out = solvedWith(std::move(r.trajs));
+    else if (sp.log)
+      sp.log("    routes failed: " + r.status);
+    out.optimizations = r.optimizations;
+    out.timedWarmStarts = r.searches;
+    out.budgetReached = !r.success && budgetReached(rp.deadline, sp.deadline);
+    out.blocked = r.blocked;
+    // No timed route through the whole workspace (a goal region taken for good, no path):
+    // the RRT levels, which search the same space, would only spend their budgets finding
+    // that out. Exact for discs only, as the prioritised level's discs shrink at rest for
+    // boxes and these do not.
+    if (r.blocked && std::all_of(sp.robots.begin(), sp.robots.end(),
+                                 [](const RobotQuery &q) { return q.footprint.isDiscOfRadius(); }))
+      out.outcome = LevelResult::Outcome::Hopeless;
+    return out;
+  }
+
+private:
+  const KarcParams params_;
+};
+
 } // namespace
 
 Hierarchy defaultHierarchy(const KarcParams &params) {
@@ -214,6 +264,7 @@ Hierarchy defaultHierarchy(const KarcParams &params) {
   h.push_back(makeGiveWayLevel(params));
   h.push_back(std::make_unique<DecoupledRrtLevel>(params));
   h.push_back(std::make_unique<CompositeRrtLevel>(params));
+  h.push_back(std::make_unique<RoutesLevel>(params));
   return h;
 }
 
@@ -224,6 +275,7 @@ HierarchyResult solveWithHierarchy(const Hierarchy &levels, const Subproblem &sp
     out.optimizations += r.optimizations;
     out.timedWarmStarts += r.timedWarmStarts;
     out.budgetsReached.push_back(r.budgetReached ? 1 : 0);
+    out.blocked = out.blocked || r.blocked;
     if (r.outcome == LevelResult::Outcome::Solved) {
       out.level = static_cast<int>(l);
       out.trajs = std::move(r.trajs);

@@ -44,6 +44,10 @@ struct LevelResult {
   int timedWarmStarts = 0;
   /// The level's wall-clock budget (or one within it) passed before it ended on its own.
   bool budgetReached = false;
+  /// The members cannot reach their window's goal regions through the whole workspace from
+  /// where they start (the routes level): adapt to the whole problem rather than by one
+  /// segment.
+  bool blocked = false;
 };
 
 class SubproblemSolver {
@@ -58,13 +62,14 @@ public:
 
 using Hierarchy = std::vector<std::unique_ptr<SubproblemSolver>>;
 
-/// K-ARC's four levels: prioritized-opt, give-way (give_way.hpp), decoupled-rrt,
-/// composite-rrt (hierarchy.cpp).
+/// K-ARC's five levels: prioritized-opt, give-way (give_way.hpp), decoupled-rrt,
+/// composite-rrt, routes (hierarchy.cpp).
 Hierarchy defaultHierarchy(const KarcParams &params);
 
 struct HierarchyResult {
   int level = -1; ///< the level that solved it, or -1
   bool hopeless = false;
+  bool blocked = false;            ///< some level found it blocked (LevelResult::blocked)
   std::vector<int> budgetsReached; ///< per level tried: 1 when LevelResult::budgetReached
   std::vector<Trajectory> trajs;
   int optimizations = 0, timedWarmStarts = 0;

@@ -125,6 +125,22 @@ struct KarcParams {
   /// is the whole team of 4; 2^6 - 2 = 62 sets already take tens of seconds).
   int maxGiveWayGroup = 4;
 
+  // --- Alg. 2: the routes level (engine/optimize/routes.hpp, docs/karc.md "Timed routes") --
+  /// Priority orders the level tries (the index order, then the robot that failed raised
+  /// to the front); >= 1. Set by hand: maze 10 is solved in the first order.
+  int routeOrders = 2;
+  /// Optimiser steps each piece of a route keeps; >= 8. 200 (optimised to 300): maze 10,
+  /// both unicycles, solved in the first order, where pieces of 300 kept without looking
+  /// further ahead needed 1-4 orders for the unicycle2 and 150 gained nothing.
+  int routePieceSteps = 200;
+  /// Longest trip a route may take, in optimiser steps (0.1 s); >= 8. Set by hand: the
+  /// maze's longest trips take about 1,600.
+  int routeMaxSteps = 3000;
+  /// Wall-clock safety bound of the level: routesPerRobot * scale * k seconds for k robots;
+  /// > 0. What ends it is work (the corridor search's expansions, the optimiser's
+  /// iterations); set by hand, several times what the maze's routes take.
+  double routesPerRobot = 5.0;
+
   // --- After assembly: the slowest robots planned again (PlanOptions::replanSlowest) ------
   /// A robot is planned again when its duration exceeds replanRatio times its guide at top
   /// speed; >= 1. Set by hand (measured effect: docs/results.md, "The slowest first").

@@ -36,12 +36,12 @@ Subproblem makeSubproblem(KarcRun &run, const Window &w, const std::vector<int> 
 }
 
 /// Alg. 2 line 10: start at the previous segment's start, goal at the next segment's
-/// sub-goal. Robots outside the group continue to the new sub-goal from where they are
-/// (those that cannot join the group). Returns false when the window already spans the
-/// whole problem.
-bool adapt(KarcRun &run, Window &w, std::set<int> &group) {
+/// sub-goal; with `whole`, at the first segment's start and the last one's goal at once.
+/// Robots outside the group continue to the new sub-goals from where they are (those that
+/// cannot join the group). Returns false when the window already spans the whole problem.
+bool adapt(KarcRun &run, Window &w, std::set<int> &group, bool whole) {
   bool changed = false;
-  if (!run.done.empty()) {
+  while (!run.done.empty()) {
     Window prev = std::move(run.done.back());
     run.done.pop_back();
     for (int i = 0; i < run.n; ++i)
@@ -50,12 +50,14 @@ bool adapt(KarcRun &run, Window &w, std::set<int> &group) {
     prev.groups.insert(prev.groups.end(), w.groups.begin(), w.groups.end());
     w = std::move(prev);
     changed = true;
+    if (!whole)
+      break;
   }
-  if (!run.segments->isLast(w.e)) {
+  while (!run.segments->isLast(w.e)) {
     ++w.e;
     std::vector<int> failed(static_cast<size_t>(run.n), 0);
     parallelFor(run.n, run.threads, [&](int i) {
-      if (group.count(i))
+      if (group.count(i) || failed[static_cast<size_t>(i)])
         return;
       Trajectory &t = w.traj[static_cast<size_t>(i)];
       if (auto more = planSingle(run, i, w.t0 + t.duration(), t.states.back(), w.e, w.e))
@@ -67,6 +69,8 @@ bool adapt(KarcRun &run, Window &w, std::set<int> &group) {
       if (failed[static_cast<size_t>(i)])
         group.insert(i);
     changed = true;
+    if (!whole)
+      break;
   }
   return changed;
 }
@@ -153,12 +157,14 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
     }
     const std::vector<int> members(group.begin(), group.end());
     const bool hopeless = goalsClash(run, w, group);
+    bool blocked = false; // HierarchyResult::blocked
     if (hopeless) {
       run.log("  sub-goals of the subproblem overlap: adapting at once");
     } else {
       ++run.stats.subproblems;
       const Subproblem sp = makeSubproblem(run, w, members, scale);
       HierarchyResult r = solveWithHierarchy(run.levels, sp);
+      blocked = r.blocked;
       run.stats.optimizations += r.optimizations;
       run.stats.timedWarmStarts += r.timedWarmStarts;
       for (size_t l = 0; l < r.budgetsReached.size(); ++l)
@@ -186,9 +192,11 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
       if (r.hopeless)
         run.log("    a goal region stays occupied: adapting at once");
     }
-    // Alg. 2 line 10: widen the subproblem; when it spans the whole problem, grow it by
+    // Alg. 2 line 10: widen the subproblem (to the whole problem at once where the
+    // members are blocked through the whole workspace: in a maze of 1 m corridors their
+    // sub-goals lie where others must pass); when it spans the whole problem, grow it by
     // the robots its members run into, else retry with larger budgets until the time limit.
-    if (!adapt(run, w, group)) {
+    if (!adapt(run, w, group, blocked)) {
       if (const int joined = grow(run, w, group); joined > 0)
         run.log("  robots the group runs into join it: " + std::to_string(joined));
       else

@@ -1,0 +1,218 @@
+#include "karc/engine/optimize/routes.hpp"
+
+#include "karc/engine/guide/corridor.hpp"
+#include "karc/engine/optimize/optimizer.hpp"
+
+#include <algorithm>
+#include <optional>
+
+namespace karc {
+
+namespace {
+
+/// The corridor search steps two optimiser steps at a time, as the prioritised level's
+/// timed warm starts do (prioritized.cpp).
+constexpr int kSearchStep = 2;
+
+/// The region around a piece's end on the route (state norm, angles wrapped): the next
+/// piece starts wherever this one ended.
+constexpr double kPieceTolerance = 0.2;
+
+/// How far beyond what it keeps a piece is optimised, as a fraction of a piece.
+constexpr double kLookahead = 0.5;
+
+struct RouteAttempt {
+  std::optional<Trajectory> traj;
+  std::string status;
+  int optimizations = 0;
+  bool noRoute = false; ///< the search found no timed route
+};
+
+/// The robot's guide timed among `keepOuts` over the whole workspace, on the optimiser's
+/// clock (kMaxStepDuration a state); nullopt and the search's status in `why` if none.
+std::optional<std::vector<Vec>> timedRoute(const RouteProblem &p, const RobotQuery &q, const std::vector<Vec> &warm,
+                                           const std::vector<Motion> &keepOuts, bool timeTurns, CorridorStatus &why) {
+  CorridorProblem cp;
+  cp.env = p.env;
+  cp.query = q;
+  for (const Vec &x : warm)
+    cp.path.push_back(q.model->position(x));
+  cp.t0 = p.t0;
+  cp.dt = kSearchStep * kMaxStepDuration;
+  for (const Motion &k : keepOuts)
+    for (Motion &d : discMotions(k))
+      cp.keepOuts.push_back(std::move(d));
+  // The whole workspace: a robot may have to leave its guide's corridor to let others by.
+  cp.width = (p.env->max - p.env->min).norm();
+  cp.maxSteps = p.maxSteps / kSearchStep;
+  cp.timeTurns = timeTurns;
+  cp.deadline = p.deadline;
+  const CorridorResult r = planCorridor(cp);
+  why = r.status;
+  if (!r.success)
+    return std::nullopt;
+  return refineSteps(*q.model, r.states, kSearchStep);
+}
+
+/// The first `steps` steps of `t`.
+Trajectory prefix(const Trajectory &t, int steps) {
+  Trajectory out;
+  const auto n = static_cast<size_t>(steps);
+  out.states.assign(t.states.begin(), t.states.begin() + static_cast<std::ptrdiff_t>(n + 1));
+  out.actions.assign(t.actions.begin(), t.actions.begin() + static_cast<std::ptrdiff_t>(n));
+  out.durations.assign(t.durations.begin(), t.durations.begin() + static_cast<std::ptrdiff_t>(n));
+  return out;
+}
+
+/// The route optimised piece by piece on its clock, as a receding horizon: each piece from
+/// where the last one ended, optimised kLookahead of a piece beyond what it keeps to the
+/// route's state there (within the goal tolerance), the last one to the goal region. What
+/// a piece keeps ends in the middle of a motion that can go on, which matters for a robot
+/// with velocity states: one stopped at a piece's end where the route goes on could only
+/// catch up with it too late.
+RouteAttempt followRoute(const RouteProblem &p, const RobotQuery &q, const std::vector<Vec> &route,
+                         const std::vector<Motion> &keepOuts) {
+  RouteAttempt out;
+  const int total = static_cast<int>(route.size()) - 1;
+  const int half = p.pieceSteps / 2;
+  Trajectory traj;
+  Vec at = q.start;
+  int shift = 0; // steps the pieces so far took beyond the route's
+  for (int a = 0; a < total;) {
+    // What the piece keeps ends at b, what it optimises at e; no piece is left shorter
+    // than half of one.
+    int b = std::min(total, a + p.pieceSteps);
+    if (total - b < half)
+      b = total;
+    int e = std::min(total, b + static_cast<int>(kLookahead * p.pieceSteps));
+    if (total - e < half)
+      e = total;
+    OptimizeProblem op;
+    op.env = p.env;
+    op.query = q;
+    op.query.start = at;
+    if (e < total) {
+      op.query.goal = route[static_cast<size_t>(e)];
+      op.query.goalTolerance = std::max(q.goalTolerance, kPieceTolerance);
+    }
+    op.steps = e - a;
+    op.t0 = p.t0 + (a + shift) * kMaxStepDuration;
+    op.warmDt = op.dtMin = op.dtMax = kMaxStepDuration;
+    op.warmStates.assign(route.begin() + a, route.begin() + e + 1);
+    op.warmStates.front() = at;
+    op.keepOuts = keepOuts;
+    op.beta = p.beta;
+    op.restAtEnd = e == total && p.restAtEnd;
+    op.continued = e < total;
+    op.deadline = p.deadline;
+    ++out.optimizations;
+    OptimizeResult r = optimizeTrajectory(op);
+    int keep = b - a;
+    if (!r.success && !p.deadline.expired()) {
+      // Half as much time again, waiting at the end of the piece's route: the route turns
+      // on the spot and passes walls more closely than the dynamics and the margins allow.
+      // All of it is kept: the rest of the route comes that much later.
+      const int more = op.steps / 2;
+      op.warmStates.insert(op.warmStates.end(), static_cast<size_t>(more), op.warmStates.back());
+      op.steps += more;
+      ++out.optimizations;
+      r = optimizeTrajectory(op);
+      keep = op.steps;
+      b = e;
+      shift += more;
+    }
+    if (!r.success) {
+      out.status = "piece of steps " + std::to_string(a) + "-" + std::to_string(e) + ": " + r.status;
+      return out;
+    }
+    const Trajectory kept = prefix(r.traj, keep);
+    at = kept.states.back();
+    traj.append(kept);
+    a = b;
+  }
+  if (total == 0)
+    traj.states = {q.start};
+  out.traj = std::move(traj);
+  return out;
+}
+
+/// Robot i among `keepOuts`: its timed route followed by the optimiser; for a robot that
+/// turns on the spot, again with the turns timed where the optimiser cannot follow it.
+RouteAttempt routeRobot(const RouteProblem &p, size_t i, const std::vector<Motion> &keepOuts, int &searches) {
+  const RobotQuery &q = p.robots[i];
+  RouteAttempt out;
+  for (const bool timeTurns : {false, true}) {
+    if (timeTurns && !q.model->turnsOnTheSpot())
+      continue;
+    if (p.deadline.expired()) {
+      out.status = "time limit";
+      break;
+    }
+    ++searches;
+    CorridorStatus why = CorridorStatus::NoPath;
+    const auto route = timedRoute(p, q, p.warm[i], keepOuts, timeTurns, why);
+    if (!route) {
+      // Timing the turns only adds waits: where the first search finds nothing, so does it.
+      out.status = std::string("timed route: ") + statusName(why);
+      out.noRoute = why != CorridorStatus::Deadline;
+      break;
+    }
+    RouteAttempt a = followRoute(p, q, *route, keepOuts);
+    a.optimizations += out.optimizations;
+    if (a.traj)
+      return a;
+    out = std::move(a);
+  }
+  return out;
+}
+
+} // namespace
+
+RouteResult planRoutes(const RouteProblem &p) {
+  RouteResult res;
+  const size_t k = p.robots.size();
+  std::vector<int> order(k);
+  for (size_t a = 0; a < k; ++a)
+    order[a] = static_cast<int>(a);
+  std::vector<bool> raised(k, false);
+  bool blocked = true;
+  for (int o = 0; o < p.maxOrders && !p.deadline.expired(); ++o) {
+    ++res.orders;
+    res.order = order;
+    res.trajs.assign(k, Trajectory{});
+    std::vector<Motion> keepOuts = p.keepOuts;
+    int failed = -1;
+    for (const int i : order) {
+      const auto ui = static_cast<size_t>(i);
+      RouteAttempt a = routeRobot(p, ui, keepOuts, res.searches);
+      res.optimizations += a.optimizations;
+      if (!a.traj) {
+        failed = i;
+        res.status = "robot " + std::to_string(i) + ": " + a.status;
+        blocked = blocked && a.noRoute;
+        break;
+      }
+      const RobotQuery &q = p.robots[ui];
+      keepOuts.push_back(motionOf(*q.model, q.footprint, *a.traj, q.radius, p.t0));
+      res.trajs[ui] = std::move(*a.traj);
+    }
+    if (failed < 0) {
+      res.success = true;
+      return res;
+    }
+    // The robot that found no way goes first: the others then plan around it. One that
+    // went first before and fails again behind another excludes that one: stop.
+    const auto uf = static_cast<size_t>(failed);
+    if (failed == order.front() || raised[uf])
+      break;
+    raised[uf] = true;
+    order.erase(std::find(order.begin(), order.end(), failed));
+    order.insert(order.begin(), failed);
+  }
+  res.blocked = blocked && res.orders > 0;
+  if (p.deadline.expired() && res.status.empty())
+    res.status = "time limit";
+  return res;
+}
+
+} // namespace karc
