@@ -127,7 +127,8 @@ struct KarcParams {
 
   // --- Alg. 2: the routes level (engine/optimize/routes.hpp, docs/karc.md "Timed routes") --
   /// Priority orders the level tries (the index order, then the robot that failed raised
-  /// to the front); >= 1. Set by hand: maze 10 is solved in the first order.
+  /// to the front); >= 1. 2: maze 10 (unicycle1, seed 1, before the blocked widening) was
+  /// solved in 74 s with 2 and in 105 s with 4, with the same answer.
   int routeOrders = 2;
   /// Optimiser steps each piece of a route keeps; >= 8. 200 (optimised to 300): maze 10,
   /// both unicycles, solved in the first order, where pieces of 300 kept without looking
