@@ -80,12 +80,17 @@ TEST(Karc, Maze2) {
 
 // Maze 6: a conflict no other level solves goes to the routes level, whose search over the
 // whole workspace finds the members blocked at their window's sub-goals; the window is
-// widened to the whole problem at once, where timed routes solve it.
+// widened to the whole problem at once, where timed routes solve it, at any thread count.
 TEST(Karc, Maze6ByTimedRoutes) {
   const Instance inst = makeScenario("maze", 6, "unicycle1");
   const PlanResult r = plan(inst);
   expectSolved(inst, r);
   EXPECT_GE(r.stats["solved_by"]["routes"].get<int>(), 1);
+  // The same answer with one thread.
+  const PlanResult one = plan(inst, 1, 1);
+  ASSERT_TRUE(one.solution.solved);
+  for (size_t i = 0; i < r.solution.result.size(); ++i)
+    EXPECT_EQ(one.solution.result[i].states, r.solution.result[i].states) << i;
 }
 
 TEST(Karc, ClutteredCross4) {
