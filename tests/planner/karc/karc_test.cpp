@@ -5,6 +5,7 @@
 #include "karc/planner/planner.hpp"
 #include "karc/scenario/scenarios.hpp"
 
+#include "build_kind.hpp"
 #include "planner/plan_helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -86,11 +87,22 @@ TEST(Karc, Maze6ByTimedRoutes) {
   const PlanResult r = plan(inst);
   expectSolved(inst, r);
   EXPECT_GE(r.stats["solved_by"]["routes"].get<int>(), 1);
-  // The same answer with one thread.
+  // The same answer with one thread, as promised while no wall-clock budget decides
+  // (docs/karc.md, "Determinism"): in a sanitizer build, 5-10 times slower, the routes
+  // level's safety bound can.
   const PlanResult one = plan(inst, 1, 1);
   ASSERT_TRUE(one.solution.solved);
-  for (size_t i = 0; i < r.solution.result.size(); ++i)
-    EXPECT_EQ(one.solution.result[i].states, r.solution.result[i].states) << i;
+  const auto onWork = [](const PlanResult &p) {
+    for (const auto &[step, n] : p.stats["budgets_reached"].items())
+      if (n.get<int>() != 0)
+        return false;
+    return true;
+  };
+  if (test::kSanitized && !(onWork(r) && onWork(one)))
+    GTEST_SKIP() << "a wall-clock budget was reached under the sanitizer's slowdown";
+  EXPECT_TRUE(onWork(r) && onWork(one));
+  EXPECT_TRUE(solutionToYaml(one.solution) == solutionToYaml(r.solution))
+      << "cost " << one.solution.cost << " vs " << r.solution.cost;
 }
 
 TEST(Karc, ClutteredCross4) {
