@@ -57,7 +57,7 @@ bool adapt(KarcRun &run, Window &w, std::set<int> &group, bool whole) {
     ++w.e;
     std::vector<int> failed(static_cast<size_t>(run.n), 0);
     parallelFor(run.n, run.threads, [&](int i) {
-      if (group.count(i) || failed[static_cast<size_t>(i)])
+      if (group.count(i))
         return;
       Trajectory &t = w.traj[static_cast<size_t>(i)];
       if (auto more = planSingle(run, i, w.t0 + t.duration(), t.states.back(), w.e, w.e))
@@ -189,7 +189,9 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
                 std::to_string(adaptations) + " adaptations (" + significant(sw.seconds(), 3) + " s)");
         return padWindow(run, w);
       }
-      if (r.hopeless)
+      if (r.blocked)
+        run.log("    blocked through the whole workspace: adapting to the whole problem");
+      else if (r.hopeless)
         run.log("    a goal region stays occupied: adapting at once");
     }
     // Alg. 2 line 10: widen the subproblem (to the whole problem at once where the
