@@ -23,6 +23,15 @@ void Trajectory::append(const Trajectory &more) {
   durations.insert(durations.end(), more.durations.begin(), more.durations.end());
 }
 
+Trajectory Trajectory::slice(size_t from, size_t to) const {
+  Trajectory out;
+  const auto a = static_cast<std::ptrdiff_t>(from), b = static_cast<std::ptrdiff_t>(to);
+  out.states.assign(states.begin() + a, states.begin() + b + 1);
+  out.actions.assign(actions.begin() + a, actions.begin() + b);
+  out.durations.assign(durations.begin() + a, durations.begin() + b);
+  return out;
+}
+
 void Solution::updateCost() {
   cost = makespan = 0.0;
   for (const auto &t : result) {

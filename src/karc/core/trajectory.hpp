@@ -22,6 +22,9 @@ struct Trajectory {
   /// Continue with `more`, which starts where this one ends (its first state is dropped);
   /// an empty trajectory becomes `more`.
   void append(const Trajectory &more);
+  /// Steps [from, to): states from..to, the controls and durations between them;
+  /// from <= to <= steps().
+  Trajectory slice(size_t from, size_t to) const;
 };
 
 struct Solution {

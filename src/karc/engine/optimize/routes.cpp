@@ -54,16 +54,6 @@ std::optional<std::vector<Vec>> timedRoute(const RouteProblem &p, const RobotQue
   return refineSteps(*q.model, r.states, kSearchStep);
 }
 
-/// The first `steps` steps of `t`.
-Trajectory prefix(const Trajectory &t, int steps) {
-  Trajectory out;
-  const auto n = static_cast<size_t>(steps);
-  out.states.assign(t.states.begin(), t.states.begin() + static_cast<std::ptrdiff_t>(n + 1));
-  out.actions.assign(t.actions.begin(), t.actions.begin() + static_cast<std::ptrdiff_t>(n));
-  out.durations.assign(t.durations.begin(), t.durations.begin() + static_cast<std::ptrdiff_t>(n));
-  return out;
-}
-
 /// The route optimised piece by piece on its clock, as a receding horizon: each piece from
 /// where the last one ended, optimised kLookahead of a piece beyond what it keeps to the
 /// route's state there (within the goal tolerance), the last one to the goal region. What
@@ -125,7 +115,7 @@ RouteAttempt followRoute(const RouteProblem &p, const RobotQuery &q, const std::
       out.status = "piece of steps " + std::to_string(a) + "-" + std::to_string(e) + ": " + r.status;
       return out;
     }
-    const Trajectory kept = prefix(r.traj, keep);
+    const Trajectory kept = r.traj.slice(0, static_cast<size_t>(keep));
     at = kept.states.back();
     traj.append(kept);
     a = b;

@@ -70,9 +70,7 @@ public:
       for (double t = 0.0; hold < cur.steps() && t + cur.durations[hold] <= earliest - kHold; ++hold)
         t += cur.durations[hold];
       const auto h = static_cast<long>(hold);
-      prefix.states.assign(cur.states.begin(), cur.states.begin() + h + 1);
-      prefix.actions.assign(cur.actions.begin(), cur.actions.begin() + h);
-      prefix.durations.assign(cur.durations.begin(), cur.durations.begin() + h);
+      prefix = cur.slice(0, hold);
       op.query.start = cur.states[hold];
       op.t0 = prefix.duration();
       op.warmStates.assign(cur.states.begin() + h, cur.states.end());

@@ -214,10 +214,7 @@ private:
     int from = 0;
     for (size_t k = 0; k < t.steps(); k += kBranchSteps) {
       const size_t end = std::min(t.steps(), k + kBranchSteps);
-      Trajectory piece;
-      piece.states.assign(t.states.begin() + static_cast<long>(k), t.states.begin() + static_cast<long>(end) + 1);
-      piece.actions.assign(t.actions.begin() + static_cast<long>(k), t.actions.begin() + static_cast<long>(end));
-      piece.durations.assign(t.durations.begin() + static_cast<long>(k), t.durations.begin() + static_cast<long>(end));
+      Trajectory piece = t.slice(k, end);
       const int to = rb.roadmap->addVertex(piece.states.back());
       rb.roadmap->addEdge(from, to, std::move(piece));
       from = to;
