@@ -241,10 +241,10 @@ PYBIND11_MODULE(karc, m) {
           .c_str());
   m.def("plan", &plan, "instance"_a, "planner"_a = "karc", "time_limit"_a = 60.0, "seed"_a = 1, "threads"_a = 0,
         "segments"_a = 0, "kcbs_low_level"_a = "sipp", "merge_bound"_a = 0, "focal"_a = 1.0,
-        "effort_weight"_a = kDefaultEffortWeight, "improve"_a = 0, "shorten_rrt"_a = true, "replan_slowest"_a = true,
-        "guides"_a = "independent", "segment_by"_a = "count", "progress"_a = py::none(),
+        "effort_weight"_a = kDefaultEffortWeight, "improve"_a = kDefaultImproveRounds, "shorten_rrt"_a = true,
+        "replan_slowest"_a = true, "guides"_a = "independent", "segment_by"_a = "count", "progress"_a = py::none(),
         ("plan(instance, planner='karc', time_limit=60, seed=1, threads=0, segments=0, kcbs_low_level='sipp', "
-         "merge_bound=0, focal=1.0, effort_weight=1.0, improve=0, shorten_rrt=True, replan_slowest=True, "
+         "merge_bound=0, focal=1.0, effort_weight=1.0, improve=8, shorten_rrt=True, replan_slowest=True, "
          "guides='independent', segment_by='count', progress=None) -> Solution\n\n"
          "Plans every robot of the instance, as `karc plan` does (docs/karc.md, docs/planners.md):\n"
          "  planner         " +

@@ -1,6 +1,7 @@
 // Free flow and the straight-line bound: the yardsticks every plan is reported against.
 #include "karc/check/checker.hpp"
 #include "karc/planner/free_flow.hpp"
+#include "karc/planner/improve/improve.hpp"
 #include "karc/scenario/scenarios.hpp"
 
 #include <gtest/gtest.h>
@@ -37,7 +38,7 @@ TEST(FreeFlow, EachRobotAloneWithTheSameOptions) {
     one.robots = {inst.robots[static_cast<size_t>(i)]};
     PlanOptions alone = o;
     alone.threads = 1;
-    const PlanResult r = makePlanner("karc")->solve(one, alone);
+    const PlanResult r = planAndImprove(*makePlanner("karc"), one, alone); // improvement included
     ASSERT_TRUE(r.solution.solved);
     EXPECT_DOUBLE_EQ(ff["durations"][static_cast<size_t>(i)].get<double>(), r.solution.cost);
     sum += r.solution.cost;

@@ -25,6 +25,11 @@ struct PlanProgress {
 /// objective (OptimizeProblem::beta; docs/optimizer.md, "Objective").
 inline constexpr double kDefaultEffortWeight = 1.0;
 
+/// Default rounds of anytime improvement after the first solution (PlanOptions::improveRounds;
+/// docs/improve.md): on the 32-robot open cross they take cost from 1.35x to about 1.12x free
+/// flow (docs/results.md, "Anytime improvement by default").
+inline constexpr int kDefaultImproveRounds = 8;
+
 struct PlanOptions {
   double timeLimit = 600.0; ///< wall-clock seconds
   unsigned seed = 0;
@@ -56,7 +61,7 @@ struct PlanOptions {
   double effortWeight = kDefaultEffortWeight;
   /// Rounds of anytime improvement after the first solution (planAndImprove,
   /// planner/improve/improve.hpp), 0 to 100; 0: the first solution as it is.
-  int improveRounds = 0;
+  int improveRounds = kDefaultImproveRounds;
   /// K-ARC: re-optimise the members of every subproblem an RRT level solved, among the
   /// others, before splicing (docs/karc.md, step 5): 9-28% lower cost on the large teams,
   /// the same teams solved (docs/results.md, "Timed corridor by safe intervals").
