@@ -60,10 +60,11 @@ TEST(Improve, NeverWorseNorInvalidThanTheFirstPlan) {
   }
 }
 
+// With the default options, improvement included (kDefaultImproveRounds).
 TEST(Improve, OpenCross4MakespanWithinOneAndAHalfFreeFlow) {
   const Instance inst = makeScenario("open-cross", 4, "unicycle1");
-  PlanOptions o = options(1);
-  o.improveRounds = 8;
+  const PlanOptions o = options(1);
+  ASSERT_EQ(o.improveRounds, kDefaultImproveRounds);
   auto planner = makePlanner("karc");
   const PlanResult r = planAndImprove(*planner, inst, o);
   ASSERT_TRUE(r.solution.solved);
