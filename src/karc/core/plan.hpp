@@ -26,8 +26,9 @@ struct PlanProgress {
 inline constexpr double kDefaultEffortWeight = 1.0;
 
 /// Default rounds of anytime improvement after the first solution (PlanOptions::improveRounds;
-/// docs/improve.md): on the 32-robot open cross they take cost from 1.35x to about 1.12x free
-/// flow (docs/results.md, "Anytime improvement by default").
+/// docs/improve.md): on the 32-robot open cross they take K-ARC's cost from 1.20x and 1.35x
+/// free flow (unicycle1, unicycle2) to 1.12x and 1.14x (docs/results.md, "Anytime
+/// improvement by default").
 inline constexpr int kDefaultImproveRounds = 8;
 
 struct PlanOptions {
