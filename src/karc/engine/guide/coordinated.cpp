@@ -8,10 +8,6 @@ namespace karc {
 
 namespace {
 
-/// The search steps two guide steps at a time (as the prioritised level's timed warm
-/// starts do, engine/optimize/prioritized.cpp): a coarser grid, far fewer search states.
-constexpr int kSearchStep = 2;
-
 Motion guideMotion(const RobotSpec &r, const GuidePath &g) {
   return motionOf(*r.model, r.shape(), g.states, g.times, r.radius);
 }
@@ -39,7 +35,7 @@ int coordinateGuides(const Instance &inst, std::vector<GuidePath> &guides, const
       cp.env = &inst.env;
       cp.query = queryOf(inst, static_cast<int>(i));
       cp.path = g.positions();
-      cp.dt = kSearchStep * kMaxStepDuration;
+      cp.dt = kCorridorSubsteps * kMaxStepDuration;
       for (const Motion &k : before)
         for (Motion &d : discMotions(k))
           cp.keepOuts.push_back(std::move(d));
@@ -50,7 +46,7 @@ int coordinateGuides(const Instance &inst, std::vector<GuidePath> &guides, const
         const Model &m = *r.model;
         GuidePath t;
         t.dim = g.dim;
-        t.states = refineSteps(m, res.states, kSearchStep);
+        t.states = refineSteps(m, res.states, kCorridorSubsteps);
         for (size_t k = 0; k < t.states.size(); ++k) {
           t.times.push_back(static_cast<double>(k) * kMaxStepDuration);
           if (k > 0)

@@ -387,4 +387,27 @@ CorridorResult planCorridor(const CorridorProblem &p) {
   return grid.run();
 }
 
+CorridorProblem corridorAlong(const Environment &env, const RobotQuery &q, const std::vector<Vec> &states, double t0,
+                              const std::vector<Motion> &keepOuts) {
+  CorridorProblem cp;
+  cp.env = &env;
+  cp.query = q;
+  for (const Vec &x : states)
+    cp.path.push_back(q.model->position(x));
+  cp.t0 = t0;
+  cp.dt = kCorridorSubsteps * kMaxStepDuration;
+  for (const Motion &k : keepOuts)
+    for (Motion &d : discMotions(k))
+      cp.keepOuts.push_back(std::move(d));
+  return cp;
+}
+
+std::optional<std::vector<Vec>> timedStates(const CorridorProblem &p, CorridorStatus &why) {
+  const CorridorResult r = planCorridor(p);
+  why = r.status;
+  if (!r.success)
+    return std::nullopt;
+  return refineSteps(*p.query.model, r.states, kCorridorSubsteps);
+}
+
 } // namespace karc

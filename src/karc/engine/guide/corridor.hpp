@@ -12,6 +12,7 @@
 #include "karc/geometry/environment.hpp"
 #include "karc/util/deadline.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,5 +79,20 @@ CorridorResult planCorridor(const CorridorProblem &p);
 /// The states with `substeps` - 1 more linearly in between each two (angles the short way,
 /// Model::difference): a search result on a clock `substeps` times finer.
 std::vector<Vec> refineSteps(const Model &model, const std::vector<Vec> &states, int substeps);
+
+/// Searches timed for the optimiser (its warm starts, routes, coordinated guides) move this
+/// many of its steps (kMaxStepDuration) at a time: a coarser grid in space and time, 8 times
+/// fewer search states for the same corridor.
+inline constexpr int kCorridorSubsteps = 2;
+
+/// Robot q's search along the positions of `states` from time t0, one move every
+/// kCorridorSubsteps optimiser steps, among `keepOuts` as the optimiser sees them (their
+/// cover discs, discMotions); the corridor, the horizon and the deadline are the caller's.
+CorridorProblem corridorAlong(const Environment &env, const RobotQuery &q, const std::vector<Vec> &states, double t0,
+                              const std::vector<Motion> &keepOuts);
+
+/// planCorridor on a problem of corridorAlong, its states on the optimiser's clock
+/// (refineSteps); nullopt, and the search's status in `why`, when it finds none.
+std::optional<std::vector<Vec>> timedStates(const CorridorProblem &p, CorridorStatus &why);
 
 } // namespace karc

@@ -12,10 +12,6 @@ namespace karc {
 
 namespace {
 
-/// The corridor search steps this many optimiser steps at a time (a coarser grid in
-/// space and time: 8 times fewer search states for the same corridor).
-constexpr int kCorridorStep = 2;
-
 /// How a robot is tried among keep-outs: with their discs shrunk where they overlap it at
 /// its start or goal (keepOutDiscs), and whether any was.
 struct AtRest {
@@ -29,18 +25,9 @@ std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const Rob
                                                const std::vector<Vec> &warm, const std::vector<Motion> &keepOuts,
                                                const std::vector<Motion> &passing, const Deadline &deadline,
                                                bool timeTurns, AtRest &rest, CorridorStatus &why) {
-  CorridorProblem cp;
-  cp.env = &env;
-  cp.query = q;
-  for (const Vec &x : warm)
-    cp.path.push_back(q.model->position(x));
-  cp.t0 = t0;
-  cp.dt = kCorridorStep * kMaxStepDuration;
   // A box keep-out by its cover discs, as the optimiser sees it; with rest.shrink shrunk
   // where they overlap the search's own disc (passRadius) at the start or goal.
-  for (const Motion &k : keepOuts)
-    for (Motion &d : discMotions(k))
-      cp.keepOuts.push_back(std::move(d));
+  CorridorProblem cp = corridorAlong(env, q, warm, t0, keepOuts);
   if (rest.shrink && !q.footprint.isDiscOfRadius()) {
     RestDiscs own;
     own.disc = false;
@@ -56,15 +43,10 @@ std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const Rob
     for (Motion &d : discMotions(k))
       cp.passing.push_back(std::move(d));
   cp.width = 4.0 * q.radius;
-  cp.maxSteps = kMaxPrioritizedSteps / kCorridorStep;
+  cp.maxSteps = kMaxPrioritizedSteps / kCorridorSubsteps;
   cp.deadline = deadline;
   cp.timeTurns = timeTurns;
-  CorridorResult r = planCorridor(cp);
-  why = r.status;
-  if (!r.success)
-    return std::nullopt;
-  // On the optimiser's clock: kCorridorStep states per search step.
-  return refineSteps(*q.model, r.states, kCorridorStep);
+  return timedStates(cp, why);
 }
 
 } // namespace

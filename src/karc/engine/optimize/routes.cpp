@@ -10,10 +10,6 @@ namespace karc {
 
 namespace {
 
-/// The corridor search steps two optimiser steps at a time, as the prioritised level's
-/// timed warm starts do (prioritized.cpp).
-constexpr int kSearchStep = 2;
-
 /// The region around a piece's end on the route (state norm, angles wrapped): the next
 /// piece starts wherever this one ended.
 constexpr double kPieceTolerance = 0.2;
@@ -32,26 +28,13 @@ struct RouteAttempt {
 /// clock (kMaxStepDuration a state); nullopt and the search's status in `why` if none.
 std::optional<std::vector<Vec>> timedRoute(const RouteProblem &p, const RobotQuery &q, const std::vector<Vec> &warm,
                                            const std::vector<Motion> &keepOuts, bool timeTurns, CorridorStatus &why) {
-  CorridorProblem cp;
-  cp.env = p.env;
-  cp.query = q;
-  for (const Vec &x : warm)
-    cp.path.push_back(q.model->position(x));
-  cp.t0 = p.t0;
-  cp.dt = kSearchStep * kMaxStepDuration;
-  for (const Motion &k : keepOuts)
-    for (Motion &d : discMotions(k))
-      cp.keepOuts.push_back(std::move(d));
+  CorridorProblem cp = corridorAlong(*p.env, q, warm, p.t0, keepOuts);
   // The whole workspace: a robot may have to leave its guide's corridor to let others by.
   cp.width = (p.env->max - p.env->min).norm();
-  cp.maxSteps = p.maxSteps / kSearchStep;
+  cp.maxSteps = p.maxSteps / kCorridorSubsteps;
   cp.timeTurns = timeTurns;
   cp.deadline = p.deadline;
-  const CorridorResult r = planCorridor(cp);
-  why = r.status;
-  if (!r.success)
-    return std::nullopt;
-  return refineSteps(*q.model, r.states, kSearchStep);
+  return timedStates(cp, why);
 }
 
 /// The route optimised piece by piece on its clock, as a receding horizon: each piece from
