@@ -129,7 +129,9 @@ SolveOutcome solveNlp(NlpSetup setup, const OptimizeProblem &p, LinearSolver sol
 #ifdef KARC_KKT_SOLVER
     std::optional<kkt::Scope> scope;
     if (kkt)
-      scope.emplace(raw->numConstraints(), p.deadline);
+      scope.emplace(raw->numConstraints(), p.deadline, p.accuracyFallback);
+    if (scope && !p.accuracyFallback)
+      raw->stopWhen([&scope] { return scope->accuracyRefused(); });
 #endif
     const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
     bool linearSolverLate = false;
@@ -137,6 +139,10 @@ SolveOutcome solveNlp(NlpSetup setup, const OptimizeProblem &p, LinearSolver sol
     linearSolverLate = scope && scope->deadlineHit();
 #endif
     out.status = returnName(st);
+#ifdef KARC_KKT_SOLVER
+    if (scope && scope->accuracyRefused())
+      out.status += " (more pivot accuracy asked for: ended, no MUMPS fallback)";
+#endif
     out.converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
     out.z = raw->solution();
     out.objective = raw->objective();

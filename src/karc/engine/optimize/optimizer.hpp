@@ -46,6 +46,11 @@ struct OptimizeProblem {
   /// that the checker's exact continuous-time tests pass.
   double margin = kKeepOutMargin;
   int maxIterations = 300;
+  /// Where IPOPT asks for more pivot accuracy than KktSolver's static order gives, go on
+  /// with MUMPS (true) or end the solve, failed (false: a work bound for callers that can do
+  /// without the answer, such as the anytime improvement, where such solves ran for seconds
+  /// to a minute and none succeeded; docs/optimizer.md). Without KktSolver: no effect.
+  bool accuracyFallback = true;
   /// End exactly at rest (Model::restIndices of x_T zero), so that the model can hold the
   /// last state (Model::holdControl). The replay's rounding residue in those components
   /// (below 1e-7) is set to zero: the last step is then Euler to within 1e-7, not bit for bit.

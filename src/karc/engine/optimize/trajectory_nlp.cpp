@@ -266,7 +266,7 @@ bool TrajectoryNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index ite
     deadlineHit_ = true;
     return false;
   }
-  return true;
+  return !(stop_ && stop_());
 }
 
 } // namespace karc::detail

@@ -16,6 +16,7 @@
 #include <coin/IpTNLP.hpp>
 
 #include <array>
+#include <functional>
 #include <vector>
 
 namespace karc::detail {
@@ -89,6 +90,8 @@ public:
   double objective() const { return objective_; }
   int iterations() const { return iterations_; }
   bool stoppedByDeadline() const { return deadlineHit_; }
+  /// Also ends the solve (at the next iteration) once `stop` returns true.
+  void stopWhen(std::function<bool()> stop) { stop_ = std::move(stop); }
 
   bool get_nlp_info(Ipopt::Index &n, Ipopt::Index &m, Ipopt::Index &nnz_jac_g, Ipopt::Index &nnz_h_lag,
                     IndexStyleEnum &index_style) override;
@@ -145,6 +148,7 @@ private:
 
   NlpSetup setup_;
   Deadline deadline_;
+  std::function<bool()> stop_;
   ModelStructure structure_;
   int n_ = 0, m_ = 0, wd_ = 0, nz_ = 0, ng_ = 0;
   int goalRow_ = 0, obstacleRow0_ = 0, clearanceRow0_ = 0, angleRow0_ = 0;

@@ -4,6 +4,7 @@
 #include "karc/engine/guide/guide.hpp"
 #include "karc/engine/optimize/optimizer.hpp"
 #include "karc/engine/optimize/prioritized.hpp"
+#include "karc/planner/improve/raise.hpp"
 #include "karc/planner/improve/replan.hpp"
 #include "karc/planner/improve/waits.hpp"
 #include "karc/util/deadline.hpp"
@@ -83,7 +84,12 @@ std::optional<Trajectory> reoptimize(const Instance &inst, const Solution &sol, 
     op.beta = opts.effortWeight;
     op.deadline = opts.deadline;
     op.keepOuts = others;
+    op.accuracyFallback = false; // such solves ran for seconds to a minute here, and none succeeded
     OptimizeResult res = optimizeTrajectory(op);
+    if (logEnabled(LogLevel::Debug))
+      logLine(LogLevel::Debug, "[improve]   robot " + std::to_string(i) + " pass " + std::to_string(pass) + ": " +
+                                   std::to_string(T) + " steps, " + std::to_string(res.iterations) + " iterations, " +
+                                   std::to_string(res.seconds) + " s, " + res.status);
     if (!res.success || res.traj.duration() > D - kMinGain)
       break;
     best = std::move(res.traj);
@@ -93,24 +99,56 @@ std::optional<Trajectory> reoptimize(const Instance &inst, const Solution &sol, 
 
 } // namespace
 
-ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveOptions &opts) {
-  const Stopwatch clock;
-  const int n = static_cast<int>(inst.robots.size());
-  ImproveStats st;
-  sol.updateCost();
-  st.costOverTime.push_back({opts.clockOffset, sol.cost});
-  const int threads = resolveThreads(opts.threads);
-  // Guide paths, for robots planned again (replan): the planner's, or planned here with each
-  // robot's own seed (as planGuides), so that they do not depend on the thread count.
-  std::vector<std::optional<GuidePath>> guides(static_cast<size_t>(n));
-  std::vector<char> guided(static_cast<size_t>(n), 0);
-  if (opts.guides.size() == static_cast<size_t>(n))
-    for (size_t i = 0; i < opts.guides.size(); ++i) {
-      guides[i] = opts.guides[i];
-      guided[i] = 1;
+namespace {
+
+/// Priority raises tried after the rounds; the first that does not shorten the makespan ends them.
+constexpr int kRaiseAttempts = 3;
+
+/// Every robot's guide path, for robots planned again: the planner's, or planned here on
+/// first use with each robot's own seed (as planGuides), so that they do not depend on the
+/// thread count.
+class Guides {
+public:
+  Guides(const Instance &inst, const ImproveOptions &opts)
+      : inst_(inst), opts_(opts), paths_(inst.robots.size()), planned_(inst.robots.size(), 0) {
+    if (opts.guides.size() == inst.robots.size())
+      for (size_t i = 0; i < paths_.size(); ++i) {
+        paths_[i] = opts.guides[i];
+        planned_[i] = 1;
+      }
+  }
+  /// Robot i's guide path, planned now if it was not (safe in parallel for distinct i).
+  const std::optional<GuidePath> &of(int i) {
+    const auto u = static_cast<size_t>(i);
+    if (!planned_[u]) {
+      GuideOptions go;
+      go.seed = opts_.seed * 7919u + static_cast<unsigned>(i);
+      go.deadline = opts_.deadline.sub(kGuideBudget);
+      paths_[u] = planGuide(inst_.env, queryOf(inst_, i), go);
+      planned_[u] = 1;
     }
-  while (st.rounds < opts.maxRounds && !opts.deadline.expired()) {
+    return paths_[u];
+  }
+  const std::vector<std::optional<GuidePath>> &all(int threads) {
+    parallelFor(static_cast<int>(paths_.size()), threads, [&](int i) { of(i); });
+    return paths_;
+  }
+
+private:
+  const Instance &inst_;
+  const ImproveOptions &opts_;
+  std::vector<std::optional<GuidePath>> paths_;
+  std::vector<char> planned_;
+};
+
+/// The rounds (improve.hpp) on `sol` until they converge, opts.maxRounds or the deadline.
+void runRounds(const Instance &inst, Solution &sol, const ImproveOptions &opts, Guides &guides, ImproveStats &st,
+               const Stopwatch &clock) {
+  const int n = static_cast<int>(inst.robots.size());
+  const int threads = resolveThreads(opts.threads);
+  for (int round = 0; round < opts.maxRounds && !opts.deadline.expired(); ++round) {
     ++st.rounds;
+    const double before = sol.cost;
     // Waits first: exact and cheap, and what they leave is what the optimiser starts from.
     const WaitStats ws = cutWaits(inst, sol, 4, opts.deadline);
     st.waitsCut += ws.cut;
@@ -121,24 +159,25 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
       if (opts.deadline.expired())
         return; // no new work once the time is up
       const auto u = static_cast<size_t>(i);
+      const Stopwatch watch;
       const std::vector<Motion> others = othersOf(inst, sol, i);
       cand[u] = reoptimize(inst, sol, i, others, opts);
+      const double reoptimized = watch.seconds();
       const RobotSpec &r = inst.robots[u];
-      if (!guided[u]) {
-        GuideOptions go;
-        go.seed = opts.seed * 7919u + static_cast<unsigned>(i);
-        go.deadline = opts.deadline.sub(kGuideBudget);
-        guides[u] = planGuide(inst.env, queryOf(inst, i), go);
-        guided[u] = 1;
-      }
+      const std::optional<GuidePath> &guide = guides.of(i);
       const double D = (cand[u] ? *cand[u] : sol.result[u]).duration();
-      if (!guides[u] || opts.deadline.expired() || D <= kReplanRatio * guides[u]->length / r.model->maxSpeed())
-        return;
-      if (auto t = replanRobot(inst, i, *guides[u], others, opts.effortWeight, opts.deadline);
-          t && t->duration() < D - kMinGain) {
-        cand[u] = std::move(t);
-        replanned[u] = 1;
-      }
+      if (guide && !opts.deadline.expired() && D > kReplanRatio * guide->length / r.model->maxSpeed())
+        if (auto t = replanRobot(inst, i, *guide, others, opts.effortWeight, opts.deadline);
+            t && t->duration() < D - kMinGain) {
+          cand[u] = std::move(t);
+          replanned[u] = 1;
+        }
+      if (logEnabled(LogLevel::Debug))
+        logLine(LogLevel::Debug, "[improve]   robot " + std::to_string(i) + ": re-optimised in " +
+                                     std::to_string(reoptimized) + " s, planned again in " +
+                                     std::to_string(watch.seconds() - reoptimized) + " s, " +
+                                     (cand[u] ? std::to_string(cand[u]->duration()) : "no candidate") + " against " +
+                                     std::to_string(sol.result[u].duration()));
     });
     st.attempts += n;
     int accepted = 0;
@@ -164,9 +203,49 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
                                   " waits cut, " + std::to_string(accepted) + " of " + std::to_string(n) +
                                   " robots shorter, cost " + std::to_string(sol.cost));
     st.costOverTime.push_back({opts.clockOffset + clock.seconds(), sol.cost});
-    if ((accepted == 0 && ws.cut == 0) ||
-        st.costOverTime[st.costOverTime.size() - 2].second - sol.cost < kMinRoundGain * sol.cost)
+    if ((accepted == 0 && ws.cut == 0) || before - sol.cost < kMinRoundGain * sol.cost)
       break;
+  }
+}
+
+} // namespace
+
+ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveOptions &opts) {
+  const Stopwatch clock;
+  ImproveStats st;
+  sol.updateCost();
+  st.costOverTime.push_back({opts.clockOffset, sol.cost});
+  Guides guides(inst, opts);
+  runRounds(inst, sol, opts, guides, st, clock);
+  // The robot that sets the makespan, held by others the rounds cannot move, planned first
+  // (raise.hpp), then the rounds again on that plan; kept when the makespan falls and the
+  // cost does not rise.
+  for (int a = 0; a < kRaiseAttempts && opts.maxRounds > 0 && !opts.deadline.expired(); ++a) {
+    ++st.raiseAttempts;
+    const int s = makespanRobot(sol);
+    std::optional<RaisedPlan> raised =
+        raisePriority(inst, sol, s, guides.all(opts.threads), opts.effortWeight, opts.deadline);
+    if (!raised)
+      break;
+    Solution trial = std::move(raised->solution);
+    ImproveStats sub;
+    runRounds(inst, trial, opts, guides, sub, clock);
+    const bool kept = trial.makespan < sol.makespan - kMinGain && trial.cost <= sol.cost;
+    if (logEnabled(LogLevel::Info))
+      logLine(LogLevel::Info,
+              "[improve] robot " + std::to_string(s) + " raised over " + std::to_string(raised->replannedAfter.size()) +
+                  ": makespan " + std::to_string(sol.makespan) + " -> " + std::to_string(trial.makespan) + ", cost " +
+                  std::to_string(sol.cost) + " -> " + std::to_string(trial.cost) + (kept ? ", kept" : ", not kept"));
+    st.rounds += sub.rounds; // work done, kept or not
+    st.attempts += sub.attempts;
+    if (!kept)
+      break;
+    sol = std::move(trial);
+    ++st.raised;
+    st.accepted += sub.accepted;
+    st.replanned += sub.replanned;
+    st.waitsCut += sub.waitsCut;
+    st.costOverTime.push_back({opts.clockOffset + clock.seconds(), sol.cost});
   }
   return st;
 }
@@ -200,7 +279,8 @@ PlanResult planAndImprove(Planner &planner, const Instance &inst, const PlanOpti
       curve.push_back({{"t", t}, {"cost", c}});
   res.stats["improve"] = {{"rounds", st.rounds},      {"attempts", st.attempts},
                           {"accepted", st.accepted},  {"replanned", st.replanned},
-                          {"waits_cut", st.waitsCut}, {"runtime", clock.seconds() - first}};
+                          {"waits_cut", st.waitsCut}, {"raise_attempts", st.raiseAttempts},
+                          {"raised", st.raised},      {"runtime", clock.seconds() - first}};
   finalizeResult(inst, planner.name(), clock.seconds(), res);
   return res;
 }

@@ -32,8 +32,10 @@ struct ImproveOptions {
 
 struct ImproveStats {
   int rounds = 0, attempts = 0, accepted = 0;
-  int replanned = 0; ///< accepted changes that planned a robot again from its guide
-  int waitsCut = 0;  ///< waits cut out at the start of the rounds (cutWaits)
+  int replanned = 0;     ///< accepted changes that planned a robot again from its guide
+  int waitsCut = 0;      ///< waits cut out at the start of the rounds (cutWaits)
+  int raiseAttempts = 0; ///< priority raises of the makespan robot tried (raise.hpp)
+  int raised = 0;        ///< of those, kept (the makespan fell, the cost did not rise)
   /// (seconds since planning began, cost) after the first plan and after every round.
   std::vector<std::pair<double, double>> costOverTime;
 };

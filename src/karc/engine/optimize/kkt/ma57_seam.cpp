@@ -187,6 +187,12 @@ struct Access {
     return *list.back();
   }
   static int multipliers() { return current->multipliers_; }
+  /// Whether an accuracy request may move a solver object to MUMPS (else noted, and refused).
+  static bool accuracyFallback() {
+    if (!current->accuracyFallback_)
+      current->accuracyRefused_ = true;
+    return current->accuracyFallback_;
+  }
   static const Deadline &deadline() { return current->deadline_; }
 };
 
@@ -231,6 +237,10 @@ void ma57bd(int *, int *, double *a, double *fact, int *, int *, int *, int *, i
   if (in->kktUsable && in->pivtol != 0.0 && cntl[0] != in->pivtol) {
     in->kktUsable = false;
     accuracyCount.fetch_add(1, std::memory_order_relaxed);
+    if (!Access::accuracyFallback()) {
+      info[0] = kError;
+      return;
+    }
   }
   if (in->pivtol == 0.0)
     in->pivtol = cntl[0];
@@ -297,8 +307,8 @@ void registerWithIpopt() {
   std::call_once(registered, [] { LSL_setMA57(ma57ad, ma57bd, ma57cd, ma57ed, ma57id); });
 }
 
-Scope::Scope(int multipliers, const Deadline &deadline)
-    : multipliers_(multipliers), deadline_(deadline), previous_(current) {
+Scope::Scope(int multipliers, const Deadline &deadline, bool accuracyFallback)
+    : multipliers_(multipliers), deadline_(deadline), accuracyFallback_(accuracyFallback), previous_(current) {
   registerWithIpopt();
   current = this;
 }

@@ -31,15 +31,20 @@ void registerWithIpopt();
 /// multipliers (IPOPT's order: x, s, y_c, y_d). The analysis and factorisations stop with an
 /// error once `deadline` has passed. Registers the routines (registerWithIpopt). Scopes
 /// nest; ma57 calls outside any scope fail with an error status (IPOPT then ends the solve).
+/// With `accuracyFallback` false, a solver object whose matrices IPOPT asks more pivot
+/// accuracy for (which would move it to MUMPS for good) gets an error instead, and IPOPT
+/// ends that solve.
 class Scope {
 public:
-  Scope(int multipliers, const Deadline &deadline);
+  Scope(int multipliers, const Deadline &deadline, bool accuracyFallback = true);
   ~Scope();
   Scope(const Scope &) = delete;
   Scope &operator=(const Scope &) = delete;
 
   /// True when a call gave up because the deadline had passed.
   bool deadlineHit() const { return deadlineHit_; }
+  /// True when a solve ended on an accuracy request (accuracyFallback false).
+  bool accuracyRefused() const { return accuracyRefused_; }
 
   struct Instance;
 
@@ -48,6 +53,8 @@ private:
   int multipliers_;
   Deadline deadline_;
   bool deadlineHit_ = false;
+  bool accuracyFallback_ = true;
+  bool accuracyRefused_ = false;
   std::vector<std::unique_ptr<Instance>> instances_; ///< one per IPOPT solver object
   Scope *previous_;
 };
