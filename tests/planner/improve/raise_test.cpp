@@ -6,6 +6,7 @@
 #include "karc/planner/improve/improve.hpp"
 #include "karc/planner/improve/raise.hpp"
 #include "karc/planner/improve/replan.hpp"
+#include "planner/plan_helpers.hpp"
 #include "worlds.hpp"
 
 #include <gtest/gtest.h>
@@ -15,15 +16,7 @@
 namespace karc {
 namespace {
 
-RobotSpec unicycle(Vec start, Vec goal) {
-  RobotSpec r;
-  r.type = "unicycle1";
-  r.model = makeModel(r.type);
-  r.start = std::move(start);
-  r.goal = std::move(goal);
-  r.radius = r.model->radius();
-  return r;
-}
+RobotSpec unicycle(Vec start, Vec goal) { return test::robotOf("unicycle1", std::move(start), std::move(goal)); }
 
 /// Robot 0 drives 8 m east along y = 5 (16 s at top speed); robot 1 drives 3 m north along
 /// x = 2.5 and reaches y = 5 at about t = 3 s, when robot 0 gets there too. Planned in the

@@ -3,6 +3,7 @@
 #include "karc/check/checker.hpp"
 #include "karc/io/instance.hpp"
 #include "karc/planner/improve/waits.hpp"
+#include "planner/plan_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,15 +12,7 @@
 namespace karc {
 namespace {
 
-RobotSpec unicycle(Vec start, Vec goal) {
-  RobotSpec r;
-  r.type = "unicycle1";
-  r.model = makeModel(r.type);
-  r.start = std::move(start);
-  r.goal = std::move(goal);
-  r.radius = r.model->radius();
-  return r;
-}
+RobotSpec unicycle(Vec start, Vec goal) { return test::robotOf("unicycle1", std::move(start), std::move(goal)); }
 
 /// `seconds` of hold, then `drive` seconds at 0.5 m/s straight on, then `after` s of hold.
 Trajectory holdDriveHold(const RobotSpec &r, double seconds, double drive, double after) {
