@@ -97,10 +97,6 @@ std::optional<Trajectory> reoptimize(const Instance &inst, const Solution &sol, 
   return best;
 }
 
-} // namespace
-
-namespace {
-
 /// Priority raises tried after the rounds; the first that does not shorten the makespan ends them.
 constexpr int kRaiseAttempts = 3;
 

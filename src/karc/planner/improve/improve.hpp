@@ -5,9 +5,10 @@
 // trajectory sampled at equal times, and robots far slower than their guide path allows
 // are also planned again from it (timed corridor, then the optimiser); a change is kept
 // only when the checker accepts the plan with it and the robot's duration, hence the
-// cost, falls. Rounds optimise
-// every robot against the same plan (in parallel) and accept in index order, so the
-// answer does not depend on the thread count.
+// cost, falls. Rounds optimise every robot against the same plan (in parallel) and accept
+// in index order, so the answer does not depend on the thread count. After the rounds, the
+// robot that arrives last is raised to plan first (raise.hpp) and the rounds run again on
+// that plan, kept when the makespan falls and the cost does not rise.
 #pragma once
 
 #include "karc/planner/planner.hpp"

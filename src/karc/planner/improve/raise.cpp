@@ -5,7 +5,6 @@
 #include "karc/planner/improve/replan.hpp"
 #include "karc/util/log.hpp"
 
-#include <algorithm>
 #include <string>
 
 namespace karc {
