@@ -30,8 +30,9 @@ int makespanRobot(const Solution &sol);
 /// alone, when shorter than its trajectory in `sol`, tells which robots are in its way; it
 /// is planned among the others, those left out, and they are planned again after it among
 /// the plan as it stands, each from its own guide (guides[i]; one a robot). Nullopt when
-/// its plan alone is not shorter, when a guide is missing or a planning fails, or when the
-/// checker refuses the plan. Serial: the answer depends on the plan alone.
+/// its plan alone is not shorter, when nobody is in its way, when a guide is missing or a
+/// planning fails, or when the checker refuses the plan (why: on -vv). Serial: the answer
+/// depends on the plan alone.
 std::optional<RaisedPlan> raisePriority(const Instance &inst, const Solution &sol, int robot,
                                         const std::vector<std::optional<GuidePath>> &guides, double beta,
                                         const Deadline &deadline);

@@ -187,11 +187,12 @@ struct Access {
     return *list.back();
   }
   static int multipliers() { return current->multipliers_; }
-  /// Whether an accuracy request may move a solver object to MUMPS (else noted, and refused).
-  static bool accuracyFallback() {
-    if (!current->accuracyFallback_)
-      current->accuracyRefused_ = true;
-    return current->accuracyFallback_;
+  /// True (and noted) when the current scope refuses accuracy requests (no MUMPS fallback).
+  static bool refusesAccuracy() {
+    if (current->accuracyFallback_)
+      return false;
+    current->accuracyRefused_ = true;
+    return true;
   }
   static const Deadline &deadline() { return current->deadline_; }
 };
@@ -237,7 +238,7 @@ void ma57bd(int *, int *, double *a, double *fact, int *, int *, int *, int *, i
   if (in->kktUsable && in->pivtol != 0.0 && cntl[0] != in->pivtol) {
     in->kktUsable = false;
     accuracyCount.fetch_add(1, std::memory_order_relaxed);
-    if (!Access::accuracyFallback()) {
+    if (Access::refusesAccuracy()) {
       info[0] = kError;
       return;
     }
