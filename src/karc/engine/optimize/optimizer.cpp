@@ -33,9 +33,13 @@ constexpr double kBoundShrink = 1e-5;
 constexpr double kWarmSlack = 0.3;
 /// Knots next to a kept (knot, obstacle) pair are kept too (the path bends around obstacles).
 constexpr int kWarmDilation = 2;
-/// Safety passes add pairs the solution comes this close to violating.
+/// Safety passes add pairs the solution comes this close to violating: kSafetySlack in the
+/// first kNearPasses solves, kWarmSlack in the kWidePasses after them. Among dense traffic
+/// each solve moves the robot more than 0.1 m from the last and meets a keep-out no row
+/// held; the wide passes hold those too (docs/optimizer.md, "Safety passes").
 constexpr double kSafetySlack = 0.1;
-constexpr int kMaxPasses = 4;
+constexpr int kNearPasses = 4;
+constexpr int kWidePasses = 4;
 /// Keep-out knots are matched over warm dt * [1 - w, 1 + w].
 constexpr double kTimeWindow = 0.3;
 
@@ -93,6 +97,17 @@ Vec fitControl(const Model &model, const Vec &x, const Vec &xn, double dt) {
 /// `exact`, where those meet, the exact footprints (firstFootprintConflict).
 std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj, bool exact) {
   std::vector<Violation> out = checkTrajectory(*p.env, p.query, traj, 0, p.t0);
+  if (p.restAtEnd && !p.query.model->holdControl(traj.states.back())) {
+    // The replay can end off rest though the NLP's end is at rest (open cross 64
+    // unicycle2, seed 2: five results, |v| or |w| 0.002-0.23); K-ARC could not hold one
+    // such robot to its window's end, and the run failed at 20 s.
+    Violation v;
+    v.kind = ViolationKind::State;
+    v.step = static_cast<int>(traj.states.size()) - 1;
+    v.time = p.t0 + traj.duration();
+    v.message = "ends in motion, not at rest";
+    out.push_back(v);
+  }
   if (!out.empty())
     return out;
   const Motion me = motionOf(*p.query.model, p.query.footprint, traj, p.query.radius, p.t0);
@@ -294,7 +309,7 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
 
   const std::vector<double> warm = s.initial;
   std::string last;
-  for (int pass = 0; pass < kMaxPasses; ++pass) {
+  for (int pass = 0; pass < kNearPasses + kWidePasses; ++pass) {
     if (p.deadline.expired())
       return finish(last.empty() ? "deadline passed before solving" : last + "; deadline passed");
     if (const size_t rows = s.obstacleRows.size() + s.clearanceRows.size(); rows > kMaxClearanceRows)
@@ -341,7 +356,8 @@ OptimizeResult detail::optimizeTrajectory(const OptimizeProblem &p, const Solver
     // row held it, often right across (0.2-0.6 m deep), and IPOPT rarely finds its way
     // out from inside (cluttered cross 16: 26 of 47 second passes "infeasible" from the
     // solution, 4 of 51 from the warm start; docs/optimizer.md).
-    int changed = detail::addRows(c, s, unwrap(model, traj.states, p.query.start), dt, dt, kSafetySlack, 1);
+    const double slack = pass < kNearPasses ? kSafetySlack : kWarmSlack;
+    int changed = detail::addRows(c, s, unwrap(model, traj.states, p.query.start), dt, dt, slack, 1);
     const Motion me = motionOf(model, p.query.footprint, traj, p.query.radius, p.t0);
     const std::vector<Motion> mine = discMotions(me);
     const std::vector<int> own = detail::ownDiscs(c);
