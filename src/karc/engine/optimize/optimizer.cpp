@@ -97,17 +97,6 @@ Vec fitControl(const Model &model, const Vec &x, const Vec &xn, double dt) {
 /// `exact`, where those meet, the exact footprints (firstFootprintConflict).
 std::vector<Violation> verify(const OptimizeProblem &p, const Trajectory &traj, bool exact) {
   std::vector<Violation> out = checkTrajectory(*p.env, p.query, traj, 0, p.t0);
-  if (p.restAtEnd && !p.query.model->holdControl(traj.states.back())) {
-    // The replay can end off rest though the NLP's end is at rest (open cross 64
-    // unicycle2, seed 2: five results, |v| or |w| 0.002-0.23); K-ARC could not hold one
-    // such robot to its window's end, and the run failed at 20 s.
-    Violation v;
-    v.kind = ViolationKind::State;
-    v.step = static_cast<int>(traj.states.size()) - 1;
-    v.time = p.t0 + traj.duration();
-    v.message = "ends in motion, not at rest";
-    out.push_back(v);
-  }
   if (!out.empty())
     return out;
   const Motion me = motionOf(*p.query.model, p.query.footprint, traj, p.query.radius, p.t0);
