@@ -129,8 +129,7 @@ TEST(Prioritized, OrderMemoSharesPrefixesWithoutChangingAnswers) {
 // close, pass after pass, and the order failed; the wide passes hold them (the suite name
 // puts it among the slow planner tests).
 TEST(PrioritizedOpt, DenseTrafficNeedsTheWideSafetyPasses) {
-  const Instance full = makeScenario("open-cross", 64, "unicycle1");
-  Instance inst = full;
+  Instance inst = makeScenario("open-cross", 64, "unicycle1");
   inst.robots.resize(48);
   const auto guides = planGuides(inst, 1, Deadline::never(), 1);
   PrioritizedProblem p;
