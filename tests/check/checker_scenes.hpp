@@ -1,5 +1,6 @@
 // Hand-made problems and solutions shared by the checker's tests (checker_test.cpp,
-// checker_contact_test.cpp): robots, obstacles and trajectories driven by their models.
+// checker_contact_test.cpp; the improvement's tests build their robots with robot()):
+// robots, obstacles and trajectories driven by their models.
 #pragma once
 
 #include "karc/check/checker.hpp"

@@ -13,24 +13,12 @@
 
 #include <initializer_list>
 #include <string>
-#include <utility>
 
 namespace karc::test {
 
 /// The db-CBS instance `name` of data/instances/dbcbs/.
 inline Instance dbcbsInstance(const std::string &name) {
   return loadInstance(std::string(KARC_DATA_DIR) + "/instances/dbcbs/" + name + ".yaml");
-}
-
-/// A robot of karc's model `type` (its own disc footprint) from `start` to `goal`.
-inline RobotSpec robotOf(const std::string &type, Vec start, Vec goal) {
-  RobotSpec r;
-  r.type = type;
-  r.model = makeModel(type);
-  r.start = std::move(start);
-  r.goal = std::move(goal);
-  r.radius = r.model->radius();
-  return r;
 }
 
 /// The planner tests' options: `timeLimit` s (far above the solve times), seed, threads.

@@ -1,12 +1,12 @@
 // The robot that sets the makespan raised: held at a crossing by a robot planned before it,
 // it goes first, the other is planned again after it, and the plan stays valid with a lower
 // makespan; a robot nobody holds is left to the rounds.
+#include "check/checker_scenes.hpp"
 #include "karc/check/checker.hpp"
 #include "karc/engine/guide/guide.hpp"
 #include "karc/planner/improve/improve.hpp"
 #include "karc/planner/improve/raise.hpp"
 #include "karc/planner/improve/replan.hpp"
-#include "planner/plan_helpers.hpp"
 #include "worlds.hpp"
 
 #include <gtest/gtest.h>
@@ -16,7 +16,7 @@
 namespace karc {
 namespace {
 
-RobotSpec unicycle(Vec start, Vec goal) { return test::robotOf("unicycle1", std::move(start), std::move(goal)); }
+RobotSpec unicycle(Vec start, Vec goal) { return test::robot("unicycle1", std::move(start), std::move(goal)); }
 
 /// Robot 0 drives 8 m east along y = 5 (16 s at top speed); robot 1 drives 3 m north along
 /// x = 2.5 and reaches y = 5 at about t = 3 s, when robot 0 gets there too. Planned in the

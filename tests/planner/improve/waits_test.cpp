@@ -1,9 +1,9 @@
 // Waits cut out of a plan: a wait nobody needs goes wholly, a wait that keeps two robots
 // apart only as far as the checker still accepts the plan.
+#include "check/checker_scenes.hpp"
 #include "karc/check/checker.hpp"
 #include "karc/io/instance.hpp"
 #include "karc/planner/improve/waits.hpp"
-#include "planner/plan_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 namespace karc {
 namespace {
 
-RobotSpec unicycle(Vec start, Vec goal) { return test::robotOf("unicycle1", std::move(start), std::move(goal)); }
+RobotSpec unicycle(Vec start, Vec goal) { return test::robot("unicycle1", std::move(start), std::move(goal)); }
 
 /// `seconds` of hold, then `drive` seconds at 0.5 m/s straight on, then `after` s of hold.
 Trajectory holdDriveHold(const RobotSpec &r, double seconds, double drive, double after) {
