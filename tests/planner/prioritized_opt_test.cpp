@@ -23,5 +23,19 @@ TEST(PrioritizedOpt, SolvesDbcbsSwap2) {
 
 TEST(PrioritizedOpt, SolvesOpenCross4) { expectSolved(makeScenario("open-cross", 4, "unicycle1")); }
 
+// Dense traffic: the 64-robot open cross (lanes 1 m apart, every robot through the centre
+// at once), its first 48 robots. The first order (by index) plans each among all before it;
+// with four safety passes at 0.1 m, robot 42's solves met a keep-out no row held,
+// 0.003-0.06 m too close, pass after pass, and that order failed. The wide passes hold them.
+TEST(PrioritizedOpt, DenseTrafficNeedsTheWideSafetyPasses) {
+  Instance inst = makeScenario("open-cross", 64, "unicycle1");
+  inst.robots.resize(48);
+  PlanOptions o = test::planOptions(300, 1, 1);
+  o.improveRounds = 0;
+  const PlanResult r = test::planWith("prioritized-opt", inst, o);
+  test::expectAccepted(inst, r, {"orders_tried"});
+  EXPECT_EQ(r.stats.value("orders_tried", 0), 1);
+}
+
 } // namespace
 } // namespace karc

@@ -1,10 +1,6 @@
 #include "karc/engine/optimize/prioritized.hpp"
 
 #include "engine/optimize/straight_robot.hpp"
-#include "karc/check/checker.hpp"
-#include "karc/core/query.hpp"
-#include "karc/engine/guide/guide.hpp"
-#include "karc/scenario/scenarios.hpp"
 
 #include <gtest/gtest.h>
 
@@ -121,34 +117,6 @@ TEST(Prioritized, OrderMemoSharesPrefixesWithoutChangingAnswers) {
     EXPECT_EQ(t1.trajs[i].states, plainA.trajs[i].states);
     EXPECT_EQ(t2.trajs[i].states, plainB.trajs[i].states);
   }
-}
-
-// Dense traffic: the 64-robot open cross (lanes 1 m apart, every robot through the centre
-// at once), its first 48 robots in index order, each among all before it. With four
-// safety passes at 0.1 m, robot 42's solves met a keep-out no row held, 0.003-0.06 m too
-// close, pass after pass, and the order failed; the wide passes hold them (the suite name
-// puts it among the slow planner tests).
-TEST(PrioritizedOpt, DenseTrafficNeedsTheWideSafetyPasses) {
-  Instance inst = makeScenario("open-cross", 64, "unicycle1");
-  inst.robots.resize(48);
-  const auto guides = planGuides(inst, 1, Deadline::never(), 1);
-  PrioritizedProblem p;
-  p.env = &inst.env;
-  for (int i = 0; i < static_cast<int>(inst.robots.size()); ++i) {
-    ASSERT_TRUE(guides[static_cast<size_t>(i)]);
-    p.robots.push_back(queryOf(inst, i));
-    p.warm.push_back(guides[static_cast<size_t>(i)]->states);
-    p.steps.push_back(stepsForWarmStart(*inst.robots[static_cast<size_t>(i)].model, p.warm.back().size()));
-    p.order.push_back(i);
-  }
-  const PrioritizedResult r = prioritizedOptimize(p);
-  ASSERT_TRUE(r.success) << r.status;
-  Solution sol;
-  sol.result = r.trajs;
-  sol.solved = true;
-  sol.updateCost();
-  const CheckReport rep = checkSolution(inst, sol);
-  EXPECT_TRUE(rep.valid()) << (rep.violations.empty() ? "" : rep.violations.front().message);
 }
 
 } // namespace
