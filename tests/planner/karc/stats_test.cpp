@@ -25,9 +25,9 @@ TEST(KarcStats, SolvedByLevelAndAdaptations) {
   EXPECT_FALSE(j.contains("failure"));
   s.failure = "time limit";
   EXPECT_EQ(s.toJson()["failure"], "time limit");
-  for (const char *key :
-       {"segments", "subgoals_moved", "threads", "conflicts_found", "subproblems_attempted", "adaptations",
-        "optimizations", "timed_warm_starts", "holds", "fixed_duration_resolves", "phases", "budgets_reached"})
+  for (const char *key : {"segments", "subgoals_moved", "threads", "conflicts_found", "subproblems_attempted",
+                          "adaptations", "optimizations", "timed_warm_starts", "holds", "brakes",
+                          "fixed_duration_resolves", "phases", "budgets_reached"})
     EXPECT_TRUE(j.contains(key)) << key;
 }
 

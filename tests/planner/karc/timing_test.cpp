@@ -1,5 +1,5 @@
-// K-ARC's window timing: robots that arrive early hold for the rest of the window; the
-// last window is left as it is.
+// K-ARC's window timing: robots that arrive early hold for the rest of the window (braked
+// to rest first where they stopped just short of it); the last window is left as it is.
 #include "karc/planner/karc/timing.hpp"
 
 #include "karc/check/checker.hpp"
@@ -9,11 +9,13 @@
 namespace karc {
 namespace {
 
-GuidePath straight(double y) {
+/// A 4 m lane along x at height y, in the states of a model with `dim` state components.
+GuidePath straight(double y, int dim = 3) {
   GuidePath g;
   for (int k = 0; k <= 40; ++k) {
-    Vec x(3);
-    x << 0.1 * k, y, 0.0;
+    Vec x = Vec::Zero(dim);
+    x[0] = 0.1 * k;
+    x[1] = y;
     g.states.push_back(x);
     g.times.push_back(0.1 * k);
   }
@@ -21,18 +23,19 @@ GuidePath straight(double y) {
   return g;
 }
 
-Instance lanes() {
+Instance lanes(const std::string &type = "unicycle1") {
   Instance inst;
   inst.env.dim = 2;
   inst.env.min = Eigen::Vector3d(-1, -1, 0);
   inst.env.max = Eigen::Vector3d(6, 6, 0);
   for (double y : {0.0, 3.0}) {
     RobotSpec r;
-    r.type = "unicycle1";
-    r.model = makeModel("unicycle1");
+    r.type = type;
+    r.model = makeModel(type);
     r.radius = r.model->radius();
-    r.start = straight(y).states.front();
-    r.goal = straight(y).states.back();
+    const GuidePath g = straight(y, r.model->stateDim());
+    r.start = g.states.front();
+    r.goal = g.states.back();
     inst.robots.push_back(r);
   }
   return inst;
@@ -78,7 +81,7 @@ TEST(KarcTiming, EarlyRobotsHoldToTheWindowDuration) {
   const Instance inst = lanes();
   KarcRun run(inst, PlanOptions{}, KarcParams{});
   Window w = firstWindow(run, 2);
-  ASSERT_TRUE(padWindow(run, w));
+  ASSERT_TRUE(padWindow(run, w).empty());
   EXPECT_NEAR(w.traj[1].duration(), w.traj[0].duration(), 1e-12);
   EXPECT_EQ(w.traj[0].steps(), 20u); // the slowest robot is untouched
   EXPECT_EQ(run.stats.holds.load(), 1);
@@ -92,9 +95,63 @@ TEST(KarcTiming, TheLastWindowIsNotPadded) {
   const Instance inst = lanes();
   KarcRun run(inst, PlanOptions{}, KarcParams{});
   Window w = firstWindow(run, 1);
-  ASSERT_TRUE(padWindow(run, w));
+  ASSERT_TRUE(padWindow(run, w).empty());
   EXPECT_EQ(w.traj[1].steps(), 13u);
   EXPECT_EQ(run.stats.holds.load(), 0);
+}
+
+/// An end the optimiser left just short of rest (2 mm/s, IPOPT's acceptable level): the
+/// unicycle2 cannot hold it, so it brakes in one step and holds, without a re-optimisation.
+TEST(KarcTiming, AnEndJustShortOfRestIsBrakedAndHeld) {
+  const Instance inst = lanes("unicycle2");
+  KarcRun run(inst, PlanOptions{}, KarcParams{});
+  const int dim = inst.robots[0].model->stateDim();
+  run.segments.emplace(inst, std::vector<GuidePath>{straight(0.0, dim), straight(3.0, dim)}, 2, run.params);
+  Window w;
+  w.start = {inst.robots[0].start, inst.robots[1].start};
+  for (int i = 0; i < 2; ++i) {
+    const Model &m = *inst.robots[static_cast<size_t>(i)].model;
+    Trajectory t;
+    t.states.push_back(inst.robots[static_cast<size_t>(i)].start);
+    t.push(m, vec({0.02, 0.0}), 0.1);
+    for (int k = 0; k < (i == 0 ? 20 : 12); ++k)
+      t.push(m, Vec::Zero(2), 0.1);
+    w.traj.push_back(t);
+  }
+  ASSERT_TRUE(padWindow(run, w).empty());
+  EXPECT_NEAR(w.traj[1].duration(), w.traj[0].duration(), 1e-12);
+  EXPECT_EQ(run.stats.brakes.load(), 1);
+  EXPECT_EQ(run.stats.resolves.load(), 0);
+  EXPECT_EQ(w.traj[1].states.back()[3], 0.0);
+  EXPECT_TRUE(inst.robots[1].model->holdControl(w.traj[1].states.back()));
+  for (const Violation &v : checkTrajectory(inst.env, queryOf(inst, 1), w.traj[1], 1))
+    EXPECT_EQ(v.kind, ViolationKind::Goal) << describe(v);
+}
+
+/// A robot that can be neither held, braked nor re-timed (here: no time left for the
+/// re-optimisation) is returned, its trajectory untouched, for the caller to re-plan.
+TEST(KarcTiming, ARobotThatCannotBeRetimedIsReturned) {
+  const Instance inst = lanes("unicycle2");
+  PlanOptions opts;
+  opts.timeLimit = 1e-9;
+  KarcRun run(inst, opts, KarcParams{});
+  const int dim = inst.robots[0].model->stateDim();
+  run.segments.emplace(inst, std::vector<GuidePath>{straight(0.0, dim), straight(3.0, dim)}, 2, run.params);
+  Window w;
+  w.start = {inst.robots[0].start, inst.robots[1].start};
+  for (int i = 0; i < 2; ++i) {
+    const Model &m = *inst.robots[static_cast<size_t>(i)].model;
+    Trajectory t;
+    t.states.push_back(inst.robots[static_cast<size_t>(i)].start);
+    // Robot 1 reaches 0.5 m/s, too fast to brake within the 0.1 s left of the window.
+    for (int k = 0; k < (i == 0 ? 21 : 20); ++k)
+      t.push(m, i == 0 ? Vec::Zero(2) : vec({k < 20 ? 0.25 : 0.0, 0.0}), 0.1);
+    w.traj.push_back(t);
+  }
+  const Trajectory before = w.traj[1];
+  EXPECT_EQ(padWindow(run, w), std::set<int>{1});
+  EXPECT_EQ(w.traj[1].states, before.states);
+  EXPECT_EQ(run.stats.brakes.load(), 0);
 }
 
 } // namespace

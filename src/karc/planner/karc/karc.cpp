@@ -127,8 +127,11 @@ std::optional<Conflict> firstWindowConflict(const KarcRun &run, const Window &w,
 
 /// Alg. 1 lines 18-25 for one window: repeat until conflict-free.
 bool resolveConflicts(KarcRun &run, Window &w) {
-  if (!padWindow(run, w))
-    return false;
+  if (const std::set<int> stuck = padWindow(run, w); !stuck.empty()) {
+    run.log(std::to_string(stuck.size()) + " robots cannot be held to the window's end: solved as a subproblem");
+    if (!solveSubproblem(run, w, stuck, w.t0))
+      return false;
+  }
   while (true) {
     if (run.deadline.expired()) {
       run.stats.failure = "time limit";

@@ -31,6 +31,7 @@ nlohmann::json KarcStats::toJson() const {
   s["optimizations"] = optimizations.load();
   s["timed_warm_starts"] = timedWarmStarts.load();
   s["holds"] = holds.load();
+  s["brakes"] = brakes.load();
   s["rrt_trajectories_shortened"] = shortened.load();
   s["fixed_duration_resolves"] = resolves.load();
   s["budgets_reached"] = {{"optimize", optimizeBudgetsReached.load()}, {"single_rrt", rrtBudgetsReached.load()}};

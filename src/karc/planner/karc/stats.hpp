@@ -27,7 +27,7 @@ struct KarcStats {
   int guidesCoordinated = -1;
   int threads = 1;
   std::atomic<int> conflicts{0}, subproblems{0}, adaptations{0}, optimizations{0}, timedWarmStarts{0}, holds{0},
-      resolves{0};
+      brakes{0}, resolves{0};
   /// Members of RRT-level answers re-optimised shorter before splicing (shortenMembers).
   std::atomic<int> shortened{0};
   /// Subproblems solved per hierarchy level (names: levelNames).

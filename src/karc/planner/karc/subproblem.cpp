@@ -182,14 +182,21 @@ bool solveSubproblem(KarcRun &run, Window &w, std::set<int> group, double time) 
       if (r.level >= 0) {
         for (size_t a = 0; a < members.size(); ++a)
           w.traj[static_cast<size_t>(members[a])] = std::move(r.trajs[a]);
-        w.groups.push_back({group, time});
-        run.stats.solved(r.level, adaptations);
-        run.stats.phases["subproblems"] += sw.seconds();
-        run.log("  solved by " + run.levels[static_cast<size_t>(r.level)]->name() + " after " +
-                std::to_string(adaptations) + " adaptations (" + significant(sw.seconds(), 3) + " s)");
-        return padWindow(run, w);
-      }
-      if (r.blocked)
+        const std::set<int> stuck = padWindow(run, w);
+        if (stuck.empty()) {
+          w.groups.push_back({group, time});
+          run.stats.solved(r.level, adaptations);
+          run.stats.phases["subproblems"] += sw.seconds();
+          run.log("  solved by " + run.levels[static_cast<size_t>(r.level)]->name() + " after " +
+                  std::to_string(adaptations) + " adaptations (" + significant(sw.seconds(), 3) + " s)");
+          return true;
+        }
+        // A robot the window's end cannot hold (its re-timing failed) is re-planned with
+        // the group over a wider window rather than ending the run.
+        group.insert(stuck.begin(), stuck.end());
+        run.log("    solved by " + run.levels[static_cast<size_t>(r.level)]->name() + ", but " +
+                std::to_string(stuck.size()) + " robots cannot be held to the window's end: adapting with them");
+      } else if (r.blocked)
         run.log("    blocked through the whole workspace: adapting to the whole problem");
       else if (r.hopeless)
         run.log("    a goal region stays occupied: adapting at once");

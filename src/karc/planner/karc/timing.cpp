@@ -1,8 +1,10 @@
 #include "karc/planner/karc/timing.hpp"
 
+#include "karc/engine/kinorrt/layout.hpp"
 #include "karc/engine/optimize/optimizer.hpp"
 
 #include <cmath>
+#include <optional>
 
 namespace karc {
 
@@ -43,6 +45,40 @@ bool resolveFixed(KarcRun &run, Window &w, int i, double D) {
   return false;
 }
 
+/// Robot i's window end brought to rest by the model's braking law, then held for the rest
+/// of `gap`: for an end the optimiser left just short of rest (IPOPT's acceptable level, a
+/// few mm/s), which the model cannot hold bit for bit. False, and t unchanged, where the
+/// model has no braking law, a brake step leaves the bounds, the workspace or touches an
+/// obstacle, or braking takes longer than the gap.
+bool brakeToHold(KarcRun &run, Window &w, int i, double gap) {
+  Trajectory &t = w.traj[static_cast<size_t>(i)];
+  const Model &model = *run.inst.robots[static_cast<size_t>(i)].model;
+  const RobotQuery q = run.segments->query(i, w.start[static_cast<size_t>(i)], w.e);
+  Trajectory tail;
+  tail.states = {t.states.back()};
+  double left = gap;
+  while (!model.holdControl(tail.states.back())) {
+    const double dt = std::min(kMaxStepDuration, left);
+    const std::optional<Vec> u = dt > 1e-9 ? model.brakeControl(tail.states.back(), dt) : std::nullopt;
+    if (!u)
+      return false;
+    tail.push(model, *u, dt);
+    Vec &y = tail.states.back();
+    for (int k : model.restIndices())
+      if (std::abs(y[k]) < kinorrt::kRestSnap)
+        y[k] = 0.0;
+    const Vec &x = tail.states[tail.states.size() - 2];
+    if (!model.withinBounds(y) || !run.inst.env.inside(model.position(y)) ||
+        kinorrt::hitsObstacle(run.inst.env, q, x, y))
+      return false;
+    left -= dt;
+  }
+  if (left > 1e-9)
+    appendHold(model, *model.holdControl(tail.states.back()), left, tail);
+  t.append(tail);
+  return true;
+}
+
 } // namespace
 
 void appendHold(const Model &model, const Vec &hold, double gap, Trajectory &t) {
@@ -51,13 +87,13 @@ void appendHold(const Model &model, const Vec &hold, double gap, Trajectory &t) 
     t.push(model, hold, gap / k);
 }
 
-bool padWindow(KarcRun &run, Window &w) {
+std::set<int> padWindow(KarcRun &run, Window &w) {
+  std::set<int> failed;
   if (run.segments->isLast(w.e))
-    return true; // finished robots stay at their goals
+    return failed; // finished robots stay at their goals
   const Stopwatch sw;
   const double D = w.duration();
-  bool ok = true;
-  for (int i = 0; i < run.n && ok; ++i) {
+  for (int i = 0; i < run.n; ++i) {
     Trajectory &t = w.traj[static_cast<size_t>(i)];
     const Model &model = *run.inst.robots[static_cast<size_t>(i)].model;
     const double gap = D - t.duration();
@@ -68,10 +104,15 @@ bool padWindow(KarcRun &run, Window &w) {
       ++run.stats.holds;
       continue;
     }
-    ok = resolveFixed(run, w, i, D);
+    if (brakeToHold(run, w, i, gap)) {
+      ++run.stats.brakes;
+      continue;
+    }
+    if (!resolveFixed(run, w, i, D))
+      failed.insert(i);
   }
   run.stats.phases["timing"] += sw.seconds();
-  return ok;
+  return failed;
 }
 
 } // namespace karc
