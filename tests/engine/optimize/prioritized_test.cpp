@@ -119,5 +119,54 @@ TEST(Prioritized, OrderMemoSharesPrefixesWithoutChangingAnswers) {
   }
 }
 
+// A robot parked on another's goal for 75 s, then leaving (the others in a window widened
+// to the whole problem drive on for minutes). With the 60 s horizon the timed warm start
+// finds the goal taken beyond it; with a horizon long enough to wait, the robot waits in
+// front of its goal, its 760-odd steps are optimised in pieces, and the checker accepts
+// the plan of the two.
+TEST(Prioritized, WaitsBeyondOnePieceWhereTheHorizonAllows) {
+  const Environment env = field();
+  const test::StraightRobot r = test::straightUnicycle(1, 3, 4, 3);
+  const Model &m = *r.query.model;
+  Trajectory parked;
+  parked.states = {m.restState({4, 3, 0}, 0.0)};
+  for (int k = 0; k < 750; ++k)
+    parked.push(m, Vec::Zero(2), kMaxStepDuration);
+  for (int k = 0; k < 32; ++k)
+    parked.push(m, vec({0.5, 0.0}), kMaxStepDuration);
+  PrioritizedProblem p;
+  p.env = &env;
+  p.robots = {r.query};
+  p.warm = {r.warm};
+  p.steps = {stepsForWarmStart(m, r.warm.size())};
+  p.keepOuts = {motionOf(m, parked, m.radius())};
+  p.order = {0};
+  const PrioritizedResult within60s = prioritizedOptimize(p);
+  ASSERT_FALSE(within60s.success);
+  EXPECT_NE(within60s.status.find("beyond the search horizon"), std::string::npos) << within60s.status;
+
+  p.horizonSteps = 1000;
+  const PrioritizedResult res = prioritizedOptimize(p);
+  ASSERT_TRUE(res.success) << res.status;
+  EXPECT_GT(res.trajs[0].duration(), 75.0);
+  EXPECT_GT(res.optimizations, 3); // in pieces of kPrioritizedPieceSteps
+
+  Instance inst;
+  inst.env = env;
+  for (const Trajectory *t : std::vector<const Trajectory *>{&res.trajs[0], &parked}) {
+    RobotSpec s;
+    s.model = makeModel("unicycle1");
+    s.radius = m.radius();
+    s.start = t->states.front();
+    s.goal = t == &parked ? parked.states.back() : r.query.goal;
+    inst.robots.push_back(s);
+  }
+  Solution sol;
+  sol.result = {res.trajs[0], parked};
+  sol.solved = true;
+  const CheckReport rep = checkSolution(inst, sol);
+  EXPECT_TRUE(rep.valid()) << describe(rep.violations.front());
+}
+
 } // namespace
 } // namespace karc

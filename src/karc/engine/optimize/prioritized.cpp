@@ -1,6 +1,7 @@
 #include "karc/engine/optimize/prioritized.hpp"
 
 #include "karc/engine/guide/corridor.hpp"
+#include "karc/engine/optimize/routes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,8 +24,9 @@ struct AtRest {
 /// the given one; nullopt (and the search's status in `why`) when it finds none.
 std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const RobotQuery &q, double t0,
                                                const std::vector<Vec> &warm, const std::vector<Motion> &keepOuts,
-                                               const std::vector<Motion> &passing, const Deadline &deadline,
-                                               bool timeTurns, AtRest &rest, CorridorStatus &why) {
+                                               const std::vector<Motion> &passing, int horizonSteps,
+                                               const Deadline &deadline, bool timeTurns, AtRest &rest,
+                                               CorridorStatus &why) {
   // A box keep-out by its cover discs, as the optimiser sees it; with rest.shrink shrunk
   // where they overlap the search's own disc (passRadius) at the start or goal.
   CorridorProblem cp = corridorAlong(env, q, warm, t0, keepOuts);
@@ -43,7 +45,7 @@ std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const Rob
     for (Motion &d : discMotions(k))
       cp.passing.push_back(std::move(d));
   cp.width = 4.0 * q.radius;
-  cp.maxSteps = kMaxPrioritizedSteps / kCorridorSubsteps;
+  cp.maxSteps = horizonSteps / kCorridorSubsteps;
   cp.deadline = deadline;
   cp.timeTurns = timeTurns;
   return timedStates(cp, why);
@@ -76,7 +78,8 @@ OrderMemo::Entry solveRobotOnce(const PrioritizedProblem &p, int i, const std::v
   // of a guide (stretched to its step count) runs into them where the guide's did not.
   if (!keepOuts.empty() || !p.passing.empty()) {
     CorridorStatus why = CorridorStatus::NoPath;
-    auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.passing, p.deadline, false, rest, why);
+    auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.passing, p.horizonSteps, p.deadline, false,
+                            rest, why);
     if (!w) {
       // No timed path in the corridor: the optimiser, local to the same corridor, would
       // only spend its iterations finding that out.
@@ -101,6 +104,21 @@ OrderMemo::Entry solveRobotOnce(const PrioritizedProblem &p, int i, const std::v
   op.restAtEnd = p.restAtEnd;
   op.shrinkAtRest = rest.shrink;
   op.deadline = p.deadline;
+  if (op.steps > kMaxPrioritizedSteps && timed && p.passing.empty()) {
+    // A long wait among keep-outs that move on for long: IPOPT iterations on one problem
+    // this large outlast the deadlines, so the timed warm start is optimised in pieces.
+    FollowedRoute f =
+        followRoute(*p.env, q, op.warmStates, keepOuts, p.t0, kPrioritizedPieceSteps, p.beta, p.restAtEnd, p.deadline);
+    e.optimizations += f.optimizations;
+    if (f.traj) {
+      e.traj = std::move(f.traj);
+      return e;
+    }
+    e.failure = PrioritizedFailure::Optimizer;
+    e.status = "robot " + std::to_string(i) + " (timed warm start of " + std::to_string(op.steps) +
+               " steps, in pieces): " + f.status;
+    return e;
+  }
   if (op.steps > kMaxPrioritizedSteps) {
     // IPOPT iterations on larger problems outlast the deadlines; leave those to the RRTs.
     e.failure = PrioritizedFailure::TooManySteps;
@@ -114,8 +132,8 @@ OrderMemo::Entry solveRobotOnce(const PrioritizedProblem &p, int i, const std::v
     // Among the keep-outs the optimiser cannot follow a warm start that turns at once
     // (without them it can, measured: docs/engines.md): time the turns, and try again.
     CorridorStatus why = CorridorStatus::NoPath;
-    if (auto w = timedWarmStart(*p.env, q, p.t0, p.warm[static_cast<size_t>(i)], keepOuts, p.passing, p.deadline, true,
-                                rest, why);
+    if (auto w = timedWarmStart(*p.env, q, p.t0, p.warm[static_cast<size_t>(i)], keepOuts, p.passing,
+                                kMaxPrioritizedSteps, p.deadline, true, rest, why);
         w && static_cast<int>(w->size()) - 1 <= kMaxPrioritizedSteps) {
       OptimizeProblem turned = op;
       turned.warmStates = std::move(*w);

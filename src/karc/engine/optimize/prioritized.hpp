@@ -17,15 +17,20 @@
 
 namespace karc {
 
-/// Largest optimiser problem (steps per robot) a priority order attempts.
+/// Largest optimiser problem (steps per robot) a priority order attempts in one piece;
+/// a longer timed warm start (PrioritizedProblem::horizonSteps) is optimised in pieces.
 inline constexpr int kMaxPrioritizedSteps = 600;
+
+/// Steps each piece of a timed warm start longer than kMaxPrioritizedSteps keeps
+/// (followRoute, routes.hpp): the routes level's piece (KarcParams::routePieceSteps).
+inline constexpr int kPrioritizedPieceSteps = 200;
 
 /// Why a priority order failed (PrioritizedResult::failure).
 enum class PrioritizedFailure {
   None,
   GoalTaken,    ///< a robot's timed warm start found its goal region taken for good
   NoWarmStart,  ///< no timed warm start in the corridor for some other reason
-  TooManySteps, ///< a robot would need more than kMaxPrioritizedSteps
+  TooManySteps, ///< a robot would need more than kMaxPrioritizedSteps in one piece
   Optimizer,    ///< the optimiser found no valid trajectory for a robot
   TimeLimit,    ///< the deadline passed
 };
@@ -45,6 +50,11 @@ struct PrioritizedProblem {
   double margin = kKeepOutMargin;
   double beta = kDefaultEffortWeight; ///< OptimizeProblem::beta of every robot
   bool restAtEnd = false;             ///< every robot ends at rest (OptimizeProblem::restAtEnd)
+  /// Longest timed warm start in optimiser steps (the corridor search's horizon is half of
+  /// it); >= kMaxPrioritizedSteps. Beyond kMaxPrioritizedSteps a robot's timed warm start
+  /// is optimised in pieces of kPrioritizedPieceSteps (K-ARC sets it where the keep-outs
+  /// move on for longer: docs/karc.md, "Prioritised level").
+  int horizonSteps = kMaxPrioritizedSteps;
   Deadline deadline = Deadline::never();
 };
 

@@ -37,31 +37,64 @@ std::optional<std::vector<Vec>> timedRoute(const RouteProblem &p, const RobotQue
   return timedStates(cp, why);
 }
 
-/// The route optimised piece by piece on its clock, as a receding horizon: each piece from
-/// where the last one ended, optimised kLookahead of a piece beyond what it keeps to the
-/// route's state there (within the goal tolerance), the last one to the goal region. What
-/// a piece keeps ends in the middle of a motion that can go on, which matters for a robot
-/// with velocity states: one stopped at a piece's end where the route goes on could only
-/// catch up with it too late.
-RouteAttempt followRoute(const RouteProblem &p, const RobotQuery &q, const std::vector<Vec> &route,
-                         const std::vector<Motion> &keepOuts) {
+/// Robot i among `keepOuts`: its timed route followed by the optimiser; for a robot that
+/// turns on the spot, again with the turns timed where the optimiser cannot follow it.
+RouteAttempt routeRobot(const RouteProblem &p, size_t i, const std::vector<Motion> &keepOuts, int &searches) {
+  const RobotQuery &q = p.robots[i];
   RouteAttempt out;
+  for (const bool timeTurns : {false, true}) {
+    if (timeTurns && !q.model->turnsOnTheSpot())
+      continue;
+    if (p.deadline.expired()) {
+      out.status = "time limit";
+      break;
+    }
+    ++searches;
+    CorridorStatus why = CorridorStatus::NoPath;
+    const auto route = timedRoute(p, q, p.warm[i], keepOuts, timeTurns, why);
+    if (!route) {
+      // Timing the turns only adds waits: where the first search finds nothing, so does it.
+      out.status = std::string("timed route: ") + statusName(why);
+      out.noRoute = why != CorridorStatus::Deadline;
+      break;
+    }
+    FollowedRoute f = followRoute(*p.env, q, *route, keepOuts, p.t0, p.pieceSteps, p.beta, p.restAtEnd, p.deadline);
+    out.optimizations += f.optimizations;
+    out.status = std::move(f.status);
+    if (f.traj) {
+      out.traj = std::move(f.traj);
+      return out;
+    }
+  }
+  return out;
+}
+
+} // namespace
+
+// Each piece is optimised kLookahead of a piece beyond what it keeps, to the route's state
+// there (within the goal tolerance). What a piece keeps ends in the middle of a motion that
+// can go on, which matters for a robot with velocity states: one stopped at a piece's end
+// where the route goes on could only catch up with it too late.
+FollowedRoute followRoute(const Environment &env, const RobotQuery &q, const std::vector<Vec> &route,
+                          const std::vector<Motion> &keepOuts, double t0, int pieceSteps, double beta, bool restAtEnd,
+                          const Deadline &deadline) {
+  FollowedRoute out;
   const int total = static_cast<int>(route.size()) - 1;
-  const int half = p.pieceSteps / 2;
+  const int half = pieceSteps / 2;
   Trajectory traj;
   Vec at = q.start;
   int shift = 0; // steps the pieces so far took beyond the route's
   for (int a = 0; a < total;) {
     // What the piece keeps ends at b, what it optimises at e; no piece is left shorter
     // than half of one.
-    int b = std::min(total, a + p.pieceSteps);
+    int b = std::min(total, a + pieceSteps);
     if (total - b < half)
       b = total;
-    int e = std::min(total, b + static_cast<int>(kLookahead * p.pieceSteps));
+    int e = std::min(total, b + static_cast<int>(kLookahead * pieceSteps));
     if (total - e < half)
       e = total;
     OptimizeProblem op;
-    op.env = p.env;
+    op.env = &env;
     op.query = q;
     op.query.start = at;
     if (e < total) {
@@ -69,19 +102,19 @@ RouteAttempt followRoute(const RouteProblem &p, const RobotQuery &q, const std::
       op.query.goalTolerance = std::max(q.goalTolerance, kPieceTolerance);
     }
     op.steps = e - a;
-    op.t0 = p.t0 + (a + shift) * kMaxStepDuration;
+    op.t0 = t0 + (a + shift) * kMaxStepDuration;
     op.warmDt = op.dtMin = op.dtMax = kMaxStepDuration;
     op.warmStates.assign(route.begin() + a, route.begin() + e + 1);
     op.warmStates.front() = at;
     op.keepOuts = keepOuts;
-    op.beta = p.beta;
-    op.restAtEnd = e == total && p.restAtEnd;
+    op.beta = beta;
+    op.restAtEnd = e == total && restAtEnd;
     op.continued = e < total;
-    op.deadline = p.deadline;
+    op.deadline = deadline;
     ++out.optimizations;
     OptimizeResult r = optimizeTrajectory(op);
     int keep = b - a;
-    if (!r.success && !p.deadline.expired()) {
+    if (!r.success && !deadline.expired()) {
       // Half as much time again, waiting at the end of the piece's route: the route turns
       // on the spot and passes walls more closely than the dynamics and the margins allow.
       // All of it is kept: the rest of the route comes that much later.
@@ -108,38 +141,6 @@ RouteAttempt followRoute(const RouteProblem &p, const RobotQuery &q, const std::
   out.traj = std::move(traj);
   return out;
 }
-
-/// Robot i among `keepOuts`: its timed route followed by the optimiser; for a robot that
-/// turns on the spot, again with the turns timed where the optimiser cannot follow it.
-RouteAttempt routeRobot(const RouteProblem &p, size_t i, const std::vector<Motion> &keepOuts, int &searches) {
-  const RobotQuery &q = p.robots[i];
-  RouteAttempt out;
-  for (const bool timeTurns : {false, true}) {
-    if (timeTurns && !q.model->turnsOnTheSpot())
-      continue;
-    if (p.deadline.expired()) {
-      out.status = "time limit";
-      break;
-    }
-    ++searches;
-    CorridorStatus why = CorridorStatus::NoPath;
-    const auto route = timedRoute(p, q, p.warm[i], keepOuts, timeTurns, why);
-    if (!route) {
-      // Timing the turns only adds waits: where the first search finds nothing, so does it.
-      out.status = std::string("timed route: ") + statusName(why);
-      out.noRoute = why != CorridorStatus::Deadline;
-      break;
-    }
-    RouteAttempt a = followRoute(p, q, *route, keepOuts);
-    a.optimizations += out.optimizations;
-    if (a.traj)
-      return a;
-    out = std::move(a);
-  }
-  return out;
-}
-
-} // namespace
 
 RouteResult planRoutes(const RouteProblem &p) {
   RouteResult res;

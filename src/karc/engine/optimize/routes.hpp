@@ -15,6 +15,7 @@
 #include "karc/geometry/environment.hpp"
 #include "karc/util/deadline.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,5 +57,22 @@ struct RouteResult {
 
 /// Plans every robot of `p` along a timed route (header comment); deterministic.
 RouteResult planRoutes(const RouteProblem &p);
+
+/// One robot's optimisation along a timed route (followRoute).
+struct FollowedRoute {
+  std::optional<Trajectory> traj; ///< nullopt: a piece failed, see status
+  std::string status;
+  int optimizations = 0;
+};
+
+/// Robot q's timed `route` (one state per kMaxStepDuration from `t0`, front() its start)
+/// optimised piece by piece among `keepOuts` as a receding horizon: each piece from where
+/// the last one ended, `pieceSteps` steps kept and optimised half as far again, the last
+/// one to the goal region (at rest with `restAtEnd`), so that no IPOPT problem is longer
+/// than 1.5 pieces whatever the route's length. Also used by the prioritised level for
+/// timed warm starts too long for one problem (prioritized.hpp).
+FollowedRoute followRoute(const Environment &env, const RobotQuery &q, const std::vector<Vec> &route,
+                          const std::vector<Motion> &keepOuts, double t0, int pieceSteps, double beta, bool restAtEnd,
+                          const Deadline &deadline);
 
 } // namespace karc

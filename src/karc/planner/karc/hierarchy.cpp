@@ -11,6 +11,7 @@
 #include "karc/util/parallel.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -58,6 +59,18 @@ LevelResult solvedWith(std::vector<Trajectory> trajs) {
   return r;
 }
 
+/// The prioritised level's horizon: long enough to wait until the last keep-out has moved
+/// on and then make the longest member's trip (in a window spanning the whole problem the
+/// others move on for minutes), at least kMaxPrioritizedSteps, at most routeMaxSteps.
+int horizonSteps(const Subproblem &sp, const std::vector<int> &steps, int maxSteps) {
+  double last = sp.t0;
+  for (const Motion &m : sp.keepOuts)
+    last = std::max(last, m.end());
+  const int wait = static_cast<int>(std::ceil((last - sp.t0) / kMaxStepDuration - 1e-9));
+  const int trip = steps.empty() ? 0 : *std::max_element(steps.begin(), steps.end());
+  return std::clamp(wait + trip, kMaxPrioritizedSteps, std::max(kMaxPrioritizedSteps, maxSteps));
+}
+
 /// Level 1: prioritised trajectory optimisation over several priority orders,
 /// warm-started from a group guide (robots kinematically apart on a common clock).
 class PrioritizedLevel final : public SubproblemSolver {
@@ -90,6 +103,7 @@ public:
       pp.warm.back().front() = sp.robots[a].start;
       pp.steps.push_back(stepsForWarmStart(*sp.robots[a].model, pp.warm.back().size()));
     }
+    pp.horizonSteps = horizonSteps(sp, pp.steps, params_.routeMaxSteps);
     const auto orders = priorityOrders(k, params_);
     // The optimiser's iteration limit, not this budget, is what normally ends a failing
     // order, so that the answer does not depend on timing (or on --threads).
