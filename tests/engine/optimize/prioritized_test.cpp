@@ -134,38 +134,14 @@ TEST(Prioritized, WaitsBeyondOnePieceWhereTheHorizonAllows) {
     parked.push(m, Vec::Zero(2), kMaxStepDuration);
   for (int k = 0; k < 32; ++k)
     parked.push(m, vec({0.5, 0.0}), kMaxStepDuration);
-  PrioritizedProblem p;
-  p.env = &env;
-  p.robots = {r.query};
-  p.warm = {r.warm};
-  p.steps = {stepsForWarmStart(m, r.warm.size())};
-  p.keepOuts = {motionOf(m, parked, m.radius())};
-  p.order = {0};
-  const PrioritizedResult within60s = prioritizedOptimize(p);
+  const PrioritizedResult within60s = prioritizedOptimize(test::besideProblem(env, r.query, r.warm, m, parked));
   ASSERT_FALSE(within60s.success);
   EXPECT_NE(within60s.status.find("beyond the search horizon"), std::string::npos) << within60s.status;
 
-  p.horizonSteps = 1000;
-  const PrioritizedResult res = prioritizedOptimize(p);
-  ASSERT_TRUE(res.success) << res.status;
-  EXPECT_GT(res.trajs[0].duration(), 75.0);
+  PrioritizedResult res;
+  test::expectPlannedBesideAndChecked(env, r.query, r.warm, m, parked, 1000, &res);
+  EXPECT_GT(res.trajs.at(0).duration(), 75.0);
   EXPECT_GT(res.optimizations, 3); // in pieces of kPrioritizedPieceSteps
-
-  Instance inst;
-  inst.env = env;
-  for (const Trajectory *t : std::vector<const Trajectory *>{&res.trajs[0], &parked}) {
-    RobotSpec s;
-    s.model = makeModel("unicycle1");
-    s.radius = m.radius();
-    s.start = t->states.front();
-    s.goal = t == &parked ? parked.states.back() : r.query.goal;
-    inst.robots.push_back(s);
-  }
-  Solution sol;
-  sol.result = {res.trajs[0], parked};
-  sol.solved = true;
-  const CheckReport rep = checkSolution(inst, sol);
-  EXPECT_TRUE(rep.valid()) << describe(rep.violations.front());
 }
 
 } // namespace

@@ -37,12 +37,10 @@ inline StraightRobot straightUnicycle(double x0, double y0, double x1, double y1
   return r;
 }
 
-/// Robot `q` planned by the prioritised optimiser from `warm` with the whole trajectory
-/// `other` of a robot of model `otherModel` (one state: parked for good) as its keep-out:
-/// solved, its warm start timed by the corridor search, and the plan of the two (the
-/// other's start and goal the ends of its trajectory) accepted by the checker.
-inline void expectPlannedBesideAndChecked(const Environment &env, const RobotQuery &q, const std::vector<Vec> &warm,
-                                          const Model &otherModel, const Trajectory &other) {
+/// Robot `q`'s prioritised problem from `warm` with the whole trajectory `other` of a robot
+/// of model `otherModel` as its keep-out.
+inline PrioritizedProblem besideProblem(const Environment &env, const RobotQuery &q, const std::vector<Vec> &warm,
+                                        const Model &otherModel, const Trajectory &other) {
   PrioritizedProblem p;
   p.env = &env;
   p.robots = {q};
@@ -50,7 +48,22 @@ inline void expectPlannedBesideAndChecked(const Environment &env, const RobotQue
   p.steps = {stepsForWarmStart(*q.model, warm.size())};
   p.keepOuts = {motionOf(otherModel, other, otherModel.radius())};
   p.order = {0};
+  return p;
+}
+
+/// Robot `q` planned by the prioritised optimiser from `warm` with the whole trajectory
+/// `other` of a robot of model `otherModel` (one state: parked for good) as its keep-out:
+/// solved, its warm start timed by the corridor search, and the plan of the two (the
+/// other's start and goal the ends of its trajectory) accepted by the checker. With
+/// `horizonSteps` (PrioritizedProblem::horizonSteps); the result in `out` where given.
+inline void expectPlannedBesideAndChecked(const Environment &env, const RobotQuery &q, const std::vector<Vec> &warm,
+                                          const Model &otherModel, const Trajectory &other,
+                                          int horizonSteps = kMaxPrioritizedSteps, PrioritizedResult *out = nullptr) {
+  PrioritizedProblem p = besideProblem(env, q, warm, otherModel, other);
+  p.horizonSteps = horizonSteps;
   const PrioritizedResult res = prioritizedOptimize(p);
+  if (out)
+    *out = res;
   ASSERT_TRUE(res.success) << res.status;
   EXPECT_EQ(res.timedWarmStarts, 1);
 

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <functional>
+
 namespace karc {
 namespace {
 
@@ -100,11 +103,10 @@ TEST(KarcTiming, TheLastWindowIsNotPadded) {
   EXPECT_EQ(run.stats.holds.load(), 0);
 }
 
-/// An end the optimiser left just short of rest (2 mm/s, IPOPT's acceptable level): the
-/// unicycle2 cannot hold it, so it brakes in one step and holds, without a re-optimisation.
-TEST(KarcTiming, AnEndJustShortOfRestIsBrakedAndHeld) {
-  const Instance inst = lanes("unicycle2");
-  KarcRun run(inst, PlanOptions{}, KarcParams{});
+/// The first window of the two unicycle2 lanes cut into 2 segments: robot i drives
+/// steps[i] steps of 0.1 s from its start with control(i, k) at step k.
+Window unicycle2Window(KarcRun &run, const std::array<int, 2> &steps, const std::function<Vec(int, int)> &control) {
+  const Instance &inst = run.inst;
   const int dim = inst.robots[0].model->stateDim();
   run.segments.emplace(inst, std::vector<GuidePath>{straight(0.0, dim), straight(3.0, dim)}, 2, run.params);
   Window w;
@@ -113,11 +115,20 @@ TEST(KarcTiming, AnEndJustShortOfRestIsBrakedAndHeld) {
     const Model &m = *inst.robots[static_cast<size_t>(i)].model;
     Trajectory t;
     t.states.push_back(inst.robots[static_cast<size_t>(i)].start);
-    t.push(m, vec({0.02, 0.0}), 0.1);
-    for (int k = 0; k < (i == 0 ? 20 : 12); ++k)
-      t.push(m, Vec::Zero(2), 0.1);
+    for (int k = 0; k < steps[static_cast<size_t>(i)]; ++k)
+      t.push(m, control(i, k), 0.1);
     w.traj.push_back(t);
   }
+  return w;
+}
+
+/// An end the optimiser left just short of rest (2 mm/s, IPOPT's acceptable level): the
+/// unicycle2 cannot hold it, so it brakes in one step and holds, without a re-optimisation.
+TEST(KarcTiming, AnEndJustShortOfRestIsBrakedAndHeld) {
+  const Instance inst = lanes("unicycle2");
+  KarcRun run(inst, PlanOptions{}, KarcParams{});
+  // One step at 0.02 m/s^2, then coasting at 2 mm/s.
+  Window w = unicycle2Window(run, {21, 13}, [](int, int k) { return k == 0 ? vec({0.02, 0.0}) : Vec::Zero(2); });
   ASSERT_TRUE(padWindow(run, w).empty());
   EXPECT_NEAR(w.traj[1].duration(), w.traj[0].duration(), 1e-12);
   EXPECT_EQ(run.stats.brakes.load(), 1);
@@ -135,19 +146,8 @@ TEST(KarcTiming, ARobotThatCannotBeRetimedIsReturned) {
   PlanOptions opts;
   opts.timeLimit = 1e-9;
   KarcRun run(inst, opts, KarcParams{});
-  const int dim = inst.robots[0].model->stateDim();
-  run.segments.emplace(inst, std::vector<GuidePath>{straight(0.0, dim), straight(3.0, dim)}, 2, run.params);
-  Window w;
-  w.start = {inst.robots[0].start, inst.robots[1].start};
-  for (int i = 0; i < 2; ++i) {
-    const Model &m = *inst.robots[static_cast<size_t>(i)].model;
-    Trajectory t;
-    t.states.push_back(inst.robots[static_cast<size_t>(i)].start);
-    // Robot 1 reaches 0.5 m/s, too fast to brake within the 0.1 s left of the window.
-    for (int k = 0; k < (i == 0 ? 21 : 20); ++k)
-      t.push(m, i == 0 ? Vec::Zero(2) : vec({k < 20 ? 0.25 : 0.0, 0.0}), 0.1);
-    w.traj.push_back(t);
-  }
+  // Robot 1 reaches 0.5 m/s, too fast to brake within the 0.1 s left of the window.
+  Window w = unicycle2Window(run, {21, 20}, [](int i, int) { return i == 0 ? Vec::Zero(2) : vec({0.25, 0.0}); });
   const Trajectory before = w.traj[1];
   EXPECT_EQ(padWindow(run, w), std::set<int>{1});
   EXPECT_EQ(w.traj[1].states, before.states);
