@@ -53,7 +53,7 @@ struct PrioritizedProblem {
   /// Longest timed warm start in optimiser steps (the corridor search's horizon is half of
   /// it); >= kMaxPrioritizedSteps. Beyond kMaxPrioritizedSteps a robot's timed warm start
   /// is optimised in pieces of kPrioritizedPieceSteps (K-ARC sets it where the keep-outs
-  /// move on for longer: docs/karc.md, "Prioritised level").
+  /// move on for longer: docs/karc.md, "Algorithm", step 5).
   int horizonSteps = kMaxPrioritizedSteps;
   Deadline deadline = Deadline::never();
 };
