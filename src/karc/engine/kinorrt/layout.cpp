@@ -85,6 +85,13 @@ bool Layout::freeFrom(size_t i, const Vec &x, double t) const {
   return true;
 }
 
+void pushBrakeStep(const Model &model, const Vec &u, double dt, Trajectory &t) {
+  t.push(model, u, dt);
+  for (int k : model.restIndices())
+    if (std::abs(t.states.back()[k]) < kRestSnap)
+      t.states.back()[k] = 0.0;
+}
+
 std::optional<std::vector<Trajectory>> Layout::brake(std::vector<Vec> x, double t) const {
   std::vector<Trajectory> tails(size());
   for (size_t i = 0; i < size(); ++i)
@@ -101,10 +108,7 @@ std::optional<std::vector<Trajectory>> Layout::brake(std::vector<Vec> x, double 
     for (size_t i = 0; i < size(); ++i) {
       const Model &m = model(i);
       const std::optional<Vec> hold = m.holdControl(x[i]);
-      tails[i].push(m, hold ? *hold : *m.brakeControl(x[i], kDt), kDt);
-      for (int k : m.restIndices())
-        if (std::abs(tails[i].states.back()[k]) < kRestSnap)
-          tails[i].states.back()[k] = 0.0;
+      pushBrakeStep(m, hold ? *hold : *m.brakeControl(x[i], kDt), kDt, tails[i]);
       y[i] = tails[i].states.back();
     }
     if (!validStep(x, y, t))

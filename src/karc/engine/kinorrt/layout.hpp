@@ -24,6 +24,12 @@ constexpr double kMargin = 1e-6;   ///< stricter than the checker, against round
 constexpr int kMaxBrakeSteps = 60; ///< braking to rest from any speed karc's models reach
 constexpr double kRestSnap = 1e-9; ///< rounding residue of a braked rest component
 
+/// One braking (or holding) step of `model` with control u for dt appended to t, the
+/// rounding residue of its rest components (below kRestSnap: exact zeros in real
+/// arithmetic) snapped to zero, far inside the checker's dynamics tolerance, so that a
+/// braked end can be held exactly.
+void pushBrakeStep(const Model &model, const Vec &u, double dt, Trajectory &t);
+
 /// Whether robot q's footprint touches an obstacle on the Euler step x -> y: the covering
 /// disc's segment test for a disc footprint, the checker's swept-footprint test otherwise.
 bool hitsObstacle(const Environment &env, const RobotQuery &q, const Vec &x, const Vec &y);

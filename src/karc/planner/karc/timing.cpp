@@ -62,11 +62,8 @@ bool brakeToHold(KarcRun &run, Window &w, int i, double gap) {
     const std::optional<Vec> u = dt > 1e-9 ? model.brakeControl(tail.states.back(), dt) : std::nullopt;
     if (!u)
       return false;
-    tail.push(model, *u, dt);
-    Vec &y = tail.states.back();
-    for (int k : model.restIndices())
-      if (std::abs(y[k]) < kinorrt::kRestSnap)
-        y[k] = 0.0;
+    kinorrt::pushBrakeStep(model, *u, dt, tail);
+    const Vec &y = tail.states.back();
     const Vec &x = tail.states[tail.states.size() - 2];
     if (!model.withinBounds(y) || !run.inst.env.inside(model.position(y)) ||
         kinorrt::hitsObstacle(run.inst.env, q, x, y))
