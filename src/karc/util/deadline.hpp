@@ -17,6 +17,15 @@ public:
   Deadline(double seconds, const std::atomic<bool> *cancel)
       : end_(Clock::now() + toDuration(seconds)), cancel_(cancel) {}
   static Deadline never() { return Deadline(1e9); }
+  /// This deadline, also passed as soon as `*stop` is true: a task called off by its
+  /// caller (parallelFirst), beside the run's own cancel flag.
+  Deadline stoppable(const std::atomic<bool> *stop) const {
+    Deadline d = *this;
+    d.stop_ = stop;
+    return d;
+  }
+  /// Whether the task was called off (the stoppable flag is set).
+  bool stopped() const { return stop_ != nullptr && stop_->load(std::memory_order_relaxed); }
 
   double remaining() const { return cancelled() ? 0.0 : std::chrono::duration<double>(end_ - Clock::now()).count(); }
   bool expired() const { return cancelled() || Clock::now() >= end_; }
@@ -24,6 +33,7 @@ public:
   Deadline sub(double seconds) const {
     Deadline d(seconds, cancel_);
     d.end_ = std::min(d.end_, end_);
+    d.stop_ = stop_;
     return d;
   }
 
@@ -31,9 +41,10 @@ private:
   static Clock::duration toDuration(double s) {
     return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::clamp(s, 0.0, 1e9)));
   }
-  bool cancelled() const { return cancel_ != nullptr && cancel_->load(std::memory_order_relaxed); }
+  bool cancelled() const { return (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) || stopped(); }
   Clock::time_point end_;
   const std::atomic<bool> *cancel_ = nullptr;
+  const std::atomic<bool> *stop_ = nullptr;
 };
 
 /// Seconds since construction.

@@ -49,4 +49,25 @@ template <class Fn> void parallelFor(int n, int threads, Fn &&fn) {
     std::rethrow_exception(error);
 }
 
+/// Run fn(i, stop), which says whether task i succeeded, for i in [0, n) on up to
+/// `threads` threads; return the least i that succeeded (-1: none). Once task i has
+/// succeeded no task after it starts, and those running have their `stop` flag set (a
+/// task sees it through Deadline::stoppable and may end early): their results could not
+/// be the least. So whatever the thread count the same least task succeeds, and every
+/// task before it has run to its end.
+template <class Fn> int parallelFirst(int n, int threads, Fn &&fn) {
+  std::atomic<int> first{n};
+  std::vector<std::atomic<bool>> stop(static_cast<size_t>(std::max(n, 0)));
+  parallelFor(n, threads, [&](int i) {
+    if (i > first.load() || !fn(i, &stop[static_cast<size_t>(i)]))
+      return;
+    for (int f = first.load(); i < f && !first.compare_exchange_weak(f, i);) {
+    }
+    for (int j = i + 1; j < n; ++j)
+      stop[static_cast<size_t>(j)] = true;
+  });
+  const int f = first.load();
+  return f < n ? f : -1;
+}
+
 } // namespace karc

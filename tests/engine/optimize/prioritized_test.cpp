@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <thread>
 
 namespace karc {
@@ -117,6 +118,27 @@ TEST(Prioritized, OrderMemoSharesPrefixesWithoutChangingAnswers) {
     EXPECT_EQ(t1.trajs[i].states, plainA.trajs[i].states);
     EXPECT_EQ(t2.trajs[i].states, plainB.trajs[i].states);
   }
+}
+
+// An order called off (its deadline's stop flag set) leaves a cut-short prefix in the memo;
+// the next order asking for it computes it anew and gets the answer it gets alone.
+TEST(Prioritized, OrderMemoRecomputesWhatAStoppedOrderLeft) {
+  const Environment env = field();
+  PrioritizedProblem a = crossing(env), b = crossing(env);
+  a.order = {0, 1, 2};
+  b.order = {0, 2, 1};
+  const PrioritizedResult plainB = prioritizedOptimize(b);
+  ASSERT_TRUE(plainB.success) << plainB.status;
+
+  OrderMemo memo;
+  const std::atomic<bool> stop{true};
+  a.deadline = Deadline::never().stoppable(&stop);
+  EXPECT_FALSE(prioritizedOptimize(a, &memo).success);
+  const PrioritizedResult memoB = prioritizedOptimize(b, &memo);
+  ASSERT_TRUE(memoB.success) << memoB.status;
+  for (size_t i = 0; i < 3; ++i)
+    EXPECT_EQ(memoB.trajs[i].states, plainB.trajs[i].states);
+  EXPECT_EQ(memoB.optimizations, plainB.optimizations); // robot 0 optimised again
 }
 
 // A robot parked on another's goal for 75 s, then leaving (the others in a window widened

@@ -4,6 +4,7 @@
 #include "karc/engine/optimize/routes.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -186,25 +187,37 @@ OrderMemo::Entry solveRobot(const PrioritizedProblem &p, int i, const std::vecto
 
 } // namespace
 
-const OrderMemo::Entry &OrderMemo::get(const std::vector<int> &prefix, const std::function<Entry()> &compute,
-                                       bool &computed) {
-  std::unique_lock lock(mutex_);
-  if (auto it = entries_.find(prefix); it != entries_.end()) {
-    const std::shared_future<Entry> f = it->second;
+OrderMemo::Entry OrderMemo::get(const std::vector<int> &prefix, const std::function<Entry()> &compute, bool &computed) {
+  for (;;) {
+    std::unique_lock lock(mutex_);
+    if (auto it = entries_.find(prefix); it != entries_.end()) {
+      const std::shared_future<Entry> f = it->second;
+      lock.unlock();
+      const Entry &e = f.get();
+      if (!e.stopped) {
+        computed = false;
+        return e;
+      }
+      // Cut short by an order called off: compute it anew (once, whoever asks first; a
+      // ready entry at the same address is the same computation).
+      lock.lock();
+      if (auto again = entries_.find(prefix);
+          again != entries_.end() && again->second.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
+          &again->second.get() == &e)
+        entries_.erase(again);
+      continue;
+    }
+    std::promise<Entry> promise;
+    const std::shared_future<Entry> f = entries_.emplace(prefix, promise.get_future().share()).first->second;
     lock.unlock();
-    computed = false;
+    computed = true;
+    try {
+      promise.set_value(compute());
+    } catch (...) {
+      promise.set_exception(std::current_exception());
+    }
     return f.get();
   }
-  std::promise<Entry> promise;
-  const std::shared_future<Entry> &f = entries_.emplace(prefix, promise.get_future().share()).first->second;
-  lock.unlock();
-  computed = true;
-  try {
-    promise.set_value(compute());
-  } catch (...) {
-    promise.set_exception(std::current_exception());
-  }
-  return f.get();
 }
 
 PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p, OrderMemo *memo) {
@@ -214,10 +227,13 @@ PrioritizedResult prioritizedOptimize(const PrioritizedProblem &p, OrderMemo *me
   std::vector<int> prefix;
   for (int i : p.order) {
     prefix.push_back(i);
-    const auto compute = [&] { return solveRobot(p, i, keepOuts); };
-    OrderMemo::Entry own;
+    const auto compute = [&] {
+      OrderMemo::Entry e = solveRobot(p, i, keepOuts);
+      e.stopped = p.deadline.stopped();
+      return e;
+    };
     bool computed = true;
-    const OrderMemo::Entry &e = memo ? memo->get(prefix, compute, computed) : (own = compute());
+    const OrderMemo::Entry e = memo ? memo->get(prefix, compute, computed) : compute();
     if (computed) {
       res.optimizations += e.optimizations;
       res.timedWarmStarts += e.timedWarmStarts;

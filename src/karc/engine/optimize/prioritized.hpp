@@ -83,10 +83,13 @@ public:
     PrioritizedFailure failure = PrioritizedFailure::None;
     std::string status;
     int optimizations = 0, timedWarmStarts = 0;
+    /// Computed by an order that was called off meanwhile (Deadline::stopped): maybe cut
+    /// short, so another asker computes it again.
+    bool stopped = false;
   };
-  /// The entry of `prefix`, from `compute` the first time it is asked for (`computed` says
-  /// whether this call did).
-  const Entry &get(const std::vector<int> &prefix, const std::function<Entry()> &compute, bool &computed);
+  /// The entry of `prefix`, from `compute` the first time it is asked for, or again where
+  /// the first computation was called off (`computed` says whether this call computed it).
+  Entry get(const std::vector<int> &prefix, const std::function<Entry()> &compute, bool &computed);
 
 private:
   std::mutex mutex_;

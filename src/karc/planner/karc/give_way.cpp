@@ -7,6 +7,7 @@
 #include "karc/util/parallel.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -472,9 +473,10 @@ public:
       std::vector<std::optional<std::vector<Trajectory>>> rs(nb);
       std::vector<int> work(nb, 0);
       std::vector<std::string> why(nb);
-      parallelFor(static_cast<int>(nb), sp.threads, [&](int o) {
+      parallelFirst(static_cast<int>(nb), sp.threads, [&](int o, const std::atomic<bool> *stop) {
         const auto i = static_cast<size_t>(o);
-        rs[i] = giveWay(sp, sets[b + i], levelDeadline, work[i], &why[i]);
+        rs[i] = giveWay(sp, sets[b + i], levelDeadline.stoppable(stop), work[i], &why[i]);
+        return rs[i].has_value();
       });
       for (size_t i = 0; i < nb; ++i) {
         out.optimizations += work[i];

@@ -11,6 +11,7 @@
 #include "karc/util/parallel.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -114,11 +115,14 @@ public:
     for (size_t b = 0; b < orders.size() && !levelDeadline.expired(); b += batch) {
       const size_t nb = std::min(batch, orders.size() - b);
       std::vector<PrioritizedResult> rs(nb);
-      parallelFor(static_cast<int>(nb), sp.threads, [&](int o) {
+      // Orders after one that succeeded are called off: the first success by index is
+      // the answer.
+      parallelFirst(static_cast<int>(nb), sp.threads, [&](int o, const std::atomic<bool> *stop) {
         PrioritizedProblem p = pp;
         p.order = orders[b + static_cast<size_t>(o)];
-        p.deadline = levelDeadline;
+        p.deadline = levelDeadline.stoppable(stop);
         rs[static_cast<size_t>(o)] = prioritizedOptimize(p, &memo);
+        return rs[static_cast<size_t>(o)].success;
       });
       for (auto &r : rs) {
         out.optimizations += r.optimizations;
