@@ -25,7 +25,7 @@ case "${1:-}" in
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:log_path=$reports/tsan
   filter=()
   # TSan: the planners and engines, where the threads are (docs/hardening.md).
-  [[ $kind == thread ]] && filter=(-R '^(Karc[A-Za-z]*|Kcbs|KcbsRrt|ConstraintTree|Cbmpc|Improve|FreeFlow|Prioritized|PrioritizedOpt|PlannerCancel|PlannerProgress|DecoupledRrt|CompositeRrt|NaiveRrt|KinoRrt|Guide|GroupGuide|Optimizer|Deadline|ReplanSlowest)\.')
+  [[ $kind == thread ]] && filter=(-R '^(Karc[A-Za-z]*|Kcbs|KcbsRrt|ConstraintTree|Cbmpc|Improve|FreeFlow|Prioritized|PrioritizedOpt|GiveWay|Parallel|PlannerCancel|PlannerProgress|DecoupledRrt|CompositeRrt|NaiveRrt|KinoRrt|Guide|GroupGuide|Optimizer|Deadline|ReplanSlowest)\.')
   status=0
   ctest --test-dir "$dir" -j "$(nproc)" --output-on-failure "${filter[@]}" || status=$?
   if compgen -G "$reports/*" >/dev/null; then
