@@ -4,7 +4,6 @@
 #include "karc/engine/optimize/routes.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -198,25 +197,26 @@ OrderMemo::Entry OrderMemo::get(const std::vector<int> &prefix, const std::funct
         computed = false;
         return e;
       }
-      // Cut short by an order called off: compute it anew (once, whoever asks first; a
-      // ready entry at the same address is the same computation).
-      lock.lock();
-      if (auto again = entries_.find(prefix);
-          again != entries_.end() && again->second.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
-          &again->second.get() == &e)
-        entries_.erase(again);
-      continue;
+      continue; // cut short and already out of the map: compute it anew
     }
     std::promise<Entry> promise;
-    const std::shared_future<Entry> f = entries_.emplace(prefix, promise.get_future().share()).first->second;
+    entries_.emplace(prefix, promise.get_future().share());
     lock.unlock();
     computed = true;
     try {
-      promise.set_value(compute());
+      Entry e = compute();
+      // An entry cut short leaves the map before anyone waiting on it sees it, so that
+      // they ask again and the first of them computes it anew.
+      if (e.stopped) {
+        const std::lock_guard relock(mutex_);
+        entries_.erase(prefix);
+      }
+      promise.set_value(e);
+      return e;
     } catch (...) {
       promise.set_exception(std::current_exception());
+      throw;
     }
-    return f.get();
   }
 }
 
