@@ -97,8 +97,8 @@ std::optional<Trajectory> reoptimize(const Instance &inst, const Solution &sol, 
   return best;
 }
 
-/// Priority raises tried after the rounds; the first that does not shorten the makespan ends them.
-constexpr int kRaiseAttempts = 3;
+/// Priority raises tried after the rounds, each from the plan the last one left, kept or not.
+constexpr int kRaiseAttempts = 6;
 
 /// Every robot's guide path, for robots planned again: the planner's, or planned here on
 /// first use with each robot's own seed (as planGuides), so that they do not depend on the
@@ -215,12 +215,15 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
   runRounds(inst, sol, opts, guides, st, clock);
   // The robot that sets the makespan, held by others the rounds cannot move, planned first
   // (raise.hpp), then the rounds again on that plan; kept when the makespan falls and the
-  // cost does not rise.
+  // cost does not rise. A raise not kept still goes on: the next one starts from it, so
+  // that a robot it made the slowest is raised in turn (measured on the cluttered cross 16:
+  // the raise that lowered the makespan was the second or the sixth).
+  Solution cur = sol;
   for (int a = 0; a < kRaiseAttempts && opts.maxRounds > 0 && !opts.deadline.expired(); ++a) {
     ++st.raiseAttempts;
-    const int s = makespanRobot(sol);
+    const int s = makespanRobot(cur);
     std::optional<RaisedPlan> raised =
-        raisePriority(inst, sol, s, guides.all(opts.threads), opts.effortWeight, opts.deadline);
+        raisePriority(inst, cur, s, guides.all(opts.threads), opts.effortWeight, opts.deadline);
     if (!raised)
       break;
     Solution trial = std::move(raised->solution);
@@ -230,12 +233,13 @@ ImproveStats improveSolution(const Instance &inst, Solution &sol, const ImproveO
     if (logEnabled(LogLevel::Info))
       logLine(LogLevel::Info,
               "[improve] robot " + std::to_string(s) + " raised over " + std::to_string(raised->replannedAfter.size()) +
-                  ": makespan " + std::to_string(sol.makespan) + " -> " + std::to_string(trial.makespan) + ", cost " +
-                  std::to_string(sol.cost) + " -> " + std::to_string(trial.cost) + (kept ? ", kept" : ", not kept"));
+                  ": makespan " + std::to_string(cur.makespan) + " -> " + std::to_string(trial.makespan) + ", cost " +
+                  std::to_string(cur.cost) + " -> " + std::to_string(trial.cost) + (kept ? ", kept" : ", not kept"));
     st.rounds += sub.rounds; // work done, kept or not
     st.attempts += sub.attempts;
+    cur = trial;
     if (!kept)
-      break;
+      continue;
     sol = std::move(trial);
     ++st.raised;
     st.accepted += sub.accepted;

@@ -2,9 +2,13 @@
 
 #include "karc/check/checker.hpp"
 #include "karc/check/motion.hpp"
+#include "karc/core/query.hpp"
+#include "karc/engine/optimize/prioritized.hpp"
+#include "karc/engine/optimize/routes.hpp"
 #include "karc/planner/improve/replan.hpp"
 #include "karc/util/log.hpp"
 
+#include <algorithm>
 #include <string>
 
 namespace karc {
@@ -18,6 +22,31 @@ constexpr double kMinGain = 1e-3;
 std::nullopt_t refused(int robot, const std::string &why) {
   if (logEnabled(LogLevel::Debug))
     logLine(LogLevel::Debug, "[improve] robot " + std::to_string(robot) + " not raised: " + why);
+  return std::nullopt;
+}
+
+/// Robot i among `others` from its guide: as the rounds plan it (replanRobot), or where its
+/// corridor holds no timed path, along a timed route through the whole workspace
+/// (routes.hpp: it may back into a side corridor and wait there); nullopt and both reasons
+/// in `why` when neither finds a plan.
+std::optional<Trajectory> planAfter(const Instance &inst, int i, const GuidePath &guide,
+                                    const std::vector<Motion> &others, double beta, const Deadline &deadline,
+                                    std::string &why) {
+  PrioritizedResult near = optimizeOne(inst.env, queryOf(inst, i), guide.states, others, 0.0, beta, false, deadline);
+  if (near.success)
+    return std::move(near.trajs.front());
+  RouteProblem rp;
+  rp.env = &inst.env;
+  rp.robots = {queryOf(inst, i)};
+  rp.warm = {guide.states};
+  rp.keepOuts = others;
+  rp.beta = beta;
+  rp.maxOrders = 1;
+  rp.deadline = deadline;
+  RouteResult route = planRoutes(rp);
+  if (route.success)
+    return std::move(route.trajs.front());
+  why = near.status + "; timed route: " + route.status;
   return std::nullopt;
 }
 
@@ -43,39 +72,53 @@ std::optional<RaisedPlan> raisePriority(const Instance &inst, const Solution &so
     return refused(robot, alone ? "its plan alone is not shorter" : "no plan alone");
   // In its way: every robot its plan alone would meet as the plan stands.
   const Motion aloneMotion = motionOf(inst.robots[s], *alone);
-  RaisedPlan out{sol, {}};
-  std::vector<Motion> keepOuts;
-  for (size_t j = 0; j < n; ++j) {
-    if (j == s)
-      continue;
-    Motion m = motionOf(inst.robots[j], sol.result[j]);
-    if (firstConflict(aloneMotion, m))
-      out.replannedAfter.push_back(static_cast<int>(j));
-    else
-      keepOuts.push_back(std::move(m));
-  }
-  if (out.replannedAfter.empty())
+  std::vector<int> inWay;
+  for (size_t j = 0; j < n; ++j)
+    if (j != s && firstConflict(aloneMotion, motionOf(inst.robots[j], sol.result[j])))
+      inWay.push_back(static_cast<int>(j));
+  if (inWay.empty())
     return refused(robot, "nobody is in its way"); // planning it again among all is replan.hpp's work
-  for (int j : out.replannedAfter)
+  for (int j : inWay)
     if (!guides[static_cast<size_t>(j)])
       return refused(robot, "robot " + std::to_string(j) + " has no guide path");
-  // Planned among the others rather than kept alone: measured on the cluttered cross 16, its
-  // plan alone kept as it is made the robots in its way slower (makespan 19.1 against 18.6).
-  std::optional<Trajectory> first = replanRobot(inst, robot, *guides[s], keepOuts, beta, deadline);
-  if (!first || first->duration() > sol.result[s].duration() - kMinGain)
-    return refused(robot, first ? "not shorter among the others" : "no plan among the others");
-  out.solution.result[s] = std::move(*first);
-  for (int j : out.replannedAfter) {
-    std::optional<Trajectory> t =
-        replanRobot(inst, j, *guides[static_cast<size_t>(j)], othersOf(inst, out.solution, j), beta, deadline);
-    if (!t)
-      return refused(robot, "robot " + std::to_string(j) + " found no plan after it");
-    out.solution.result[static_cast<size_t>(j)] = std::move(*t);
+  // A robot in the way that finds no plan after it keeps its trajectory and becomes one of
+  // its keep-outs, and the raise starts again over the rest: measured on the cluttered cross
+  // 16, giving up there left the makespan robot where it was on 3 seeds of 10.
+  while (!inWay.empty() && !deadline.expired()) {
+    std::vector<Motion> keepOuts;
+    for (size_t j = 0; j < n; ++j)
+      if (j != s && std::find(inWay.begin(), inWay.end(), static_cast<int>(j)) == inWay.end())
+        keepOuts.push_back(motionOf(inst.robots[j], sol.result[j]));
+    // Planned among the others rather than kept alone: measured on the cluttered cross 16,
+    // its plan alone kept as it is made the robots in its way slower (makespan 19.1 against 18.6).
+    std::optional<Trajectory> first = replanRobot(inst, robot, *guides[s], keepOuts, beta, deadline);
+    if (!first || first->duration() > sol.result[s].duration() - kMinGain)
+      return refused(robot, first ? "not shorter among the others" : "no plan among the others");
+    RaisedPlan out{sol, inWay};
+    out.solution.result[s] = std::move(*first);
+    std::optional<int> failed;
+    for (int j : inWay) {
+      std::string why;
+      std::optional<Trajectory> t =
+          planAfter(inst, j, *guides[static_cast<size_t>(j)], othersOf(inst, out.solution, j), beta, deadline, why);
+      if (!t) {
+        failed = j;
+        if (logEnabled(LogLevel::Debug))
+          logLine(LogLevel::Debug, "[improve] robot " + std::to_string(robot) + ": robot " + std::to_string(j) +
+                                       " found no plan after it (" + why + "), kept in its way");
+        break;
+      }
+      out.solution.result[static_cast<size_t>(j)] = std::move(*t);
+    }
+    if (!failed) {
+      out.solution.updateCost();
+      if (const CheckReport rep = checkSolution(inst, out.solution); !rep.valid())
+        return refused(robot, "the checker refused the plan: " + describe(rep.violations.front()));
+      return out;
+    }
+    inWay.erase(std::find(inWay.begin(), inWay.end(), *failed));
   }
-  out.solution.updateCost();
-  if (const CheckReport rep = checkSolution(inst, out.solution); !rep.valid())
-    return refused(robot, "the checker refused the plan: " + describe(rep.violations.front()));
-  return out;
+  return refused(robot, inWay.empty() ? "no robot in its way found a plan after it" : "out of time");
 }
 
 } // namespace karc
