@@ -270,6 +270,14 @@ TEST(Corridor, NoPathPastARobotParkedInANarrowCorridor) {
   const CorridorResult r = planCorridor(p);
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.status, CorridorStatus::NoPath);
+  // The detail says how far it got: short of the robot parked at x = 3, 2 m from the
+  // goal; nobody comes near its start.
+  const std::string lead = "came within ";
+  ASSERT_EQ(r.detail.rfind(lead, 0), 0u) << r.detail;
+  const double nearest = std::stod(r.detail.substr(lead.size()));
+  EXPECT_GT(nearest, 2.0);
+  EXPECT_LT(nearest, 4.0);
+  EXPECT_NE(r.detail.find("the start is clear until"), std::string::npos) << r.detail;
 }
 
 TEST(Corridor, Deterministic) {

@@ -114,6 +114,7 @@ public:
                                       p_.maxSteps, p_.deadline);
     if (!dist_.count(pack({0, 0, 0}))) {
       res.status = CorridorStatus::NoPath;
+      res.detail = "no path clear of the obstacles in the corridor from the start";
       return res;
     }
     // No goal cell is free for good before this step: a bound for the heuristic.
@@ -222,6 +223,7 @@ public:
       }
     }
     res.status = CorridorStatus::NoPath;
+    res.detail = exhausted();
     return res;
   }
 
@@ -229,6 +231,24 @@ public:
 
 private:
   Eigen::Vector3d at(const Eigen::Vector3i &c) const { return start_ + cell_ * c.cast<double>(); }
+
+  /// Where an exhausted search got: the reached cell nearest the goal and when, and until
+  /// when the start stayed clear of the keep-outs.
+  std::string exhausted() {
+    double nearest = std::numeric_limits<double>::infinity();
+    int k = 0;
+    for (const Node &n : nodes_)
+      if (const double d = (at(unpack(n.cell)) - goal_).norm(); d < nearest) {
+        nearest = d;
+        k = n.k;
+      }
+    const auto &ivs = clock_.intervals(pack({0, 0, 0}), start_);
+    const auto time = [&](int step) { return std::to_string(p_.t0 + step * p_.dt); };
+    std::string out = "came within " + std::to_string(nearest) + " m of the goal, at t = " + time(k) + " s; ";
+    if (ivs.empty() || ivs.front().lo > 0)
+      return out + "the start is not clear at t = " + time(0) + " s";
+    return out + "the start is clear until t = " + time(ivs.front().hi) + " s";
+  }
 
   /// The first step at or after time t, at least 0; checked before the cast (a float to
   /// int cast out of range is undefined). An infinite t gives 0, what the unchecked cast gave
@@ -402,9 +422,11 @@ CorridorProblem corridorAlong(const Environment &env, const RobotQuery &q, const
   return cp;
 }
 
-std::optional<std::vector<Vec>> timedStates(const CorridorProblem &p, CorridorStatus &why) {
+std::optional<std::vector<Vec>> timedStates(const CorridorProblem &p, CorridorStatus &why, std::string *what) {
   const CorridorResult r = planCorridor(p);
   why = r.status;
+  if (what != nullptr)
+    *what = std::string(statusName(r.status)) + (r.detail.empty() ? "" : " (" + r.detail + ")");
   if (!r.success)
     return std::nullopt;
   return refineSteps(*p.query.model, r.states, kCorridorSubsteps);

@@ -66,6 +66,9 @@ struct CorridorResult {
   std::vector<Vec> states;
   int expansions = 0;
   CorridorStatus status = CorridorStatus::NoPath;
+  /// Where a search that found no path got, for people (empty otherwise): no static path in
+  /// the corridor, or how near the goal it came and until when the start stayed clear.
+  std::string detail;
 };
 
 /// Earliest-arrival timed path on a grid of cell v dt / 2, v = min(maxSpeed, 2 cruiseSpeed),
@@ -92,7 +95,8 @@ CorridorProblem corridorAlong(const Environment &env, const RobotQuery &q, const
                               const std::vector<Motion> &keepOuts);
 
 /// planCorridor on a problem of corridorAlong, its states on the optimiser's clock
-/// (refineSteps); nullopt, and the search's status in `why`, when it finds none.
-std::optional<std::vector<Vec>> timedStates(const CorridorProblem &p, CorridorStatus &why);
+/// (refineSteps); nullopt, and the search's status in `why` (its statusName and detail in
+/// `what`, when given), when it finds none.
+std::optional<std::vector<Vec>> timedStates(const CorridorProblem &p, CorridorStatus &why, std::string *what = nullptr);
 
 } // namespace karc

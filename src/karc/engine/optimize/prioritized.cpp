@@ -21,12 +21,13 @@ struct AtRest {
 };
 
 /// A warm start that keeps clear of the keep-outs in time (engine/guide/corridor), along
-/// the given one; nullopt (and the search's status in `why`) when it finds none.
+/// the given one; nullopt (and the search's status in `why`, with its detail in `what`
+/// when given) when it finds none.
 std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const RobotQuery &q, double t0,
                                                const std::vector<Vec> &warm, const std::vector<Motion> &keepOuts,
                                                const std::vector<Motion> &passing, int horizonSteps,
                                                const Deadline &deadline, bool timeTurns, AtRest &rest,
-                                               CorridorStatus &why) {
+                                               CorridorStatus &why, std::string *what = nullptr) {
   // A box keep-out by its cover discs, as the optimiser sees it; with rest.shrink shrunk
   // where they overlap the search's own disc (passRadius) at the start or goal.
   CorridorProblem cp = corridorAlong(env, q, warm, t0, keepOuts);
@@ -48,7 +49,7 @@ std::optional<std::vector<Vec>> timedWarmStart(const Environment &env, const Rob
   cp.maxSteps = horizonSteps / kCorridorSubsteps;
   cp.deadline = deadline;
   cp.timeTurns = timeTurns;
-  return timedStates(cp, why);
+  return timedStates(cp, why, what);
 }
 
 } // namespace
@@ -78,13 +79,14 @@ OrderMemo::Entry solveRobotOnce(const PrioritizedProblem &p, int i, const std::v
   // of a guide (stretched to its step count) runs into them where the guide's did not.
   if (!keepOuts.empty() || !p.passing.empty()) {
     CorridorStatus why = CorridorStatus::NoPath;
+    std::string what;
     auto w = timedWarmStart(*p.env, q, p.t0, op.warmStates, keepOuts, p.passing, p.horizonSteps, p.deadline, false,
-                            rest, why);
+                            rest, why, &what);
     if (!w) {
       // No timed path in the corridor: the optimiser, local to the same corridor, would
       // only spend its iterations finding that out.
       e.failure = why == CorridorStatus::GoalTaken ? PrioritizedFailure::GoalTaken : PrioritizedFailure::NoWarmStart;
-      e.status = "robot " + std::to_string(i) + ": timed warm start: " + statusName(why);
+      e.status = "robot " + std::to_string(i) + ": timed warm start: " + what;
       return e;
     }
     op.warmStates = std::move(*w);

@@ -27,14 +27,15 @@ struct RouteAttempt {
 /// The robot's guide timed among `keepOuts` over the whole workspace, on the optimiser's
 /// clock (kMaxStepDuration a state); nullopt and the search's status in `why` if none.
 std::optional<std::vector<Vec>> timedRoute(const RouteProblem &p, const RobotQuery &q, const std::vector<Vec> &warm,
-                                           const std::vector<Motion> &keepOuts, bool timeTurns, CorridorStatus &why) {
+                                           const std::vector<Motion> &keepOuts, bool timeTurns, CorridorStatus &why,
+                                           std::string &what) {
   CorridorProblem cp = corridorAlong(*p.env, q, warm, p.t0, keepOuts);
   // The whole workspace: a robot may have to leave its guide's corridor to let others by.
   cp.width = (p.env->max - p.env->min).norm();
   cp.maxSteps = p.maxSteps / kCorridorSubsteps;
   cp.timeTurns = timeTurns;
   cp.deadline = p.deadline;
-  return timedStates(cp, why);
+  return timedStates(cp, why, &what);
 }
 
 /// Robot i among `keepOuts`: its timed route followed by the optimiser; for a robot that
@@ -51,10 +52,11 @@ RouteAttempt routeRobot(const RouteProblem &p, size_t i, const std::vector<Motio
     }
     ++searches;
     CorridorStatus why = CorridorStatus::NoPath;
-    const auto route = timedRoute(p, q, p.warm[i], keepOuts, timeTurns, why);
+    std::string what;
+    const auto route = timedRoute(p, q, p.warm[i], keepOuts, timeTurns, why, what);
     if (!route) {
       // Timing the turns only adds waits: where the first search finds nothing, so does it.
-      out.status = std::string("timed route: ") + statusName(why);
+      out.status = "timed route: " + what;
       out.noRoute = why != CorridorStatus::Deadline;
       break;
     }
