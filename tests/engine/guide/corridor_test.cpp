@@ -261,6 +261,25 @@ TEST(Corridor, RestsBesideARobotParkedNextToTheGoal) {
   EXPECT_EQ(planCorridor(p).status, CorridorStatus::GoalTaken);
 }
 
+// A start 0.30 m from an obstacle, nearer than the radius and the margin (0.33 m) allow a
+// cell (a box robot whose cover disc is that near): the search leaves it moving away from
+// the obstacle, the clearance it asks for growing from what the start has, and never
+// touches it.
+TEST(Corridor, LeavesAStartNearerAnObstacleThanTheMargin) {
+  Fixture f;
+  Obstacle below;
+  below.center = {1.0, 2.2, 0.0};
+  below.half = {0.5, 0.5, 0.0};
+  f.env.obstacles = {below};
+  const CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);
+  ASSERT_NEAR(f.env.obstacleDistance({1, 3, 0}), 0.30, 1e-9);
+  ASSERT_LT(0.30, p.query.radius + p.margin);
+  const CorridorResult r = planCorridor(p);
+  expectSound(p, r);
+  for (const Vec &x : r.states)
+    EXPECT_GT(f.env.obstacleDistance(f.model->position(x)), p.query.radius);
+}
+
 TEST(Corridor, NoPathPastARobotParkedInANarrowCorridor) {
   Fixture f;
   CorridorProblem p = f.problem({1, 3, 0}, {5, 3, 0}, 0.0);

@@ -8,17 +8,39 @@
 
 namespace karc::corridor {
 
+namespace {
+
+/// Below the room at the start or goal, so that the spot itself counts as clear (m).
+constexpr double kFunnelSlack = 1e-6;
+/// Clearance asked for per metre away from a start or goal with less room than the disc's.
+constexpr double kFunnelSlope = 0.5;
+
+} // namespace
+
 std::unordered_map<std::int64_t, int> staticDistances(const Environment &env, const Grid &grid, const GoalRegion &goal,
                                                       const std::vector<Eigen::Vector3d> &path, double width,
                                                       double clearance, const std::vector<Eigen::Vector3i> &moves,
                                                       int maxSteps, const Deadline &deadline) {
+  // A box may start or rest nearer an obstacle than its cover disc and the margin allow (the
+  // box itself clear of it): there the clearance asked for starts from what the spot has
+  // and grows half as fast as the distance from it, up to `clearance`, so that the search
+  // can leave the start (or reach the goal) moving away from the obstacle.
+  const double startRoom = env.obstacleDistance(grid.origin), goalRoom = env.obstacleDistance(goal.centre);
+  const auto needed = [&](const Eigen::Vector3d &q) {
+    double c = clearance;
+    if (startRoom < clearance)
+      c = std::min(c, startRoom - kFunnelSlack + kFunnelSlope * (q - grid.origin).norm());
+    if (goalRoom < clearance)
+      c = std::min(c, goalRoom - kFunnelSlack + kFunnelSlope * (q - goal.centre).norm());
+    return std::max(0.0, c);
+  };
   std::unordered_map<std::int64_t, bool> valid;
   const auto ok = [&](const Eigen::Vector3i &c) {
     const std::int64_t key = pack(c);
     if (auto it = valid.find(key); it != valid.end())
       return it->second;
     const Eigen::Vector3d q = grid.at(c);
-    bool in = env.inside(q) && env.collidingObstacle(q, clearance) < 0;
+    bool in = env.inside(q) && env.collidingObstacle(q, needed(q)) < 0;
     if (in) {
       double d = std::numeric_limits<double>::infinity();
       for (size_t i = 1; i < path.size() && d > width; ++i)

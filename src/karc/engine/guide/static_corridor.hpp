@@ -24,7 +24,9 @@ struct Grid {
 /// cells over `moves`, up to maxSteps or the deadline), keyed by pack(): an exact heuristic
 /// for the static part, and cells it does not reach are never entered. A cell belongs to
 /// the corridor when it is inside `env`, farther than `clearance` from every obstacle and
-/// within `width` of the polyline `path`.
+/// within `width` of the polyline `path`. Where the start (grid.origin) or the goal is nearer
+/// an obstacle than `clearance` (a box robot whose cover disc overlaps it), cells near it
+/// need less: the room there plus half their distance from it, up to `clearance`.
 std::unordered_map<std::int64_t, int> staticDistances(const Environment &env, const Grid &grid, const GoalRegion &goal,
                                                       const std::vector<Eigen::Vector3d> &path, double width,
                                                       double clearance, const std::vector<Eigen::Vector3i> &moves,
