@@ -81,9 +81,10 @@ std::optional<RaisedPlan> raisePriority(const Instance &inst, const Solution &so
   for (int j : inWay)
     if (!guides[static_cast<size_t>(j)])
       return refused(robot, "robot " + std::to_string(j) + " has no guide path");
-  // A robot in the way that finds no plan after it keeps its trajectory and becomes one of
-  // its keep-outs, and the raise starts again over the rest: measured on the cluttered cross
-  // 16, giving up there left the makespan robot where it was on 3 seeds of 10.
+  // A robot in the way that finds no plan after it, not even along a route, keeps its
+  // trajectory and becomes one of its keep-outs, and the raise starts again over the rest:
+  // the raised robot may still gain on them (on the cluttered cross 16, ending the raise at
+  // the first such robot left the makespan robot where it was on 3 seeds of 10).
   while (!inWay.empty() && !deadline.expired()) {
     std::vector<Motion> keepOuts;
     for (size_t j = 0; j < n; ++j)
