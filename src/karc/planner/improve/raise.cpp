@@ -3,7 +3,6 @@
 #include "karc/check/checker.hpp"
 #include "karc/check/motion.hpp"
 #include "karc/core/query.hpp"
-#include "karc/engine/optimize/prioritized.hpp"
 #include "karc/engine/optimize/routes.hpp"
 #include "karc/planner/improve/replan.hpp"
 #include "karc/util/log.hpp"
@@ -32,9 +31,9 @@ std::nullopt_t refused(int robot, const std::string &why) {
 std::optional<Trajectory> planAfter(const Instance &inst, int i, const GuidePath &guide,
                                     const std::vector<Motion> &others, double beta, const Deadline &deadline,
                                     std::string &why) {
-  PrioritizedResult near = optimizeOne(inst.env, queryOf(inst, i), guide.states, others, 0.0, beta, false, deadline);
-  if (near.success)
-    return std::move(near.trajs.front());
+  std::string near;
+  if (std::optional<Trajectory> t = replanRobot(inst, i, guide, others, beta, deadline, &near))
+    return t;
   RouteProblem rp;
   rp.env = &inst.env;
   rp.robots = {queryOf(inst, i)};
@@ -46,7 +45,7 @@ std::optional<Trajectory> planAfter(const Instance &inst, int i, const GuidePath
   RouteResult route = planRoutes(rp);
   if (route.success)
     return std::move(route.trajs.front());
-  why = near.status + "; timed route: " + route.status;
+  why = near + "; timed route: " + route.status;
   return std::nullopt;
 }
 
@@ -72,9 +71,12 @@ std::optional<RaisedPlan> raisePriority(const Instance &inst, const Solution &so
     return refused(robot, alone ? "its plan alone is not shorter" : "no plan alone");
   // In its way: every robot its plan alone would meet as the plan stands.
   const Motion aloneMotion = motionOf(inst.robots[s], *alone);
+  std::vector<Motion> current;
+  for (size_t j = 0; j < n; ++j)
+    current.push_back(motionOf(inst.robots[j], sol.result[j]));
   std::vector<int> inWay;
   for (size_t j = 0; j < n; ++j)
-    if (j != s && firstConflict(aloneMotion, motionOf(inst.robots[j], sol.result[j])))
+    if (j != s && firstConflict(aloneMotion, current[j]))
       inWay.push_back(static_cast<int>(j));
   if (inWay.empty())
     return refused(robot, "nobody is in its way"); // planning it again among all is replan.hpp's work
@@ -89,7 +91,7 @@ std::optional<RaisedPlan> raisePriority(const Instance &inst, const Solution &so
     std::vector<Motion> keepOuts;
     for (size_t j = 0; j < n; ++j)
       if (j != s && std::find(inWay.begin(), inWay.end(), static_cast<int>(j)) == inWay.end())
-        keepOuts.push_back(motionOf(inst.robots[j], sol.result[j]));
+        keepOuts.push_back(current[j]);
     // Planned among the others rather than kept alone: measured on the cluttered cross 16,
     // its plan alone kept as it is made the robots in its way slower (makespan 19.1 against 18.6).
     std::optional<Trajectory> first = replanRobot(inst, robot, *guides[s], keepOuts, beta, deadline);

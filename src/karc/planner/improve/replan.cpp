@@ -22,8 +22,15 @@ double excess(const Instance &inst, const Solution &sol, const std::vector<Guide
 } // namespace
 
 std::optional<Trajectory> replanRobot(const Instance &inst, int i, const GuidePath &guide,
-                                      const std::vector<Motion> &others, double beta, const Deadline &deadline) {
-  return optimizeOneAmong(inst.env, queryOf(inst, i), guide.states, others, 0.0, beta, false, deadline);
+                                      const std::vector<Motion> &others, double beta, const Deadline &deadline,
+                                      std::string *why) {
+  PrioritizedResult r = optimizeOne(inst.env, queryOf(inst, i), guide.states, others, 0.0, beta, false, deadline);
+  if (!r.success) {
+    if (why != nullptr)
+      *why = std::move(r.status);
+    return std::nullopt;
+  }
+  return std::move(r.trajs.front());
 }
 
 std::vector<Motion> othersOf(const Instance &inst, const Solution &sol, int i) {

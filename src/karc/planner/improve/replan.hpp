@@ -13,15 +13,18 @@
 #include "karc/util/deadline.hpp"
 
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace karc {
 
 /// Robot i planned again from `guide` among `others` (timed corridor warm start, then the
-/// free-time optimiser with effort weight `beta`); nullopt when that finds nothing.
+/// free-time optimiser with effort weight `beta`); nullopt when that finds nothing (and
+/// why in `why`, when given).
 std::optional<Trajectory> replanRobot(const Instance &inst, int i, const GuidePath &guide,
-                                      const std::vector<Motion> &others, double beta, const Deadline &deadline);
+                                      const std::vector<Motion> &others, double beta, const Deadline &deadline,
+                                      std::string *why = nullptr);
 
 /// The trajectories of `sol` other than robot i's, as its keep-outs.
 std::vector<Motion> othersOf(const Instance &inst, const Solution &sol, int i);
